@@ -1,0 +1,12 @@
+//! One IK tick of the 7-DOF arm (FK + Jacobian + WLN/SR solve); target median 1 us.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use intent_teleop::bench::{IkTick, Workload};
+
+fn ik_tick(c: &mut Criterion) {
+    let mut w = IkTick::new(7);
+    c.bench_function("ik_tick", |b| b.iter(|| w.run_once()));
+}
+
+criterion_group!(benches, ik_tick);
+criterion_main!(benches);

@@ -1,0 +1,117 @@
+//! Seeded workloads of the program's hot paths, shared by the criterion benchmarks
+//! (`benches/`) and `intent-teleop bench`, so both measure the same thing.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
+
+use crate::kinematics::{Chain, ControlFrame, DhTable, IkConfig, Twist, VelocityIk};
+
+/// One benchmarked hot path.
+pub trait Workload {
+    /// The name reported by `intent-teleop bench` (`ik_tick`, ...).
+    fn name(&self) -> &'static str;
+    /// The target median time of one operation, nanoseconds.
+    fn target_ns(&self) -> f64;
+    /// Runs one operation.
+    fn run_once(&mut self);
+}
+
+/// One IK tick of the 7-DOF arm: FK, Jacobian, manipulability, Chan-Dubey weights and the
+/// WLN + SR solve, on a seeded stream of joint states and commanded increments.
+pub struct IkTick {
+    chain: Chain,
+    ik: VelocityIk,
+    qs: Vec<[f64; 7]>,
+    vs: Vec<Twist>,
+    dq: [f64; 7],
+    i: usize,
+}
+
+impl IkTick {
+    /// The workload, from `seed`.
+    pub fn new(seed: u64) -> Self {
+        let dh = DhTable::wmra7();
+        let chain = dh.to_chain();
+        let ik =
+            VelocityIk::new(&chain, IkConfig::default()).expect("default IK settings are valid");
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let qs = (0..256)
+            .map(|_| {
+                let mut q = [0.0; 7];
+                for (j, lim) in dh.limits.iter().enumerate() {
+                    let margin = 0.05 * (lim.upper - lim.lower);
+                    q[j] = rng.random_range(lim.lower + margin..lim.upper - margin);
+                }
+                q
+            })
+            .collect();
+        let vs = (0..256)
+            .map(|_| {
+                Twist::from_fn(|r, _| if r < 3 { 1e-3 } else { 5e-3 } * rng.random_range(-1.0..1.0))
+            })
+            .collect();
+        Self {
+            chain,
+            ik,
+            qs,
+            vs,
+            dq: [0.0; 7],
+            i: 0,
+        }
+    }
+}
+
+impl Workload for IkTick {
+    fn name(&self) -> &'static str {
+        "ik_tick"
+    }
+    fn target_ns(&self) -> f64 {
+        1000.0
+    }
+    #[inline]
+    fn run_once(&mut self) {
+        let k = self.i & 255;
+        self.i = self.i.wrapping_add(1);
+        let report = self.ik.solve(
+            &self.chain,
+            black_box(&self.qs[k]),
+            black_box(&self.vs[k]),
+            ControlFrame::Base,
+            &mut self.dq,
+        );
+        black_box((&report, &self.dq));
+    }
+}
+
+/// The median time of one operation of `w`, nanoseconds: batches of operations are timed for
+/// about `budget`, and the median over batches is taken.
+pub fn measure(w: &mut dyn Workload, budget: Duration) -> f64 {
+    // Warm up and size a batch to about 1 ms.
+    let start = Instant::now();
+    let mut n = 0u64;
+    while start.elapsed() < Duration::from_millis(20) {
+        w.run_once();
+        n += 1;
+    }
+    let per_op = start.elapsed().as_secs_f64() / n.max(1) as f64;
+    let batch = ((1e-3 / per_op).ceil() as u64).max(1);
+    let mut samples = Vec::new();
+    let start = Instant::now();
+    while start.elapsed() < budget || samples.len() < 5 {
+        let t = Instant::now();
+        for _ in 0..batch {
+            w.run_once();
+        }
+        samples.push(t.elapsed().as_secs_f64() * 1e9 / batch as f64);
+    }
+    samples.sort_by(f64::total_cmp);
+    samples[samples.len() / 2]
+}
+
+/// Every workload, seeded.
+pub fn all_workloads(seed: u64) -> Vec<Box<dyn Workload>> {
+    vec![Box::new(IkTick::new(seed))]
+}
