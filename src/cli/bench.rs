@@ -1,0 +1,73 @@
+//! `intent-teleop bench`: times every hot path briefly and prints a table against its target.
+
+use std::io::Write;
+use std::process::ExitCode;
+use std::time::Duration;
+
+use clap::Args;
+use intent_teleop::bench::{all_workloads, measure};
+use serde_json::json;
+
+use super::output::write_json;
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Print JSON: [{"name", "median_ns", "target_ns"}].
+    #[arg(long)]
+    json: bool,
+    /// Time spent on each hot path, seconds.
+    #[arg(long, default_value_t = 1.0, value_name = "S")]
+    seconds: f64,
+    /// Seed of the benchmark inputs.
+    #[arg(long, default_value_t = 7)]
+    seed: u64,
+}
+
+pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
+    if !(args.seconds > 0.0 && args.seconds.is_finite()) {
+        anyhow::bail!("--seconds must be a positive number, got {}", args.seconds);
+    }
+    let budget = Duration::from_secs_f64(args.seconds);
+    let mut rows = Vec::new();
+    for mut w in all_workloads(args.seed) {
+        let median = measure(w.as_mut(), budget);
+        rows.push((w.name(), median, w.target_ns()));
+    }
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        let v: Vec<_> = rows
+            .iter()
+            .map(|(n, m, t)| json!({"name": n, "median_ns": m, "target_ns": t}))
+            .collect();
+        write_json(&mut out, &serde_json::Value::Array(v))?;
+    } else {
+        writeln!(
+            out,
+            "{:<28} {:>14} {:>14}  verdict",
+            "hot path", "median", "target"
+        )?;
+        for (n, m, t) in &rows {
+            let verdict = if m <= t { "ok" } else { "SLOWER THAN TARGET" };
+            writeln!(
+                out,
+                "{n:<28} {:>14} {:>14}  {verdict}",
+                fmt_ns(*m),
+                fmt_ns(*t)
+            )?;
+        }
+        writeln!(out, "\nMedians of ~1 ms batches over {:.1} s each; the criterion benchmarks (`cargo bench`) measure the same workloads.", args.seconds)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn fmt_ns(ns: f64) -> String {
+    if ns < 1e3 {
+        format!("{ns:.0} ns")
+    } else if ns < 1e6 {
+        format!("{:.2} us", ns / 1e3)
+    } else if ns < 1e9 {
+        format!("{:.2} ms", ns / 1e6)
+    } else {
+        format!("{:.2} s", ns / 1e9)
+    }
+}

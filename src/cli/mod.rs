@@ -1,0 +1,48 @@
+//! The commands. Each is a thin layer: read files, call the library, write results.
+
+mod bench;
+mod demo;
+mod kin;
+mod output;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Simulated user studies of assisted teleoperation with HMM motion-intention recognition.
+///
+/// A person (simulated, or a recorded haptic-device stream) drives a 7-DOF arm towards objects;
+/// the program recognises which object and grasp they head for and scales their motion towards
+/// it. Start with `intent-teleop demo`.
+#[derive(Debug, Parser)]
+#[command(name = "intent-teleop", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run the end-to-end demonstration and say where its results are.
+    #[command(
+        after_help = "Example:\n  intent-teleop demo\n  intent-teleop demo --out results/demo"
+    )]
+    Demo(demo::DemoArgs),
+    /// Kinematics of a serial arm: forward kinematics, Jacobians, the arm's URDF.
+    #[command(subcommand)]
+    Kin(kin::KinCommand),
+    /// Time the hot paths and compare each with its target.
+    #[command(
+        after_help = "Example:\n  intent-teleop bench\n  intent-teleop bench --json --seconds 2"
+    )]
+    Bench(bench::BenchArgs),
+}
+
+/// Runs the parsed command.
+pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    match cli.command {
+        Command::Demo(args) => demo::run(args),
+        Command::Kin(cmd) => kin::run(cmd),
+        Command::Bench(args) => bench::run(args),
+    }
+}

@@ -1,0 +1,80 @@
+//! Writing result files safely: to a temporary name in the same folder, renamed when complete.
+
+use std::fs;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+use anyhow::Context;
+
+/// Writes a file through `write`, atomically: a reader never sees a half-written file.
+pub fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    fs::create_dir_all(dir).with_context(|| format!("creating the folder {}", dir.display()))?;
+    let name = path
+        .file_name()
+        .with_context(|| format!("{} is not a file path", path.display()))?;
+    let tmp = dir.join(format!(".{}.partial", name.to_string_lossy()));
+    let result = (|| -> anyhow::Result<()> {
+        let file = fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+        let mut out = BufWriter::new(file);
+        write(&mut out)?;
+        out.flush()?;
+        out.into_inner()
+            .map_err(|e| e.into_error())?
+            .sync_all()
+            .with_context(|| format!("writing {}", tmp.display()))?;
+        Ok(())
+    })();
+    if let Err(e) = result {
+        let _ = fs::remove_file(&tmp);
+        return Err(e.context(format!("writing {}", path.display())));
+    }
+    fs::rename(&tmp, path)
+        .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
+}
+
+/// Writes JSON for people and programs alike: objects one key a line, rows of numbers on one
+/// line each (a 4x4 matrix reads as four lines).
+pub fn write_json(out: &mut dyn Write, value: &serde_json::Value) -> std::io::Result<()> {
+    fn is_flat(v: &serde_json::Value) -> bool {
+        match v {
+            serde_json::Value::Array(items) => {
+                items.iter().all(|x| !x.is_array() && !x.is_object())
+            }
+            serde_json::Value::Object(_) => false,
+            _ => true,
+        }
+    }
+    fn go(out: &mut dyn Write, v: &serde_json::Value, indent: usize) -> std::io::Result<()> {
+        let pad = "  ".repeat(indent + 1);
+        match v {
+            serde_json::Value::Object(map) if !map.is_empty() => {
+                writeln!(out, "{{")?;
+                for (i, (k, x)) in map.iter().enumerate() {
+                    write!(out, "{pad}{}: ", serde_json::Value::String(k.clone()))?;
+                    go(out, x, indent + 1)?;
+                    writeln!(out, "{}", if i + 1 < map.len() { "," } else { "" })?;
+                }
+                write!(out, "{}}}", "  ".repeat(indent))
+            }
+            serde_json::Value::Array(items) if !is_flat(v) => {
+                writeln!(out, "[")?;
+                for (i, x) in items.iter().enumerate() {
+                    write!(out, "{pad}")?;
+                    go(out, x, indent + 1)?;
+                    writeln!(out, "{}", if i + 1 < items.len() { "," } else { "" })?;
+                }
+                write!(out, "{}]", "  ".repeat(indent))
+            }
+            other => write!(out, "{other}"),
+        }
+    }
+    go(out, value, 0)?;
+    writeln!(out)
+}
