@@ -7,7 +7,8 @@ use std::time::{Duration, Instant};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 
-use crate::kinematics::{Chain, ControlFrame, DhTable, IkConfig, Twist, VelocityIk};
+use crate::kinematics::{Chain, ControlFrame, DhTable, IkConfig, Pose, Twist, VelocityIk};
+use crate::teleop::{TeleopConfig, TeleopPipeline};
 
 /// One benchmarked hot path.
 pub trait Workload {
@@ -86,6 +87,79 @@ impl Workload for IkTick {
     }
 }
 
+/// One teleoperation tick: clutched increment (eqs 8-14), mapping (eq. 16), directions to the
+/// target and scaling (eqs 18-39), and the IK step, on a seeded stylus random walk.
+pub struct PipelineTick {
+    pipeline: TeleopPipeline,
+    qs: Vec<[f64; 7]>,
+    stylus: Vec<Pose>,
+    goal: Pose,
+    i: usize,
+}
+
+impl PipelineTick {
+    /// The workload, from `seed`.
+    pub fn new(seed: u64) -> Self {
+        let dh = DhTable::wmra7();
+        let chain = dh.to_chain();
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let qs: Vec<[f64; 7]> = (0..256)
+            .map(|_| {
+                let mut q = [0.0; 7];
+                for (j, lim) in dh.limits.iter().enumerate() {
+                    let margin = 0.05 * (lim.upper - lim.lower);
+                    q[j] = rng.random_range(lim.lower + margin..lim.upper - margin);
+                }
+                q
+            })
+            .collect();
+        let mut p = nalgebra::Vector3::zeros();
+        let mut r = nalgebra::Rotation3::identity();
+        let stylus = (0..256)
+            .map(|_| {
+                p += nalgebra::Vector3::from_fn(|_, _| rng.random_range(-1e-3..1e-3));
+                r = nalgebra::Rotation3::from_scaled_axis(nalgebra::Vector3::from_fn(|_, _| {
+                    rng.random_range(-5e-3..5e-3)
+                })) * r;
+                Pose::new(r, p)
+            })
+            .collect();
+        let goal = chain
+            .fk(&[1.2, 0.6, 0.1, 1.4, 0.2, 0.7, 0.1])
+            .expect("seven joints");
+        let pipeline = TeleopPipeline::new(chain, TeleopConfig::default())
+            .expect("default teleoperation settings are valid");
+        Self {
+            pipeline,
+            qs,
+            stylus,
+            goal,
+            i: 0,
+        }
+    }
+}
+
+impl Workload for PipelineTick {
+    fn name(&self) -> &'static str {
+        "pipeline_tick"
+    }
+    fn target_ns(&self) -> f64 {
+        1500.0
+    }
+    #[inline]
+    fn run_once(&mut self) {
+        let k = self.i & 255;
+        self.i = self.i.wrapping_add(1);
+        let trace = self.pipeline.tick(
+            black_box(&self.stylus[k]),
+            true,
+            black_box(&self.qs[k]),
+            Some(&self.goal),
+        );
+        let _ = black_box(trace.map(|t| t.dq[0]));
+    }
+}
+
 /// The median time of one operation of `w`, nanoseconds: batches of operations are timed for
 /// about `budget`, and the median over batches is taken.
 pub fn measure(w: &mut dyn Workload, budget: Duration) -> f64 {
@@ -113,5 +187,8 @@ pub fn measure(w: &mut dyn Workload, budget: Duration) -> f64 {
 
 /// Every workload, seeded.
 pub fn all_workloads(seed: u64) -> Vec<Box<dyn Workload>> {
-    vec![Box::new(IkTick::new(seed))]
+    vec![
+        Box::new(IkTick::new(seed)),
+        Box::new(PipelineTick::new(seed)),
+    ]
 }

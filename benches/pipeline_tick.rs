@@ -1,0 +1,12 @@
+//! One teleoperation tick (increment, mapping, scaling, IK); target median 1.5 us.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use intent_teleop::bench::{PipelineTick, Workload};
+
+fn pipeline_tick(c: &mut Criterion) {
+    let mut w = PipelineTick::new(7);
+    c.bench_function("pipeline_tick", |b| b.iter(|| w.run_once()));
+}
+
+criterion_group!(benches, pipeline_tick);
+criterion_main!(benches);

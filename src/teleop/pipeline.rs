@@ -1,0 +1,221 @@
+//! The per-tick teleoperation pipeline: master sample, increment, mapping, scaling, IK.
+
+use serde::{Deserialize, Serialize};
+
+use super::device::{IncrementTracker, OmniConfig};
+use super::mapping::FrameMapping;
+use super::scaling::{desired_directions, scale_twist, DesiredDirections, ScalingGains};
+use super::TeleopError;
+use crate::kinematics::{
+    Chain, ChainWorkspace, ControlFrame, IkConfig, IkReport, Pose, Twist, VelocityIk,
+};
+
+/// Settings of the teleoperation loop.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TeleopConfig {
+    /// Control in the arm's base frame (eq. 3) or its tool frame (eq. 4).
+    pub frame: ControlFrame,
+    /// Master-to-slave translation scale (1 in the lab code).
+    pub translation_scale: f64,
+    /// Master-to-slave rotation scale (1 in the lab code).
+    pub rotation_scale: f64,
+    /// Scaled-teleoperation gains (eqs 21-22).
+    pub gains: ScalingGains,
+    /// The master device.
+    pub omni: OmniConfig,
+    /// The velocity IK; its control interval is the device's increment period.
+    pub ik: IkConfig,
+}
+
+impl Default for TeleopConfig {
+    fn default() -> Self {
+        let omni = OmniConfig::default();
+        Self {
+            frame: ControlFrame::Base,
+            translation_scale: 1.0,
+            rotation_scale: 1.0,
+            gains: ScalingGains::default(),
+            omni,
+            ik: IkConfig {
+                dt_s: omni.increment_period_s,
+                ..IkConfig::default()
+            },
+        }
+    }
+}
+
+impl TeleopConfig {
+    /// Checks every setting.
+    pub fn validate(&self) -> Result<(), TeleopError> {
+        self.gains.validate()?;
+        self.omni.validate()?;
+        self.ik.validate()?;
+        for (field, value) in [
+            ("translation_scale", self.translation_scale),
+            ("rotation_scale", self.rotation_scale),
+        ] {
+            if !(value > 0.0 && value.is_finite()) {
+                return Err(TeleopError::InvalidConfig {
+                    field,
+                    value,
+                    expected: "a finite number above zero",
+                });
+            }
+        }
+        if (self.ik.dt_s - self.omni.increment_period_s).abs() > 1e-12 {
+            return Err(TeleopError::InvalidConfig {
+                field: "ik.dt_s",
+                value: self.ik.dt_s,
+                expected: "the device's increment_period_s: the IK runs once per increment",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Everything one tick computed, for traces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TickTrace {
+    /// The clutch state of the master sample.
+    pub clutch: bool,
+    /// `V_m`: the master increment (eqs 8-15), device base frame, metres and radians.
+    pub v_m: Twist,
+    /// `V_s = M V_m` (eq. 16), in the control frame.
+    pub v_s: Twist,
+    /// `V_s'`: the scaled increment (eqs 29, 39), or `V_s` when not assisted.
+    pub v_s_scaled: Twist,
+    /// Whether assistance was on (a target was given).
+    pub assisted: bool,
+    /// The directions towards the target, in the control frame, when assisted.
+    pub directions: Option<DesiredDirections>,
+    /// The tool pose at the input joint positions (base frame).
+    pub tool: Pose,
+    /// The joint increment.
+    pub dq: Vec<f64>,
+    /// The joint targets for the next interval, `q + dq`.
+    pub q_target: Vec<f64>,
+    /// The IK's report.
+    pub ik: IkReport,
+}
+
+/// The per-tick pipeline. It is told the target (or none) and never chooses it.
+#[derive(Debug, Clone)]
+pub struct TeleopPipeline {
+    config: TeleopConfig,
+    chain: Chain,
+    ws: ChainWorkspace,
+    mapping: FrameMapping,
+    tracker: IncrementTracker,
+    ik: VelocityIk,
+    trace: TickTrace,
+}
+
+impl TeleopPipeline {
+    /// A pipeline driving `chain` with `config` (validated).
+    pub fn new(chain: Chain, config: TeleopConfig) -> Result<Self, TeleopError> {
+        config.validate()?;
+        let ik = VelocityIk::new(&chain, config.ik)?;
+        let n = chain.dof();
+        Ok(Self {
+            mapping: FrameMapping::new(config.frame)
+                .with_scale(config.translation_scale, config.rotation_scale),
+            ws: ChainWorkspace::new(&chain),
+            tracker: IncrementTracker::new(),
+            ik,
+            trace: TickTrace {
+                clutch: false,
+                v_m: Twist::zeros(),
+                v_s: Twist::zeros(),
+                v_s_scaled: Twist::zeros(),
+                assisted: false,
+                directions: None,
+                tool: Pose::identity(),
+                dq: vec![0.0; n],
+                q_target: vec![0.0; n],
+                ik: IkReport {
+                    tool: Pose::identity(),
+                    manipulability: 0.0,
+                    manipulability_weighted: None,
+                    damping_lab: 0.0,
+                    step_scale: 1.0,
+                    locked_joints: 0,
+                },
+            },
+            chain,
+            config,
+        })
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &TeleopConfig {
+        &self.config
+    }
+
+    /// `R_ms` of the configured mapping (eq. 3 or 4).
+    pub fn mapping_matrix(&self) -> &nalgebra::Matrix3<f64> {
+        self.mapping.r_ms()
+    }
+
+    /// The arm.
+    pub fn chain(&self) -> &Chain {
+        &self.chain
+    }
+
+    /// Forgets the clutch reference and the IK's history (a new trial).
+    pub fn reset(&mut self) {
+        self.tracker = IncrementTracker::new();
+        self.ik.reset();
+    }
+
+    /// One tick: the master stylus pose (device base frame) and clutch, the arm's measured
+    /// joint positions `q`, and the target grasp pose in the arm's base frame (`None`: no
+    /// assistance). Returns the joint targets for the next interval and the trace.
+    pub fn tick(
+        &mut self,
+        master_pose: &Pose,
+        clutch: bool,
+        q: &[f64],
+        target: Option<&Pose>,
+    ) -> Result<&TickTrace, TeleopError> {
+        if !master_pose.is_finite() {
+            return Err(TeleopError::NonFinite {
+                what: "the master pose",
+            });
+        }
+        if target.is_some_and(|t| !t.is_finite()) {
+            return Err(TeleopError::NonFinite {
+                what: "the target pose",
+            });
+        }
+        self.chain.check_q(q)?;
+        let t = &mut self.trace;
+        t.clutch = clutch;
+        t.v_m = self.tracker.update(master_pose, clutch);
+        t.v_s = self.mapping.map(&t.v_m);
+        t.tool = self.chain.forward(q, &mut self.ws);
+        match target {
+            Some(goal) => {
+                let mut dirs = desired_directions(&t.tool, goal);
+                if self.config.frame == ControlFrame::Tool {
+                    dirs = dirs.rotated(&t.tool.rotation.inverse());
+                }
+                t.v_s_scaled = scale_twist(&t.v_s, &dirs, &self.config.gains);
+                t.directions = Some(dirs);
+                t.assisted = true;
+            }
+            None => {
+                t.v_s_scaled = t.v_s;
+                t.directions = None;
+                t.assisted = false;
+            }
+        }
+        t.ik = self
+            .ik
+            .solve(&self.chain, q, &t.v_s_scaled, self.config.frame, &mut t.dq)?;
+        for ((qt, qi), d) in t.q_target.iter_mut().zip(q).zip(&t.dq) {
+            *qt = qi + d;
+        }
+        Ok(&self.trace)
+    }
+}
