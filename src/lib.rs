@@ -2,4 +2,5 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod intent;
 pub mod kinematics;

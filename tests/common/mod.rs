@@ -51,3 +51,76 @@ pub fn matrix6xn(v: &Value) -> Matrix6xX<f64> {
 pub fn pose_diff(a: &Pose, b: &Matrix4<f64>) -> f64 {
     (a.to_matrix() - b).abs().max()
 }
+
+/// A list of rows of numbers.
+pub fn rows(v: &Value) -> Vec<Vec<f64>> {
+    v.as_array().expect("rows").iter().map(f64s).collect()
+}
+
+/// The evaluation cases of an HMM fixture file: the items of a top-level array, or the one
+/// object.
+pub fn hmm_cases(rel: &str) -> Vec<Value> {
+    match json(rel) {
+        Value::Array(cases) => cases,
+        case => vec![case],
+    }
+}
+
+/// Every HMM fixture file with evaluation cases.
+pub const HMM_FIXTURES: [&str; 4] = [
+    "tests/fixtures/hmm/categorical_random.json",
+    "tests/fixtures/hmm/exponential_random.json",
+    "tests/fixtures/hmm/healthy_fever.json",
+    "tests/fixtures/hmm/baum_welch_categorical.json",
+];
+
+/// A categorical model from a fixture's `model` object.
+pub fn categorical_hmm(
+    model: &Value,
+) -> intent_teleop::intent::Hmm<intent_teleop::intent::Categorical> {
+    let emission =
+        intent_teleop::intent::Categorical::new(&rows(&model["emissionprob"])).expect("emission");
+    intent_teleop::intent::Hmm::new(
+        &f64s(&model["startprob"]),
+        &rows(&model["transmat"]),
+        emission,
+    )
+    .expect("model")
+}
+
+/// An exponential model from a fixture's `model` object.
+pub fn exponential_hmm(
+    model: &Value,
+) -> intent_teleop::intent::Hmm<intent_teleop::intent::Exponential> {
+    let emission = intent_teleop::intent::Exponential::new(&rows(&model["rates"])).expect("rates");
+    intent_teleop::intent::Hmm::new(
+        &f64s(&model["startprob"]),
+        &rows(&model["transmat"]),
+        emission,
+    )
+    .expect("model")
+}
+
+/// A categorical sequence (symbol indices).
+pub fn symbols(v: &Value) -> Vec<usize> {
+    v.as_array()
+        .expect("sequence")
+        .iter()
+        .map(|x| x.as_u64().expect("symbol") as usize)
+        .collect()
+}
+
+/// Largest absolute difference between two equally shaped matrices.
+pub fn max_abs_diff(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
+    assert_eq!(a.len(), b.len(), "row count");
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| {
+            assert_eq!(x.len(), y.len(), "column count");
+            x.iter()
+                .zip(y)
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
+}
