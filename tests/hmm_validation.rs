@@ -5,8 +5,8 @@
 //! and online filters used with a model of another size. Nothing panics.
 
 use intent_teleop::intent::{
-    Categorical, Exponential, Hmm, HmmError, Location, Memory, ObservationError, OnlineForward,
-    OnlineViterbi, TruncatedExponential,
+    baum_welch, BaumWelchConfig, Categorical, Exponential, Hmm, HmmError, Location, Memory,
+    ObservationError, OnlineForward, OnlineViterbi, TruncatedExponential,
 };
 
 fn at(field: &'static str, index: Option<usize>, sub_index: Option<usize>) -> Location {
@@ -285,4 +285,38 @@ fn online_filters_check_their_model_and_settings() {
     assert!(OnlineForward::new(2, Memory::Window { ticks: 0 }).is_err());
     assert!(OnlineForward::new(0, Memory::Full).is_err());
     assert!(OnlineViterbi::new(0).is_err());
+}
+
+#[test]
+fn baum_welch_names_the_bad_sequence() {
+    let hmm = Hmm::new(&[0.5, 0.5], &A, emission()).unwrap();
+    let none: [Vec<usize>; 0] = [];
+    let cfg = BaumWelchConfig::default();
+    assert_eq!(
+        baum_welch(&hmm, &none, &cfg).unwrap_err(),
+        HmmError::NoSequences
+    );
+    let err = baum_welch(&hmm, &[vec![0, 1], vec![], vec![1]], &cfg).unwrap_err();
+    assert_eq!(
+        err,
+        HmmError::InSequence {
+            index: 1,
+            error: Box::new(HmmError::EmptySequence)
+        }
+    );
+    assert_eq!(err.to_string(), "sequence 1: the sequence is empty");
+    let err = baum_welch(&hmm, &[vec![0, 1], vec![0, 5]], &cfg).unwrap_err();
+    assert!(
+        err.to_string()
+            .starts_with("sequence 1: observation 1: symbol 5"),
+        "{err}"
+    );
+    let bad_tol = BaumWelchConfig {
+        tol: f64::NAN,
+        ..cfg
+    };
+    assert!(matches!(
+        baum_welch(&hmm, &[vec![0]], &bad_tol),
+        Err(HmmError::InvalidParameter { .. })
+    ));
 }
