@@ -2,6 +2,7 @@
 
 mod bench;
 mod demo;
+mod hmm;
 mod kin;
 mod output;
 
@@ -31,6 +32,9 @@ enum Command {
     /// Kinematics of a serial arm: forward kinematics, Jacobians, the arm's URDF.
     #[command(subcommand)]
     Kin(kin::KinCommand),
+    /// Hidden Markov models: evaluate a model on sequences (forward, Viterbi, posteriors).
+    #[command(subcommand)]
+    Hmm(hmm::HmmCommand),
     /// Time the hot paths and compare each with its target.
     #[command(
         after_help = "Example:\n  intent-teleop bench\n  intent-teleop bench --json --seconds 2"
@@ -43,6 +47,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Demo(args) => demo::run(args),
         Command::Kin(cmd) => kin::run(cmd),
+        Command::Hmm(cmd) => hmm::run(cmd),
         Command::Bench(args) => bench::run(args),
     }
 }
