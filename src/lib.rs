@@ -2,5 +2,6 @@
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod intent;
 pub mod kinematics;
 pub mod teleop;
