@@ -3,3 +3,4 @@
 
 pub mod bench;
 pub mod kinematics;
+pub mod operator;

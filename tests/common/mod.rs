@@ -51,3 +51,25 @@ pub fn matrix6xn(v: &Value) -> Matrix6xX<f64> {
 pub fn pose_diff(a: &Pose, b: &Matrix4<f64>) -> f64 {
     (a.to_matrix() - b).abs().max()
 }
+
+/// The bytes of a file inside the package.
+pub fn bytes(rel: &str) -> Vec<u8> {
+    std::fs::read(path(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"))
+}
+
+/// The Geomagic Touch's chain, `base` to `stylus`, from `data/recordings/geomagic.urdf`.
+pub fn geomagic_chain() -> intent_teleop::kinematics::Chain {
+    let text = std::fs::read_to_string(path("data/recordings/geomagic.urdf")).expect("URDF");
+    intent_teleop::kinematics::Chain::from_urdf_str(&text, "base", "stylus").expect("chain")
+}
+
+/// The shipped recordings.
+pub const POSE_CSV: &str = "data/recordings/wpi_geomagic_touch_pose.csv";
+/// The shipped joint-angle CSV.
+pub const JOINT_CSV: &str = "data/recordings/wpi_geomagic_touch_joints.csv";
+/// The shipped MCAP.
+pub const MCAP: &str = "data/recordings/wpi_geomagic_touch_pose.mcap";
+/// The shipped USF increment text.
+pub const USF: &str = "data/recordings/usf_omni_increments_trans.txt";
+
+pub mod ros2;
