@@ -4,6 +4,7 @@ mod bench;
 mod demo;
 mod kin;
 mod output;
+mod stream;
 
 use std::process::ExitCode;
 
@@ -31,6 +32,9 @@ enum Command {
     /// Kinematics of a serial arm: forward kinematics, Jacobians, the arm's URDF.
     #[command(subcommand)]
     Kin(kin::KinCommand),
+    /// Recorded master-motion streams: inspect one, or convert it to the native pose CSV.
+    #[command(subcommand)]
+    Stream(stream::StreamCommand),
     /// Time the hot paths and compare each with its target.
     #[command(
         after_help = "Example:\n  intent-teleop bench\n  intent-teleop bench --json --seconds 2"
@@ -43,6 +47,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Demo(args) => demo::run(args),
         Command::Kin(cmd) => kin::run(cmd),
+        Command::Stream(cmd) => stream::run(cmd),
         Command::Bench(args) => bench::run(args),
     }
 }
