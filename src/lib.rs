@@ -5,3 +5,4 @@ pub mod bench;
 pub mod intent;
 pub mod kinematics;
 pub mod teleop;
+pub mod operator;

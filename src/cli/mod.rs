@@ -5,6 +5,7 @@ mod demo;
 mod hmm;
 mod kin;
 mod output;
+mod stream;
 
 use std::process::ExitCode;
 
@@ -35,6 +36,9 @@ enum Command {
     /// Hidden Markov models: evaluate a model on sequences (forward, Viterbi, posteriors).
     #[command(subcommand)]
     Hmm(hmm::HmmCommand),
+    /// Recorded master-motion streams: inspect one, or convert it to the native pose CSV.
+    #[command(subcommand)]
+    Stream(stream::StreamCommand),
     /// Time the hot paths and compare each with its target.
     #[command(
         after_help = "Example:\n  intent-teleop bench\n  intent-teleop bench --json --seconds 2"
@@ -48,6 +52,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Demo(args) => demo::run(args),
         Command::Kin(cmd) => kin::run(cmd),
         Command::Hmm(cmd) => hmm::run(cmd),
+        Command::Stream(cmd) => stream::run(cmd),
         Command::Bench(args) => bench::run(args),
     }
 }

@@ -147,3 +147,24 @@ pub fn scratch_file(name: &str, text: &str) -> PathBuf {
     std::fs::write(&path, text).expect("scratch file");
     path
 }
+/// The bytes of a file inside the package.
+pub fn bytes(rel: &str) -> Vec<u8> {
+    std::fs::read(path(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"))
+}
+
+/// The Geomagic Touch's chain, `base` to `stylus`, from `data/recordings/geomagic.urdf`.
+pub fn geomagic_chain() -> intent_teleop::kinematics::Chain {
+    let text = std::fs::read_to_string(path("data/recordings/geomagic.urdf")).expect("URDF");
+    intent_teleop::kinematics::Chain::from_urdf_str(&text, "base", "stylus").expect("chain")
+}
+
+/// The shipped recordings.
+pub const POSE_CSV: &str = "data/recordings/wpi_geomagic_touch_pose.csv";
+/// The shipped joint-angle CSV.
+pub const JOINT_CSV: &str = "data/recordings/wpi_geomagic_touch_joints.csv";
+/// The shipped MCAP.
+pub const MCAP: &str = "data/recordings/wpi_geomagic_touch_pose.mcap";
+/// The shipped USF increment text.
+pub const USF: &str = "data/recordings/usf_omni_increments_trans.txt";
+
+pub mod ros2;
