@@ -186,12 +186,7 @@
       <geometry><box size="0.05 0.16 0.02"/></geometry>
     </collision>
   </link>
-  <link name="tool">
-    <inertial>
-      <mass value="0.001"/>
-      <inertia ixx="1e-7" ixy="0" ixz="0" iyy="1e-7" iyz="0" izz="1e-7"/>
-    </inertial>
-  </link>
+  <link name="tool"/>
   <link name="finger_left">
     <inertial>
       <origin xyz="0 0.0075 -0.045" rpy="0 0 0"/>

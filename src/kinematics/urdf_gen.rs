@@ -188,11 +188,8 @@ pub fn arm_urdf(name: &str, dh: &DhTable, bodies: &ArmBodies) -> String {
         }
         let _ = writeln!(out, "  </link>");
     }
-    let _ = writeln!(
-        out,
-        "  <link name=\"tool\">\n    <inertial>\n      <mass value=\"0.001\"/>\n      \
-         <inertia ixx=\"1e-7\" ixy=\"0\" ixz=\"0\" iyy=\"1e-7\" iyz=\"0\" izz=\"1e-7\"/>\n    </inertial>\n  </link>"
-    );
+    // The tool frame is a frame only: no body (physics folds it into the last link).
+    let _ = writeln!(out, "  <link name=\"tool\"/>");
     let finger_t = 0.015;
     let (fi_x, fi_y, fi_z) = cylinder_inertia(bodies.finger_mass_kg, 0.012, bodies.finger_length_m);
     for side in ["left", "right"] {
