@@ -4,5 +4,7 @@
 pub mod bench;
 pub mod intent;
 pub mod kinematics;
-pub mod teleop;
 pub mod operator;
+pub mod scene;
+pub mod sim;
+pub mod teleop;
