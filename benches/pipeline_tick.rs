@@ -8,5 +8,10 @@ fn pipeline_tick(c: &mut Criterion) {
     c.bench_function("pipeline_tick", |b| b.iter(|| w.run_once()));
 }
 
-criterion_group!(benches, pipeline_tick);
+criterion_group! {
+    name = benches;
+    // Criterion's plots need a system font; the figures are not needed here.
+    config = Criterion::default().without_plots();
+    targets = pipeline_tick
+}
 criterion_main!(benches);

@@ -160,6 +160,63 @@ impl Workload for PipelineTick {
     }
 }
 
+/// One physics step of the default scene (arm, gripper, table, six objects) at 1 kHz, the arm's
+/// motors following home plus slow sinusoids.
+pub struct PhysicsStep {
+    world: crate::sim::SimWorld,
+    home: Vec<f64>,
+    k: usize,
+}
+
+/// The default scene and the arm, for workloads and tests that need a whole world.
+pub const DEFAULT_SCENE_TOML: &str = include_str!("../scenes/default.toml");
+/// The remote arm's URDF as shipped.
+pub const WMRA7_URDF: &str = include_str!("../scenes/robots/wmra7.urdf");
+
+impl PhysicsStep {
+    /// The workload (deterministic: no random inputs).
+    pub fn new() -> Self {
+        let scene = crate::scene::Scene::from_toml_str(DEFAULT_SCENE_TOML)
+            .expect("the shipped default scene parses");
+        let chain = Chain::from_urdf_str(WMRA7_URDF, &scene.arm.base_link, &scene.arm.tip_link)
+            .expect("the shipped arm loads");
+        let world =
+            crate::sim::SimWorld::new(&scene, WMRA7_URDF, &chain, crate::sim::SimConfig::default())
+                .expect("the shipped scene builds");
+        Self {
+            world,
+            home: scene.arm.home_q.clone(),
+            k: 0,
+        }
+    }
+}
+
+impl Default for PhysicsStep {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Workload for PhysicsStep {
+    fn name(&self) -> &'static str {
+        "physics_step"
+    }
+    fn target_ns(&self) -> f64 {
+        25_000.0
+    }
+    fn run_once(&mut self) {
+        // A slow 4-second cycle, so the arm keeps moving but stays near home.
+        let t = (self.k % 4000) as f64 * 1e-3;
+        self.k += 1;
+        let w = 2.0 * std::f64::consts::PI / 4.0;
+        let q: Vec<f64> = self.home.iter().map(|h| h + 0.1 * (w * t).sin()).collect();
+        let qd: Vec<f64> = self.home.iter().map(|_| 0.1 * w * (w * t).cos()).collect();
+        let _ = self.world.set_joint_targets(&q, &qd);
+        self.world.step();
+        black_box(self.world.contacts());
+    }
+}
+
 /// The median time of one operation of `w`, nanoseconds: batches of operations are timed for
 /// about `budget`, and the median over batches is taken.
 pub fn measure(w: &mut dyn Workload, budget: Duration) -> f64 {
@@ -190,5 +247,6 @@ pub fn all_workloads(seed: u64) -> Vec<Box<dyn Workload>> {
     vec![
         Box::new(IkTick::new(seed)),
         Box::new(PipelineTick::new(seed)),
+        Box::new(PhysicsStep::new()),
     ]
 }

@@ -1,0 +1,223 @@
+//! The Rapier world: the arm's link poses equal our FK of the measured joints to 1e-5 m; the
+//! motors track a moving joint target (home plus sinusoids) within 5 mrad for 30 simulated
+//! seconds without NaN or energy growth; objects on the table settle and stay put; a gripper
+//! driven through an object pushes it and the contact is reported; the collision query finds a
+//! hand pushed into the table.
+
+mod common;
+
+use intent_teleop::kinematics::{orientation_error_rad, position_error_m, Chain, Pose};
+use intent_teleop::scene::Scene;
+use intent_teleop::sim::check::approach;
+use intent_teleop::sim::check::ReachSettings;
+use intent_teleop::sim::{SimConfig, SimWorld};
+use nalgebra::Vector3;
+use rand::RngExt;
+
+fn default_scene() -> (Scene, String, Chain) {
+    let text = std::fs::read_to_string(common::path("scenes/default.toml")).unwrap();
+    let scene = Scene::from_toml_str(&text).unwrap();
+    let urdf = std::fs::read_to_string(common::path("scenes/robots/wmra7.urdf")).unwrap();
+    let chain = Chain::from_urdf_str(&urdf, "base_link", "tool").unwrap();
+    (scene, urdf, chain)
+}
+
+/// The default scene with its table and objects moved far out of the arm's way.
+fn open_space() -> (Scene, String, Chain) {
+    let text = std::fs::read_to_string(common::path("scenes/default.toml")).unwrap();
+    let text = text
+        .replace("centre = [0.658, 0.469]", "centre = [3.0, 3.0]")
+        .replace("position = [0.582, 0.311]", "position = [3.0, 3.0]");
+    // Keep only the first object (now far away).
+    let keep: String = text
+        .split("[[objects]]")
+        .take(2)
+        .collect::<Vec<_>>()
+        .join("[[objects]]");
+    let scene = Scene::from_toml_str(&keep).unwrap();
+    let (_, urdf, chain) = default_scene();
+    (scene, urdf, chain)
+}
+
+#[test]
+fn link_poses_match_fk() {
+    let (scene, urdf, chain) = open_space();
+    let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
+    let mut rng = common::rng(51);
+    let mut worst = (0.0_f64, 0.0_f64);
+    for _ in 0..20 {
+        let q: Vec<f64> = chain
+            .joints
+            .iter()
+            .map(|j| rng.random_range(j.limits.lower..j.limits.upper))
+            .collect();
+        world.set_joint_positions(&q).unwrap();
+        // A few steps under motors, then compare with FK of whatever was measured.
+        for _ in 0..50 {
+            world.step();
+        }
+        let measured = world.joint_positions();
+        let ours = chain.link_poses(&measured).unwrap();
+        let theirs = world.link_poses();
+        let mut compared = 0;
+        for (name, pose) in &ours {
+            if let Some((_, p)) = theirs.iter().find(|(n, _)| n == name) {
+                let fk_world = scene.arm.mount.compose(pose);
+                worst.0 = worst.0.max(position_error_m(&fk_world, p));
+                worst.1 = worst.1.max(orientation_error_rad(&fk_world, p));
+                compared += 1;
+            }
+        }
+        assert_eq!(compared, 8, "base and seven links compared");
+    }
+    assert!(worst.0 < 1e-5, "link positions differ by {} m", worst.0);
+    assert!(
+        worst.1 < 1e-4,
+        "link orientations differ by {} rad",
+        worst.1
+    );
+}
+
+#[test]
+fn motors_track_a_moving_target() {
+    let (scene, urdf, chain) = open_space();
+    let cfg = SimConfig::default();
+    let mut world = SimWorld::new(&scene, &urdf, &chain, cfg).unwrap();
+    let home = scene.arm.home_q.clone();
+    let dt = cfg.dt_s();
+    let steps = (30.0 / dt) as usize;
+    // A few tenths of a radian, kept inside each joint's limits.
+    let amp: Vec<f64> = chain
+        .joints
+        .iter()
+        .zip(&home)
+        .map(|(j, h)| {
+            0.3f64
+                .min(j.limits.upper - h - 0.05)
+                .min(h - j.limits.lower - 0.05)
+        })
+        .collect();
+    assert!(amp.iter().all(|a| *a >= 0.1), "{amp:?}");
+    let freq = [0.2, 0.3, 0.25, 0.35, 0.4, 0.3, 0.5];
+    let target = |t: f64| -> (Vec<f64>, Vec<f64>) {
+        let w = |j: usize| 2.0 * std::f64::consts::PI * freq[j];
+        (
+            (0..7)
+                .map(|j| home[j] + amp[j] * (w(j) * t).sin())
+                .collect(),
+            (0..7).map(|j| amp[j] * w(j) * (w(j) * t).cos()).collect(),
+        )
+    };
+    let mut max_err = 0.0_f64;
+    let mut energy_first = 0.0_f64;
+    let mut energy_last = 0.0_f64;
+    for k in 0..steps {
+        let t = (k + 1) as f64 * dt;
+        let (q, qd) = target(t);
+        world.set_joint_targets(&q, &qd).unwrap();
+        world.step();
+        let measured = world.joint_positions();
+        assert!(measured.iter().all(|v| v.is_finite()), "NaN at step {k}");
+        if t > 1.0 {
+            for (m, want) in measured.iter().zip(&q) {
+                max_err = max_err.max((m - want).abs());
+            }
+        }
+        let e = world.kinetic_energy_j();
+        if t < 10.0 {
+            energy_first = energy_first.max(e);
+        } else if t > 20.0 {
+            energy_last = energy_last.max(e);
+        }
+        assert!(!world.contacts().arm_table && !world.contacts().arm_object);
+    }
+    assert!(max_err <= 5e-3, "tracking error {max_err} rad");
+    assert!(
+        energy_last <= 1.2 * energy_first + 1e-6,
+        "energy grew: {energy_first} J then {energy_last} J"
+    );
+}
+
+#[test]
+fn objects_settle_and_stay_put() {
+    let (scene, urdf, chain) = default_scene();
+    let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
+    let home = scene.arm.home_q.clone();
+    let zero = vec![0.0; 7];
+    for _ in 0..30_000 {
+        world.set_joint_targets(&home, &zero).unwrap();
+        world.step();
+    }
+    for (o, d) in scene.objects.iter().zip(world.object_displacements_m()) {
+        assert!(d < 1e-3, "{} drifted {d} m", o.id);
+    }
+}
+
+#[test]
+fn a_gripper_driven_through_an_object_pushes_it() {
+    let (scene, urdf, chain) = default_scene();
+    let cfg = SimConfig::default();
+    let mut world = SimWorld::new(&scene, &urdf, &chain, cfg).unwrap();
+    let c1 = scene.target("C1/side0").unwrap();
+    // Preshape first, in kinematics only, then push 20 cm along the approach: the jaws pass
+    // either side of C1 and the palm meets it.
+    let s = ReachSettings::default();
+    let (q_pre, pe, _) = approach(&chain, &scene.arm.home_q, &c1.pose_arm, &s);
+    assert!(pe < 1e-3);
+    world.set_joint_positions(&q_pre).unwrap();
+    let a = c1.pose_arm.rotation * Vector3::z();
+    let mut q = q_pre.clone();
+    let mut touched = false;
+    for i in 1..=200 {
+        let goal = Pose::new(
+            c1.pose_arm.rotation,
+            c1.pose_arm.translation + a * (0.001 * i as f64),
+        );
+        let (next, _, _) = approach(&chain, &q, &goal, &ReachSettings { max_ticks: 50, ..s });
+        let qd: Vec<f64> = next.iter().zip(&q).map(|(n, o)| (n - o) / 0.01).collect();
+        q = next;
+        for _ in 0..10 {
+            world.set_joint_targets(&q, &qd).unwrap();
+            world.step();
+            touched |= world.contacts().objects_touched.contains(&0);
+        }
+    }
+    let moved = world.object_displacements_m()[0];
+    assert!(touched, "no contact with C1 was reported");
+    assert!(moved > 0.02, "C1 moved only {moved} m");
+    // Another object far from the push stays where it was.
+    assert!(world.object_displacements_m()[5] < 1e-3);
+}
+
+#[test]
+fn collision_query_finds_a_hand_in_the_table() {
+    let (scene, urdf, chain) = default_scene();
+    let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
+    assert!(
+        !world.arm_intersections().arm_table,
+        "home is clear of the table"
+    );
+    let c1 = scene.target("C1/top").unwrap();
+    // The top preshape lowered 25 cm: the hand is inside C1 and the table.
+    let low = Pose::new(
+        c1.pose_arm.rotation,
+        c1.pose_arm.translation - Vector3::z() * 0.25,
+    );
+    let (q, pe, _) = approach(
+        &chain,
+        &scene.arm.home_q,
+        &low,
+        &ReachSettings {
+            max_ticks: 4000,
+            ..ReachSettings::default()
+        },
+    );
+    assert!(pe < 1e-3, "could not reach into the table ({pe} m)");
+    world.set_joint_positions(&q).unwrap();
+    let hits = world.arm_intersections();
+    assert!(
+        hits.arm_table,
+        "the hand is 10 cm into the table and no collision was found"
+    );
+    assert!(hits.objects_touched.contains(&0));
+}
