@@ -5,6 +5,7 @@ mod demo;
 mod hmm;
 mod kin;
 mod output;
+pub mod scene;
 mod stream;
 
 use std::process::ExitCode;
@@ -39,6 +40,9 @@ enum Command {
     /// Recorded master-motion streams: inspect one, or convert it to the native pose CSV.
     #[command(subcommand)]
     Stream(stream::StreamCommand),
+    /// Scene files: check that every grasp is reachable and collision-free.
+    #[command(subcommand)]
+    Scene(scene::SceneCommand),
     /// Time the hot paths and compare each with its target.
     #[command(
         after_help = "Example:\n  intent-teleop bench\n  intent-teleop bench --json --seconds 2"
@@ -53,6 +57,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Kin(cmd) => kin::run(cmd),
         Command::Hmm(cmd) => hmm::run(cmd),
         Command::Stream(cmd) => stream::run(cmd),
+        Command::Scene(cmd) => scene::run(cmd),
         Command::Bench(args) => bench::run(args),
     }
 }

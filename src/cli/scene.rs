@@ -1,0 +1,119 @@
+//! `intent-teleop scene`: check a scene file.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::Subcommand;
+use intent_teleop::kinematics::Chain;
+use intent_teleop::scene::Scene;
+use intent_teleop::sim::check::{check_scene, ReachSettings};
+
+#[derive(Debug, Subcommand)]
+pub enum SceneCommand {
+    /// For every grasp of every object: is it reachable from home by the velocity IK within the
+    /// joint limits, and is the preshape free of collisions? Exits 1 if any grasp fails.
+    #[command(after_help = "Example:\n  intent-teleop scene check scenes/default.toml")]
+    Check {
+        /// The scene file (TOML).
+        file: PathBuf,
+    },
+}
+
+/// A scene with its arm: the parsed file, the URDF text and the chain from base to tip.
+pub struct LoadedScene {
+    pub scene: Scene,
+    pub urdf_text: String,
+    pub chain: Chain,
+}
+
+/// Reads a scene file and its arm's URDF (relative to the scene file); errors name the file.
+pub fn load(path: &Path) -> anyhow::Result<LoadedScene> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("reading the scene {}", path.display()))?;
+    let scene =
+        Scene::from_toml_str(&text).with_context(|| format!("in the scene {}", path.display()))?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let urdf_path = dir.join(&scene.arm.urdf);
+    let urdf_text = std::fs::read_to_string(&urdf_path).with_context(|| {
+        format!(
+            "reading the arm's URDF {} (named by arm.urdf in {})",
+            urdf_path.display(),
+            path.display()
+        )
+    })?;
+    let chain = Chain::from_urdf_str(&urdf_text, &scene.arm.base_link, &scene.arm.tip_link)
+        .with_context(|| {
+            format!(
+                "building the arm from {} as {} asks",
+                urdf_path.display(),
+                path.display()
+            )
+        })?;
+    scene
+        .check_arm(&chain)
+        .with_context(|| format!("in the scene {}", path.display()))?;
+    Ok(LoadedScene {
+        scene,
+        urdf_text,
+        chain,
+    })
+}
+
+pub fn run(cmd: SceneCommand) -> anyhow::Result<ExitCode> {
+    match cmd {
+        SceneCommand::Check { file } => {
+            let loaded = load(&file)?;
+            let checks = check_scene(
+                &loaded.scene,
+                &loaded.urdf_text,
+                &loaded.chain,
+                &ReachSettings::default(),
+            )
+            .with_context(|| format!("checking {}", file.display()))?;
+            let mut out = std::io::stdout().lock();
+            writeln!(
+                out,
+                "scene {} ({}): {} objects, {} grasps",
+                loaded.scene.name,
+                file.display(),
+                loaded.scene.objects.len(),
+                checks.len()
+            )?;
+            writeln!(
+                out,
+                "{:<14} {:>9} {:>22} {:>10} {:>10}  collisions",
+                "grasp", "reachable", "approach", "err (mm)", "err (deg)"
+            )?;
+            for c in &checks {
+                writeln!(
+                    out,
+                    "{:<14} {:>9} {:>22} {:>10.2} {:>10.2}  {}",
+                    c.label,
+                    if c.reachable { "yes" } else { "NO" },
+                    c.approach,
+                    c.position_error_m * 1e3,
+                    c.orientation_error_rad.to_degrees(),
+                    if c.collisions.is_empty() {
+                        "none".to_string()
+                    } else {
+                        c.collisions.join(", ")
+                    }
+                )?;
+            }
+            let failed = checks.iter().filter(|c| !c.ok()).count();
+            if failed == 0 {
+                writeln!(
+                    out,
+                    "\nall {} grasps reachable and collision-free",
+                    checks.len()
+                )?;
+                Ok(ExitCode::SUCCESS)
+            } else {
+                writeln!(out, "\n{failed} of {} grasps fail", checks.len())?;
+                Ok(ExitCode::FAILURE)
+            }
+        }
+    }
+}
