@@ -1,7 +1,11 @@
 //! Third-party URDFs (the KUKA iiwa and Franka Panda shipped in pybullet_data) load through the
-//! same chain code, fixed joints folded and a prismatic finger included, and every link frame on
-//! the chain matches the reference (`tests/fixtures/kinematics/*_fk.json`: a numpy chain checked
-//! against roboticstoolbox to 1e-15 and against pybullet to 4e-7) to 1e-9.
+//! same chain code, fixed joints folded and a prismatic finger included. Every link frame on the
+//! chain is checked against both sets of numbers in `tests/fixtures/kinematics/*_fk.json`:
+//! - `links`, a double-precision numpy chain (checked against roboticstoolbox to 1e-15 and
+//!   against pybullet to 4e-7), to 1e-9;
+//! - `pybullet_links`, pybullet's own link frames (`getLinkState`, float32-rounded), to 1e-6.
+//!
+//! Both are the largest absolute difference over the 16 entries of the 4x4 matrices.
 
 mod common;
 
@@ -32,6 +36,7 @@ fn check(urdf: &str, fixture: &str) {
         assert_eq!(joint.kind, want, "{}", joint.name);
     }
     let mut worst = 0.0_f64;
+    let mut worst_pybullet = 0.0_f64;
     let mut compared = 0;
     for s in fx["samples"].as_array().unwrap() {
         let q = common::f64s(&s["q"]);
@@ -40,12 +45,27 @@ fn check(urdf: &str, fixture: &str) {
             assert!(!want.is_null(), "{fixture} has no frame for link {link}");
             worst = worst.max(common::pose_diff(&pose, &common::matrix4(want)));
             compared += 1;
+            let pybullet = &s["pybullet_links"][&link];
+            assert!(
+                !pybullet.is_null(),
+                "{fixture} has no pybullet frame for link {link}"
+            );
+            worst_pybullet =
+                worst_pybullet.max(common::pose_diff(&pose, &common::matrix4(pybullet)));
         }
         let tool = chain.fk(&q).unwrap();
         worst = worst.max(common::pose_diff(&tool, &common::matrix4(&s["links"][tip])));
     }
     assert!(compared > 100);
+    eprintln!(
+        "{urdf}: {compared} link frames; max diff {worst:.3e} from `links`, \
+         {worst_pybullet:.3e} from `pybullet_links`"
+    );
     assert!(worst < 1e-9, "{urdf}: link frames differ by {worst:e}");
+    assert!(
+        worst_pybullet < 1e-6,
+        "{urdf}: link frames differ from pybullet's by {worst_pybullet:e}"
+    );
 }
 
 #[test]
