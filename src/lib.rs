@@ -7,4 +7,5 @@ pub mod kinematics;
 pub mod operator;
 pub mod scene;
 pub mod sim;
+pub mod study;
 pub mod teleop;

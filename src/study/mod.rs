@@ -1,0 +1,11 @@
+//! Studies: a study file crosses scenes, subjects, targets, modes and repetitions under one
+//! seed; the plan lists every trial with its id and seed; shards split the plan for job arrays.
+
+pub mod merge;
+mod plan;
+mod record;
+
+pub use plan::{
+    fnv1a64, trial_seed, Mode, Shard, Study, StudyError, TargetSelection, TaskCriterion, TrialSpec,
+};
+pub use record::{tick_header, CsvObserver, TickRecord, TrialObserver, TrialRecord, TRIAL_HEADER};

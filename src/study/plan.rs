@@ -1,0 +1,432 @@
+//! The study file, the trial plan, seeds and shards.
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+use toml::Spanned;
+
+/// How a trial is assisted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Mode {
+    /// No scaling at all.
+    Unassisted,
+    /// Scaling towards the maximum-projection recogniser's answer.
+    MaxProjection,
+    /// Scaling towards the HMM recogniser's answer.
+    Hmm,
+    /// Scaling towards the true target: the ceiling.
+    Oracle,
+}
+
+impl Mode {
+    /// Every mode, in the order results list them.
+    pub const ALL: [Mode; 4] = [
+        Mode::Unassisted,
+        Mode::MaxProjection,
+        Mode::Hmm,
+        Mode::Oracle,
+    ];
+
+    /// The name used in files and on the command line.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Mode::Unassisted => "unassisted",
+            Mode::MaxProjection => "max-projection",
+            Mode::Hmm => "hmm",
+            Mode::Oracle => "oracle",
+        }
+    }
+}
+
+impl fmt::Display for Mode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Mode {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Mode::ALL
+            .iter()
+            .copied()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| {
+                format!("unknown mode `{s}` (modes: unassisted, max-projection, hmm, oracle)")
+            })
+    }
+}
+
+/// When a trial is done.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TaskCriterion {
+    /// The tool must be within this distance of the target preshape, mm.
+    pub position_tolerance_mm: f64,
+    /// ... and within this angle of its orientation, degrees.
+    pub orientation_tolerance_deg: f64,
+    /// ... for this long without a break, s.
+    pub hold_s: f64,
+    /// A trial that has not succeeded by then fails, s.
+    pub timeout_s: f64,
+}
+
+impl Default for TaskCriterion {
+    /// 10 mm, 5 degrees, held 0.5 s; timeout 120 s **(assumed)**.
+    fn default() -> Self {
+        Self {
+            position_tolerance_mm: 10.0,
+            orientation_tolerance_deg: 5.0,
+            hold_s: 0.5,
+            timeout_s: 120.0,
+        }
+    }
+}
+
+/// Which targets a study runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum TargetSelection {
+    /// `"all"`: every grasp of every object of each scene.
+    All(String),
+    /// Labels such as `C2/top`, which every scene must have.
+    List(Vec<String>),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawStudy {
+    name: Spanned<String>,
+    seed: u64,
+    scenes: Spanned<Vec<String>>,
+    subjects: Spanned<Vec<String>>,
+    targets: Spanned<TargetSelection>,
+    modes: Spanned<Vec<String>>,
+    #[serde(default = "one")]
+    repetitions: Spanned<u32>,
+    #[serde(default)]
+    model: Option<String>,
+    #[serde(default)]
+    task: TaskCriterion,
+    #[serde(default)]
+    teleop: crate::teleop::TeleopConfig,
+    #[serde(default)]
+    physics: crate::sim::SimConfig,
+}
+
+fn one() -> Spanned<u32> {
+    Spanned::new(0..0, 1)
+}
+
+/// A parsed study file.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Study {
+    /// The study's name: results go to `results/<name>/`.
+    pub name: String,
+    /// The study seed; each trial's seed derives from it and the trial id.
+    pub seed: u64,
+    /// Scene files, as written (relative to the study file).
+    pub scenes: Vec<String>,
+    /// Subject files, as written (relative to the study file).
+    pub subjects: Vec<String>,
+    /// The targets.
+    pub targets: TargetSelection,
+    /// The modes.
+    pub modes: Vec<Mode>,
+    /// Repetitions of each (scene, subject, target, mode).
+    pub repetitions: u32,
+    /// The trained model file, as written (relative to the study file), if given.
+    pub model: Option<String>,
+    /// When a trial is done.
+    pub task: TaskCriterion,
+    /// Teleoperation settings (frame, gains, device, IK).
+    pub teleop: crate::teleop::TeleopConfig,
+    /// Physics settings.
+    pub physics: crate::sim::SimConfig,
+}
+
+/// A study file that cannot be used.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum StudyError {
+    /// Not TOML, or not a study's keys and types.
+    #[error("line {line}, column {column}: {message}")]
+    Parse {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What the parser said.
+        message: String,
+    },
+    /// A value is out of range.
+    #[error("line {line}, field `{field}`: {message}")]
+    Invalid {
+        /// 1-based line.
+        line: usize,
+        /// The field.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A shard that does not exist.
+    #[error("shard `{0}`: expected i/n with 0 <= i < n, such as 0/4")]
+    Shard(String),
+}
+
+fn line_of(text: &str, offset: usize) -> usize {
+    text.as_bytes()[..offset.min(text.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
+
+impl Study {
+    /// Reads a study file; errors name the line and field.
+    pub fn from_toml_str(text: &str) -> Result<Self, StudyError> {
+        let raw: RawStudy = toml::from_str(text).map_err(|e| {
+            let offset = e.span().map_or(0, |s| s.start);
+            let line = line_of(text, offset);
+            let col_start = text[..offset.min(text.len())]
+                .rfind('\n')
+                .map_or(0, |p| p + 1);
+            StudyError::Parse {
+                line,
+                column: offset.saturating_sub(col_start) + 1,
+                message: e.message().trim().to_string(),
+            }
+        })?;
+        let invalid =
+            |s: std::ops::Range<usize>, field: &str, message: String| StudyError::Invalid {
+                line: line_of(text, s.start),
+                field: field.to_string(),
+                message,
+            };
+        let name = raw.name.get_ref().trim().to_string();
+        if name.is_empty()
+            || !name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+            || name.starts_with('.')
+        {
+            return Err(invalid(raw.name.span(), "name", format!("`{name}` must be letters, digits, `-`, `_` or `.` (it names the results folder)")));
+        }
+        for (field, list) in [("scenes", &raw.scenes), ("subjects", &raw.subjects)] {
+            if list.get_ref().is_empty() {
+                return Err(invalid(
+                    list.span(),
+                    field,
+                    "needs at least one file".into(),
+                ));
+            }
+        }
+        let mut modes = Vec::new();
+        for m in raw.modes.get_ref() {
+            let mode = m
+                .parse::<Mode>()
+                .map_err(|e| invalid(raw.modes.span(), "modes", e))?;
+            if modes.contains(&mode) {
+                return Err(invalid(
+                    raw.modes.span(),
+                    "modes",
+                    format!("`{m}` is listed twice"),
+                ));
+            }
+            modes.push(mode);
+        }
+        if modes.is_empty() {
+            return Err(invalid(
+                raw.modes.span(),
+                "modes",
+                "needs at least one mode".into(),
+            ));
+        }
+        match raw.targets.get_ref() {
+            TargetSelection::All(s) if s != "all" => {
+                return Err(invalid(
+                    raw.targets.span(),
+                    "targets",
+                    format!("`{s}`: give \"all\" or a list of labels such as [\"C2/top\"]"),
+                ));
+            }
+            TargetSelection::List(l) if l.is_empty() => {
+                return Err(invalid(
+                    raw.targets.span(),
+                    "targets",
+                    "the list is empty".into(),
+                ));
+            }
+            _ => {}
+        }
+        if *raw.repetitions.get_ref() == 0 {
+            return Err(invalid(
+                raw.repetitions.span(),
+                "repetitions",
+                "must be at least 1".into(),
+            ));
+        }
+        let t = raw.task;
+        for (field, v) in [
+            ("task.position_tolerance_mm", t.position_tolerance_mm),
+            (
+                "task.orientation_tolerance_deg",
+                t.orientation_tolerance_deg,
+            ),
+            ("task.timeout_s", t.timeout_s),
+        ] {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(invalid(
+                    0..0,
+                    field,
+                    format!("must be a finite number above zero, got {v}"),
+                ));
+            }
+        }
+        if !(t.hold_s >= 0.0 && t.hold_s < t.timeout_s) {
+            return Err(invalid(
+                0..0,
+                "task.hold_s",
+                format!(
+                    "must be zero or more and below the timeout, got {}",
+                    t.hold_s
+                ),
+            ));
+        }
+        raw.teleop
+            .validate()
+            .map_err(|e| invalid(0..0, "teleop", e.to_string()))?;
+        Ok(Self {
+            name,
+            seed: raw.seed,
+            scenes: raw.scenes.into_inner(),
+            subjects: raw.subjects.into_inner(),
+            targets: raw.targets.into_inner(),
+            modes,
+            repetitions: raw.repetitions.into_inner(),
+            model: raw.model,
+            task: t,
+            teleop: raw.teleop,
+            physics: raw.physics,
+        })
+    }
+
+    /// The plan: every (scene, subject, target, mode, repetition), scene-major, with ids from 0
+    /// and seeds from (study seed, id). `targets[s]` are the labels scene `s` offers.
+    pub fn plan(&self, targets: &[Vec<String>]) -> Result<Vec<TrialSpec>, StudyError> {
+        let mut out = Vec::new();
+        for (si, scene_targets) in targets.iter().enumerate() {
+            let labels: Vec<String> = match &self.targets {
+                TargetSelection::All(_) => scene_targets.clone(),
+                TargetSelection::List(l) => {
+                    for label in l {
+                        if !scene_targets.contains(label) {
+                            return Err(StudyError::Invalid {
+                                line: 0,
+                                field: "targets".into(),
+                                message: format!(
+                                    "scene `{}` has no target `{label}` (it has {})",
+                                    self.scenes.get(si).map_or("?", |s| s.as_str()),
+                                    scene_targets.join(", ")
+                                ),
+                            });
+                        }
+                    }
+                    l.clone()
+                }
+            };
+            for subject in 0..self.subjects.len() {
+                for target in &labels {
+                    for &mode in &self.modes {
+                        for repetition in 0..self.repetitions {
+                            let id = out.len() as u64;
+                            out.push(TrialSpec {
+                                id,
+                                scene: si,
+                                subject,
+                                target: target.clone(),
+                                mode,
+                                repetition,
+                                seed: trial_seed(self.seed, id),
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// One trial of a study.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TrialSpec {
+    /// Position in the plan, from 0.
+    pub id: u64,
+    /// Index into the study's scenes.
+    pub scene: usize,
+    /// Index into the study's subjects.
+    pub subject: usize,
+    /// The target label, `C2/top`.
+    pub target: String,
+    /// The mode.
+    pub mode: Mode,
+    /// The repetition, from 0.
+    pub repetition: u32,
+    /// The trial's seed.
+    pub seed: u64,
+}
+
+/// A trial's seed: SplitMix64 of the study seed and the trial id, so that any trial can be run
+/// alone, on any machine, in any order, and draw the same numbers.
+pub fn trial_seed(study_seed: u64, trial_id: u64) -> u64 {
+    let mut z = study_seed
+        ^ trial_id
+            .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            .wrapping_add(0xD1B5_4A32_D192_ED03);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// FNV-1a (64-bit) of some bytes: the study's fingerprint in its manifest.
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// One shard of a plan: trials whose id modulo `count` is `index`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// From 0.
+    pub index: u64,
+    /// How many shards.
+    pub count: u64,
+}
+
+impl Shard {
+    /// The whole plan.
+    pub const ALL: Shard = Shard { index: 0, count: 1 };
+
+    /// Whether trial `id` belongs to this shard.
+    pub fn contains(&self, id: u64) -> bool {
+        id % self.count == self.index
+    }
+}
+
+impl FromStr for Shard {
+    type Err = StudyError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = || StudyError::Shard(s.to_string());
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let index: u64 = i.trim().parse().map_err(|_| bad())?;
+        let count: u64 = n.trim().parse().map_err(|_| bad())?;
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}

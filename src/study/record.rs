@@ -1,0 +1,226 @@
+//! What a trial records: one row per tick and one per trial, with stable CSV headers (a column
+//! is added at the end, never renamed).
+
+use std::io::Write;
+
+use serde::{Deserialize, Serialize};
+
+/// One tick of a trial (the `ticks.csv` row).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TickRecord {
+    /// The trial.
+    pub trial_id: u64,
+    /// Tick number from 0.
+    pub tick: u64,
+    /// Time since the trial began, s.
+    pub t_s: f64,
+    /// Clutch (button 2) held.
+    pub clutch: bool,
+    /// Tool position in the arm's base frame, m.
+    pub tool_xyz_m: [f64; 3],
+    /// Tool orientation, unit quaternion `x, y, z, w` with `w >= 0`.
+    pub tool_quat: [f64; 4],
+    /// Measured joint positions, rad.
+    pub q_rad: Vec<f64>,
+    /// Distance to the true target's preshape, m.
+    pub position_error_m: f64,
+    /// Angle to the true target's preshape orientation, rad.
+    pub orientation_error_rad: f64,
+    /// The HMM recogniser's answer (`C2/top`, or empty).
+    pub hmm_target: String,
+    /// Its posterior probability of that answer.
+    pub hmm_probability: f64,
+    /// Whether it was confident enough to act on.
+    pub hmm_confident: bool,
+    /// The maximum-projection recogniser's answer (or empty).
+    pub max_projection_target: String,
+    /// The target assistance scaled towards this tick (or empty: no assistance).
+    pub assist_target: String,
+    /// The arm or gripper touched an object or the table.
+    pub contact: bool,
+    /// The HMM posterior over every target, in the manifest's target order, `;`-separated.
+    pub hmm_posterior: Vec<f64>,
+}
+
+/// One trial's outcome (the `trials.csv` row).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrialRecord {
+    /// Position in the plan.
+    pub trial_id: u64,
+    /// Scene name.
+    pub scene: String,
+    /// Subject id.
+    pub subject: String,
+    /// Subject's skill (`skilled`, `unskilled`).
+    pub skill: String,
+    /// True target label.
+    pub target: String,
+    /// Mode.
+    pub mode: String,
+    /// Repetition from 0.
+    pub repetition: u32,
+    /// The trial's seed.
+    pub seed: u64,
+    /// The task criterion was met.
+    pub success: bool,
+    /// Time to success (or the timeout), s.
+    pub completion_time_s: f64,
+    /// Stylus path length while clutched, m.
+    pub master_path_m: f64,
+    /// Stylus rotation travelled while clutched, rad.
+    pub master_rotation_rad: f64,
+    /// Tool path length, m.
+    pub slave_path_m: f64,
+    /// Tool rotation travelled, rad.
+    pub slave_rotation_rad: f64,
+    /// Times the clutch was opened.
+    pub clutches: u32,
+    /// Changes of the HMM's recognised target.
+    pub hmm_fluctuations: u32,
+    /// Changes of the maximum-projection recognised target.
+    pub max_projection_fluctuations: u32,
+    /// Fraction of ticks the HMM named the true target.
+    pub hmm_accuracy: f64,
+    /// Fraction of ticks the HMM named the true object.
+    pub hmm_object_accuracy: f64,
+    /// Fraction of ticks maximum projection named the true target.
+    pub max_projection_accuracy: f64,
+    /// Fraction of ticks maximum projection named the true object.
+    pub max_projection_object_accuracy: f64,
+    /// Time from which the HMM stayed on the true target to the end, s (NaN: never).
+    pub hmm_time_to_stable_s: f64,
+    /// The same for maximum projection, s.
+    pub max_projection_time_to_stable_s: f64,
+    /// Final distance to the target preshape, m.
+    pub final_position_error_m: f64,
+    /// Final angle to its orientation, rad.
+    pub final_orientation_error_rad: f64,
+    /// Ticks with the arm touching an object or the table.
+    pub contact_ticks: u64,
+    /// Largest displacement of any object from where it started, m.
+    pub max_object_displacement_m: f64,
+    /// Objects moved more than 5 mm.
+    pub objects_knocked: u32,
+}
+
+/// The `ticks.csv` header.
+pub fn tick_header(n_joints: usize) -> String {
+    let mut h = String::from("trial_id,tick,t_s,clutch,x_m,y_m,z_m,qx,qy,qz,qw");
+    for j in 1..=n_joints {
+        h.push_str(&format!(",q{j}_rad"));
+    }
+    h.push_str(",position_error_m,orientation_error_rad,hmm_target,hmm_probability,hmm_confident,max_projection_target,assist_target,contact,hmm_posterior");
+    h
+}
+
+/// The `trials.csv` header.
+pub const TRIAL_HEADER: &str = "trial_id,scene,subject,skill,target,mode,repetition,seed,success,completion_time_s,master_path_m,master_rotation_rad,slave_path_m,slave_rotation_rad,clutches,hmm_fluctuations,max_projection_fluctuations,hmm_accuracy,hmm_object_accuracy,max_projection_accuracy,max_projection_object_accuracy,hmm_time_to_stable_s,max_projection_time_to_stable_s,final_position_error_m,final_orientation_error_rad,contact_ticks,max_object_displacement_m,objects_knocked";
+
+fn b(v: bool) -> u8 {
+    v as u8
+}
+
+impl TickRecord {
+    /// Writes the CSV row (shortest round-trip decimals: the same value gives the same bytes).
+    pub fn write_csv(&self, out: &mut dyn Write) -> std::io::Result<()> {
+        write!(
+            out,
+            "{},{},{},{}",
+            self.trial_id,
+            self.tick,
+            self.t_s,
+            b(self.clutch)
+        )?;
+        for v in self
+            .tool_xyz_m
+            .iter()
+            .chain(&self.tool_quat)
+            .chain(&self.q_rad)
+        {
+            write!(out, ",{v}")?;
+        }
+        write!(
+            out,
+            ",{},{},{},{},{},{},{},{},",
+            self.position_error_m,
+            self.orientation_error_rad,
+            self.hmm_target,
+            self.hmm_probability,
+            b(self.hmm_confident),
+            self.max_projection_target,
+            self.assist_target,
+            b(self.contact)
+        )?;
+        for (i, p) in self.hmm_posterior.iter().enumerate() {
+            if i > 0 {
+                write!(out, ";")?;
+            }
+            write!(out, "{p}")?;
+        }
+        writeln!(out)
+    }
+}
+
+impl TrialRecord {
+    /// Writes the CSV row.
+    pub fn write_csv(&self, out: &mut dyn Write) -> std::io::Result<()> {
+        writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            self.trial_id,
+            self.scene,
+            self.subject,
+            self.skill,
+            self.target,
+            self.mode,
+            self.repetition,
+            self.seed,
+            b(self.success),
+            self.completion_time_s,
+            self.master_path_m,
+            self.master_rotation_rad,
+            self.slave_path_m,
+            self.slave_rotation_rad,
+            self.clutches,
+            self.hmm_fluctuations,
+            self.max_projection_fluctuations,
+            self.hmm_accuracy,
+            self.hmm_object_accuracy,
+            self.max_projection_accuracy,
+            self.max_projection_object_accuracy,
+            self.hmm_time_to_stable_s,
+            self.max_projection_time_to_stable_s,
+            self.final_position_error_m,
+            self.final_orientation_error_rad,
+            self.contact_ticks,
+            self.max_object_displacement_m,
+            self.objects_knocked
+        )
+    }
+}
+
+/// Receives what a trial produces, as it happens: CSV writers, progress bars and viewers
+/// implement it; the trial only calls it.
+pub trait TrialObserver {
+    /// Called once per tick.
+    fn observe_tick(&mut self, tick: &TickRecord) -> std::io::Result<()>;
+    /// Called once at the end.
+    fn observe_trial(&mut self, trial: &TrialRecord) -> std::io::Result<()>;
+}
+
+/// Writes ticks and trials as CSV rows (headers are the caller's).
+pub struct CsvObserver<W1: Write, W2: Write> {
+    /// Where tick rows go.
+    pub ticks: W1,
+    /// Where the trial row goes.
+    pub trials: W2,
+}
+
+impl<W1: Write, W2: Write> TrialObserver for CsvObserver<W1, W2> {
+    fn observe_tick(&mut self, tick: &TickRecord) -> std::io::Result<()> {
+        tick.write_csv(&mut self.ticks)
+    }
+    fn observe_trial(&mut self, trial: &TrialRecord) -> std::io::Result<()> {
+        trial.write_csv(&mut self.trials)
+    }
+}

@@ -1,0 +1,119 @@
+//! A study file crosses scenes, subjects, targets, modes and repetitions into a plan whose ids
+//! run from 0 and whose seeds come from (study seed, trial id) alone; shards partition the plan;
+//! bad study files are errors naming line and field.
+
+use std::collections::BTreeSet;
+
+use intent_teleop::study::{trial_seed, Mode, Shard, Study, StudyError};
+
+const STUDY: &str = r#"
+name = "pilot"
+seed = 42
+scenes = ["../scenes/default.toml"]
+subjects = ["../subjects/a.toml", "../subjects/b.toml"]
+targets = ["C1/top", "P2/front", "B1/side"]
+modes = ["unassisted", "max-projection", "hmm", "oracle"]
+repetitions = 2
+"#;
+
+fn targets() -> Vec<Vec<String>> {
+    vec![["C1/top", "C1/side0", "P2/front", "B1/side"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()]
+}
+
+#[test]
+fn plan_crosses_everything_with_stable_ids_and_seeds() {
+    let study = Study::from_toml_str(STUDY).unwrap();
+    let plan = study.plan(&targets()).unwrap();
+    assert_eq!(plan.len(), 2 * 3 * 4 * 2);
+    for (i, t) in plan.iter().enumerate() {
+        assert_eq!(t.id, i as u64);
+        assert_eq!(t.seed, trial_seed(42, t.id));
+    }
+    // Subject-major, then target, mode, repetition.
+    assert_eq!(
+        (
+            plan[0].subject,
+            plan[0].target.as_str(),
+            plan[0].mode,
+            plan[0].repetition
+        ),
+        (0, "C1/top", Mode::Unassisted, 0)
+    );
+    assert_eq!((plan[1].mode, plan[1].repetition), (Mode::Unassisted, 1));
+    assert_eq!(plan[2].mode, Mode::MaxProjection);
+    assert_eq!(plan[24].subject, 1);
+    let seeds: BTreeSet<u64> = plan.iter().map(|t| t.seed).collect();
+    assert_eq!(seeds.len(), plan.len(), "seeds collide");
+    // "all" takes every target of the scene.
+    let all =
+        Study::from_toml_str(&STUDY.replace(r#"["C1/top", "P2/front", "B1/side"]"#, "\"all\""))
+            .unwrap();
+    assert_eq!(all.plan(&targets()).unwrap().len(), 2 * 4 * 4 * 2);
+}
+
+#[test]
+fn seeds_depend_on_the_study_seed_and_the_id_only() {
+    let ids: BTreeSet<u64> = (0..100_000).map(|i| trial_seed(7, i)).collect();
+    assert_eq!(ids.len(), 100_000);
+    assert_ne!(trial_seed(7, 3), trial_seed(8, 3));
+    assert_eq!(trial_seed(7, 3), trial_seed(7, 3));
+}
+
+#[test]
+fn shards_partition_the_plan() {
+    let study = Study::from_toml_str(STUDY).unwrap();
+    let plan = study.plan(&targets()).unwrap();
+    for n in 1..=5u64 {
+        let mut seen = vec![0; plan.len()];
+        for i in 0..n {
+            let s: Shard = format!("{i}/{n}").parse().unwrap();
+            for t in plan.iter().filter(|t| s.contains(t.id)) {
+                seen[t.id as usize] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&c| c == 1), "{n} shards");
+    }
+    for bad in ["3/3", "1", "a/2", "0/0", "-1/2"] {
+        assert!(
+            matches!(bad.parse::<Shard>(), Err(StudyError::Shard(_))),
+            "{bad}"
+        );
+    }
+}
+
+fn invalid(text: &str) -> (usize, String) {
+    match Study::from_toml_str(text) {
+        Err(StudyError::Invalid { line, field, .. }) => (line, field),
+        Err(StudyError::Parse { line, message, .. }) => (line, message),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn bad_study_files_name_line_and_field() {
+    let (line, msg) = invalid(&STUDY.replace("repetitions = 2", "repetitions = 2\nrepeats = 3"));
+    assert_eq!(line, 9);
+    assert!(msg.contains("repeats"), "{msg}");
+    let (line, field) = invalid(&STUDY.replace("\"hmm\", \"oracle\"", "\"hmm\", \"psychic\""));
+    assert_eq!((line, field.as_str()), (7, "modes"));
+    let (_, field) = invalid(&STUDY.replace("\"hmm\", \"oracle\"", "\"hmm\", \"hmm\""));
+    assert_eq!(field, "modes");
+    let (line, field) = invalid(&STUDY.replace("repetitions = 2", "repetitions = 0"));
+    assert_eq!((line, field.as_str()), (8, "repetitions"));
+    let (line, field) = invalid(&STUDY.replace("name = \"pilot\"", "name = \"../up\""));
+    assert_eq!((line, field.as_str()), (2, "name"));
+    let (_, field) = invalid(&STUDY.replace(
+        "targets = [\"C1/top\", \"P2/front\", \"B1/side\"]",
+        "targets = \"some\"",
+    ));
+    assert_eq!(field, "targets");
+    let (_, field) = invalid(&format!("{STUDY}\n[teleop.gains]\ns_u = 0.5\ns_d = 0.5\n"));
+    assert_eq!(field, "teleop");
+    // A target a scene does not have is found before any trial runs.
+    let study = Study::from_toml_str(&STUDY.replace("B1/side", "Z9/top")).unwrap();
+    let err = study.plan(&targets()).unwrap_err().to_string();
+    assert!(err.contains("Z9/top") && err.contains("C1/side0"), "{err}");
+}
