@@ -4,6 +4,7 @@
 pub mod merge;
 mod plan;
 mod record;
+pub mod trial;
 
 pub use plan::{
     fnv1a64, trial_seed, Mode, Shard, Study, StudyError, TargetSelection, TaskCriterion, TrialSpec,

@@ -83,6 +83,8 @@ pub struct TickTrace {
     pub v_m: Twist,
     /// `V_s = M V_m` (eq. 16), in the control frame.
     pub v_s: Twist,
+    /// `V_s` expressed in the arm's base frame (what the recognisers see).
+    pub v_s_base: Twist,
     /// `V_s'`: the scaled increment (eqs 29, 39), or `V_s` when not assisted.
     pub v_s_scaled: Twist,
     /// Whether assistance was on (a target was given).
@@ -127,6 +129,7 @@ impl TeleopPipeline {
                 clutch: false,
                 v_m: Twist::zeros(),
                 v_s: Twist::zeros(),
+                v_s_base: Twist::zeros(),
                 v_s_scaled: Twist::zeros(),
                 assisted: false,
                 directions: None,
@@ -178,14 +181,23 @@ impl TeleopPipeline {
         q: &[f64],
         target: Option<&Pose>,
     ) -> Result<&TickTrace, TeleopError> {
+        let target = target.copied();
+        self.tick_with(master_pose, clutch, q, |_, _| target)
+    }
+
+    /// One tick, with the target chosen once the increment is known: `choose` is given the tool
+    /// pose and `V_s` expressed in the arm's base frame (whatever the control frame), and
+    /// returns the target grasp pose to scale towards, or `None`.
+    pub fn tick_with(
+        &mut self,
+        master_pose: &Pose,
+        clutch: bool,
+        q: &[f64],
+        choose: impl FnOnce(&Pose, &Twist) -> Option<Pose>,
+    ) -> Result<&TickTrace, TeleopError> {
         if !master_pose.is_finite() {
             return Err(TeleopError::NonFinite {
                 what: "the master pose",
-            });
-        }
-        if target.is_some_and(|t| !t.is_finite()) {
-            return Err(TeleopError::NonFinite {
-                what: "the target pose",
             });
         }
         self.chain.check_q(q)?;
@@ -194,9 +206,24 @@ impl TeleopPipeline {
         t.v_m = self.tracker.update(master_pose, clutch);
         t.v_s = self.mapping.map(&t.v_m);
         t.tool = self.chain.forward(q, &mut self.ws);
+        t.v_s_base = match self.config.frame {
+            ControlFrame::Base => t.v_s,
+            ControlFrame::Tool => {
+                let r = t.tool.rotation;
+                let v = r * t.v_s.fixed_rows::<3>(0).into_owned();
+                let w = r * t.v_s.fixed_rows::<3>(3).into_owned();
+                Twist::new(v.x, v.y, v.z, w.x, w.y, w.z)
+            }
+        };
+        let target = choose(&t.tool, &t.v_s_base);
+        if target.is_some_and(|t| !t.is_finite()) {
+            return Err(TeleopError::NonFinite {
+                what: "the target pose",
+            });
+        }
         match target {
             Some(goal) => {
-                let mut dirs = desired_directions(&t.tool, goal);
+                let mut dirs = desired_directions(&t.tool, &goal);
                 if self.config.frame == ControlFrame::Tool {
                     dirs = dirs.rotated(&t.tool.rotation.inverse());
                 }

@@ -1,0 +1,165 @@
+//! The closed trial loop, driven open loop by a real recording (the Geomagic session): every
+//! sample becomes a tick, both recognisers are asked every tick in every mode, the mode alone
+//! decides where assistance points (none unassisted; the truth for the oracle), the tool pose is
+//! FK of the joints measured in the physics world, and the same inputs give the same records.
+
+mod common;
+
+use intent_teleop::kinematics::{Chain, Pose, Twist};
+use intent_teleop::operator::streams::{read_pose_csv, ReadOptions};
+use intent_teleop::scene::Scene;
+use intent_teleop::sim::SimConfig;
+use intent_teleop::study::trial::{run_trial, Answer, TargetRecognizer, TrialLabels, TrialSetup};
+use intent_teleop::study::{Mode, TaskCriterion, TickRecord, TrialObserver, TrialRecord};
+use intent_teleop::teleop::TeleopConfig;
+
+/// A test double: names a fixed target, and counts how often it was asked.
+struct Fixed {
+    target: usize,
+    calls: usize,
+    posterior: Vec<f64>,
+}
+
+impl TargetRecognizer for Fixed {
+    fn reset(&mut self) {
+        self.calls = 0;
+    }
+    fn update(&mut self, _tool: &Pose, _increment: &Twist) -> Answer {
+        self.calls += 1;
+        Answer {
+            target: Some(self.target),
+            probability: 1.0,
+            confident: true,
+        }
+    }
+    fn posterior(&self) -> &[f64] {
+        &self.posterior
+    }
+}
+
+#[derive(Default)]
+struct Collect {
+    ticks: Vec<TickRecord>,
+    trials: Vec<TrialRecord>,
+    bytes: Vec<u8>,
+}
+
+impl TrialObserver for Collect {
+    fn observe_tick(&mut self, tick: &TickRecord) -> std::io::Result<()> {
+        tick.write_csv(&mut self.bytes)?;
+        self.ticks.push(tick.clone());
+        Ok(())
+    }
+    fn observe_trial(&mut self, trial: &TrialRecord) -> std::io::Result<()> {
+        trial.write_csv(&mut self.bytes)?;
+        self.trials.push(trial.clone());
+        Ok(())
+    }
+}
+
+fn run(mode: Mode) -> (Collect, usize, usize) {
+    let scene = Scene::from_toml_str(
+        &std::fs::read_to_string(common::path("scenes/default.toml")).unwrap(),
+    )
+    .unwrap();
+    let urdf = std::fs::read_to_string(common::path("scenes/robots/wmra7.urdf")).unwrap();
+    let chain = Chain::from_urdf_str(&urdf, "base_link", "tool").unwrap();
+    let targets = scene.targets();
+    let setup = TrialSetup {
+        scene: &scene,
+        urdf: &urdf,
+        chain: &chain,
+        targets: &targets,
+        teleop: TeleopConfig::default(),
+        physics: SimConfig::default(),
+        task: TaskCriterion::default(),
+    };
+    let file =
+        std::fs::File::open(common::path("data/recordings/wpi_geomagic_touch_pose.csv")).unwrap();
+    let mut stream = read_pose_csv(file, &ReadOptions::default()).unwrap();
+    let n = targets.len();
+    let mut hmm = Fixed {
+        target: 3,
+        calls: 0,
+        posterior: vec![1.0 / n as f64; n],
+    };
+    let mut mp = Fixed {
+        target: 5,
+        calls: 0,
+        posterior: Vec::new(),
+    };
+    let labels = TrialLabels {
+        trial_id: 7,
+        subject: "recording".into(),
+        skill: "unknown".into(),
+        target: "C1/top".into(),
+        mode,
+        repetition: 0,
+        seed: 1,
+    };
+    let mut out = Collect::default();
+    let rec = run_trial(&setup, &labels, &mut stream, &mut hmm, &mut mp, &mut out).unwrap();
+    assert_eq!(out.trials.len(), 1);
+    let mut a = Vec::new();
+    let mut b = Vec::new();
+    out.trials[0].write_csv(&mut a).unwrap();
+    rec.write_csv(&mut b).unwrap();
+    assert_eq!(a, b, "the observer saw the record the trial returned");
+    (out, hmm.calls, mp.calls)
+}
+
+#[test]
+fn a_recording_drives_every_mode_tick_by_tick() {
+    let scene = Scene::from_toml_str(
+        &std::fs::read_to_string(common::path("scenes/default.toml")).unwrap(),
+    )
+    .unwrap();
+    let labels: Vec<String> = scene.targets().iter().map(|t| t.label.clone()).collect();
+    let urdf = std::fs::read_to_string(common::path("scenes/robots/wmra7.urdf")).unwrap();
+    let chain = Chain::from_urdf_str(&urdf, "base_link", "tool").unwrap();
+    for mode in Mode::ALL {
+        let (out, hmm_calls, mp_calls) = run(mode);
+        // 2743 samples at 100 Hz: no success, so every sample is a tick.
+        assert_eq!(out.ticks.len(), 2743, "{mode}");
+        assert_eq!(
+            (hmm_calls, mp_calls),
+            (2743, 2743),
+            "both recognisers, every tick, in {mode}"
+        );
+        let rec = &out.trials[0];
+        assert_eq!(rec.hmm_fluctuations, 0);
+        assert_eq!(rec.hmm_accuracy, 0.0);
+        assert!(
+            rec.slave_path_m > 0.05,
+            "{mode}: the arm hardly moved ({} m)",
+            rec.slave_path_m
+        );
+        for t in out.ticks.iter().step_by(97) {
+            // The tool pose is FK of the measured joints.
+            let fk = chain.fk(&t.q_rad).unwrap();
+            assert!((fk.translation - nalgebra::Vector3::from(t.tool_xyz_m)).norm() < 1e-12);
+            let want = match mode {
+                Mode::Unassisted => "",
+                Mode::MaxProjection => labels[5].as_str(),
+                Mode::Hmm => labels[3].as_str(),
+                Mode::Oracle => "C1/top",
+            };
+            assert_eq!(t.assist_target, want, "{mode} at tick {}", t.tick);
+            assert_eq!(t.hmm_target, labels[3]);
+            assert_eq!(t.max_projection_target, labels[5]);
+            assert_eq!(t.hmm_posterior.len(), labels.len());
+        }
+    }
+}
+
+#[test]
+fn same_inputs_same_bytes() {
+    let (a, _, _) = run(Mode::Oracle);
+    let (b, _, _) = run(Mode::Oracle);
+    assert!(
+        a.bytes == b.bytes,
+        "two runs of the same trial wrote different bytes"
+    );
+    let (c, _, _) = run(Mode::Unassisted);
+    assert!(a.bytes != c.bytes, "assistance changed nothing");
+}
