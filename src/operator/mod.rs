@@ -1,11 +1,16 @@
 //! Sources of master motion: the one input trait that every operator implements (a recorded
-//! haptic-device stream now, the synthetic operator later), and the recorded-stream readers.
+//! haptic-device stream or the synthetic operator), and the recorded-stream readers.
 //!
 //! A source hands out [`MasterSample`]s: the stylus pose in the master device's base frame and
 //! the state of its two buttons. The teleoperation loop turns successive poses into increments
 //! (eqs 8-14) while the clutch is held.
 
 pub mod streams;
+pub mod subject;
+pub mod synthetic;
+
+pub use subject::{SubjectError, SubjectProfile, DEFAULT_SUBJECT_TOML};
+pub use synthetic::{OperatorPhase, OperatorStats, SyntheticOperator};
 
 use crate::kinematics::Pose;
 

@@ -167,4 +167,5 @@ pub const MCAP: &str = "data/recordings/wpi_geomagic_touch_pose.mcap";
 /// The shipped USF increment text.
 pub const USF: &str = "data/recordings/usf_omni_increments_trans.txt";
 
+pub mod closed_loop;
 pub mod ros2;

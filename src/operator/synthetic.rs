@@ -1,0 +1,784 @@
+//! The synthetic operator: a model of a person at the PHANToM Omni, steering the remote tool
+//! towards a grasp preshape by what they see.
+//!
+//! Each sample period the operator is shown the remote tool pose and the intended target
+//! ([`OperatorView`]) and answers with a stylus pose and the clutch ([`MasterSample`]). Inside:
+//!
+//! - **Vision**: it acts on the view one reaction time old, misjudged by a slowly wandering
+//!   perceptual error (an Ornstein-Uhlenbeck process per axis).
+//! - **Submovements**: minimum-jerk (quintic) stylus motions, each planned from the seen error;
+//!   duration `T = a + b log2(1 + A/W)` (Fitts-like; A the stylus amplitude, W the tolerance
+//!   at the stylus, whichever of translation and rotation is harder). A submovement starting
+//!   while the hand still moves keeps its velocity and acceleration (a blended re-plan).
+//! - **Phases**: the coarse approach (far from the target) moves the position and a fraction
+//!   `overlap` of the orientation error; fine positioning and fine orienting attend to the
+//!   channel whose error is larger relative to its tolerance, the other moving by `overlap`.
+//! - **Re-planning**: after a submovement ends the operator waits one reaction time (to see its
+//!   result) and the dwell, then plans the next; if the seen tool departs from the path it
+//!   expects (by `replan_deviation` of the planned displacement plus a floor) it re-plans at
+//!   once. This is the only way assistance reaches it: the tool moves more or less than it
+//!   expects, and it reacts.
+//! - **Internal model**: the desired slave displacement becomes stylus motion through the
+//!   inverse of the mapping it believes in, `V_m = R_b^T V_s / scale`, where
+//!   `R_b = R_err R_ms` and `R_err` turns by `mapping.error_deg` about an axis drawn from the
+//!   seed. In tool-frame control the desired displacement is first put in the seen tool frame.
+//! - **Motor noise**: endpoint scatter proportional to the amplitude, velocity noise
+//!   proportional to the speed (correlated over `velocity_noise_time_constant_s`), and
+//!   physiological tremor (two sinusoids in the 8-12 Hz band, random directions and phases).
+//! - **Clutching**: when a submovement would take the stylus within `clutch.margin_mm` of a
+//!   workspace face, it is cut there; if little of it is left, the operator releases button 2,
+//!   carries the stylus back towards the centre, closes the clutch and plans again. The stylus
+//!   is held inside the workspace by the device's mechanical stops (counted as edge hits).
+//! - **Stopping**: when it sees the task criterion met it holds the stylus still (identical
+//!   samples), resuming only if it later sees the error clearly out of tolerance; at the
+//!   timeout it gives up and the stream ends (`None`).
+//!
+//! Every random draw comes from one `ChaCha8Rng` seeded from the caller's seed, in a fixed
+//! order, so a seed gives the same samples.
+
+use std::collections::VecDeque;
+use std::f64::consts::TAU;
+
+use nalgebra::{Rotation3, Unit, Vector3, Vector6};
+use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
+use rand_distr::{Distribution, StandardNormal};
+
+use super::subject::{SubjectError, SubjectProfile};
+use super::{Buttons, InputSource, MasterSample, OperatorView};
+use crate::kinematics::{ControlFrame, Pose};
+use crate::teleop::{FrameMapping, OmniConfig};
+
+/// What the operator is doing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum OperatorPhase {
+    /// No target yet, or waiting one reaction time at the start.
+    Waiting,
+    /// Far from the target: moving the position (and a little of the orientation).
+    Coarse,
+    /// Close: correcting mainly the position.
+    FinePosition,
+    /// Close: correcting mainly the orientation.
+    FineOrient,
+    /// Clutch open, carrying the stylus back, or closing the clutch again.
+    Clutching,
+    /// The seen tool meets the task criterion: holding still.
+    Done,
+    /// The timeout passed: the stream has ended.
+    GaveUp,
+}
+
+/// Counters of what the operator did, for tests and trial metrics.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct OperatorStats {
+    /// Submovements planned (including early re-plans).
+    pub submovements: usize,
+    /// Of those, re-planned early because the seen tool departed from the expected path.
+    pub early_replans: usize,
+    /// Times the clutch was released to re-centre the stylus.
+    pub clutches: usize,
+    /// Samples where the stylus was held back by the workspace's mechanical limits.
+    pub edge_hits: usize,
+    /// Samples produced.
+    pub samples: usize,
+}
+
+/// A quintic (minimum-jerk when starting from rest) displacement of the six stylus
+/// coordinates over `[0, T]`: `x(0) = 0`, `x'(0) = v0`, `x''(0) = a0`, `x(T) = D`,
+/// `x'(T) = x''(T) = 0`.
+#[derive(Debug, Clone, Copy)]
+struct Quintic {
+    c: [Vector6<f64>; 6],
+    duration_s: f64,
+}
+
+impl Quintic {
+    fn new(d: Vector6<f64>, v0: Vector6<f64>, a0: Vector6<f64>, t: f64) -> Self {
+        let (t2, t3) = (t * t, t * t * t);
+        let c3 = (d * 20.0 - v0 * (12.0 * t) - a0 * (3.0 * t2)) / (2.0 * t3);
+        let c4 = (d * -30.0 + v0 * (16.0 * t) + a0 * (3.0 * t2)) / (2.0 * t3 * t);
+        let c5 = (d * 12.0 - v0 * (6.0 * t) - a0 * t2) / (2.0 * t3 * t2);
+        Self {
+            c: [Vector6::zeros(), v0, a0 * 0.5, c3, c4, c5],
+            duration_s: t,
+        }
+    }
+
+    fn rest() -> Self {
+        Self {
+            c: [Vector6::zeros(); 6],
+            duration_s: 0.0,
+        }
+    }
+
+    /// Position, velocity and acceleration at `tau` (held at the end after `T`).
+    fn eval(&self, tau: f64) -> (Vector6<f64>, Vector6<f64>, Vector6<f64>) {
+        let s = tau.clamp(0.0, self.duration_s);
+        let c = &self.c;
+        let x = c[0] + (c[1] + (c[2] + (c[3] + (c[4] + c[5] * s) * s) * s) * s) * s;
+        if tau >= self.duration_s {
+            return (x, Vector6::zeros(), Vector6::zeros());
+        }
+        let v = c[1] + (c[2] * 2.0 + (c[3] * 3.0 + (c[4] * 4.0 + c[5] * (5.0 * s)) * s) * s) * s;
+        let a = c[2] * 2.0 + (c[3] * 6.0 + (c[4] * 12.0 + c[5] * (20.0 * s)) * s) * s;
+        (x, v, a)
+    }
+}
+
+/// The minimum-jerk shape `10 s^3 - 15 s^4 + 6 s^5` on `[0, 1]`.
+fn min_jerk(s: f64) -> f64 {
+    let s = s.clamp(0.0, 1.0);
+    s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
+}
+
+/// The motion being executed: a quintic from a start hand pose.
+#[derive(Debug, Clone, Copy)]
+struct Motion {
+    start_p: Vector3<f64>,
+    start_r: Rotation3<f64>,
+    traj: Quintic,
+    t0: f64,
+}
+
+impl Motion {
+    fn hold(p: Vector3<f64>, r: Rotation3<f64>, t0: f64) -> Self {
+        Self {
+            start_p: p,
+            start_r: r,
+            traj: Quintic::rest(),
+            t0,
+        }
+    }
+
+    fn end_s(&self) -> f64 {
+        self.t0 + self.traj.duration_s
+    }
+}
+
+/// What the operator expects to see during a submovement.
+#[derive(Debug, Clone, Copy)]
+struct Expectation {
+    seen_p: Vector3<f64>,
+    seen_r: Rotation3<f64>,
+    d_p: Vector3<f64>,
+    d_r: Vector3<f64>,
+    t0: f64,
+    duration_s: f64,
+    tol_p: f64,
+    tol_r: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum State {
+    Start,
+    Moving,
+    Release { until: f64 },
+    Recentre,
+    Regrip { until: f64 },
+    Done,
+    GaveUp,
+}
+
+/// A sinusoid along a fixed direction.
+#[derive(Debug, Clone, Copy)]
+struct Tremor {
+    dir: Vector3<f64>,
+    omega: f64,
+    phase: f64,
+}
+
+/// A synthetic operator at the Omni, closed loop: see the module documentation.
+#[derive(Debug)]
+pub struct SyntheticOperator {
+    profile: SubjectProfile,
+    frame: ControlFrame,
+    r_believed_t: nalgebra::Matrix3<f64>,
+    translation_scale: f64,
+    rotation_scale: f64,
+    omni: OmniConfig,
+    period_s: f64,
+    rng: ChaCha8Rng,
+    k: u64,
+    delay_ticks: usize,
+    history: VecDeque<Pose>,
+    // Perceptual error (OU), metres and radians.
+    seen_err_p: Vector3<f64>,
+    seen_err_r: Vector3<f64>,
+    // Velocity noise (OU, unit variance), six axes.
+    vel_noise: Vector6<f64>,
+    // The hand: the executed motion plus the accumulated noise offset.
+    motion: Motion,
+    off_p: Vector3<f64>,
+    off_r: Rotation3<f64>,
+    expect: Option<Expectation>,
+    next_plan_s: f64,
+    state: State,
+    phase: OperatorPhase,
+    clutch: bool,
+    tremor_p: [Tremor; 2],
+    tremor_r: [Tremor; 2],
+    last: Option<MasterSample>,
+    recentre_to: Vector3<f64>,
+    stats: OperatorStats,
+}
+
+fn unit_vector(rng: &mut ChaCha8Rng) -> Vector3<f64> {
+    loop {
+        let v = Vector3::<f64>::from_fn(|_, _| StandardNormal.sample(rng));
+        let n = v.norm();
+        if n > 1e-6 {
+            return v / n;
+        }
+    }
+}
+
+fn normal3(rng: &mut ChaCha8Rng) -> Vector3<f64> {
+    Vector3::from_fn(|_, _| StandardNormal.sample(rng))
+}
+
+fn invalid(field: &str, message: String) -> SubjectError {
+    SubjectError::Invalid {
+        field: field.into(),
+        message,
+    }
+}
+
+impl SyntheticOperator {
+    /// An operator with `profile` (validated), believing in `mapping` (its model is wrong by
+    /// the profile's `mapping.error_deg`), at the master `omni`, from `seed`. The stylus
+    /// starts at the workspace centre with the identity orientation, clutch held.
+    pub fn new(
+        profile: &SubjectProfile,
+        mapping: &FrameMapping,
+        omni: &OmniConfig,
+        seed: u64,
+    ) -> Result<Self, SubjectError> {
+        profile.validate()?;
+        omni.validate()
+            .map_err(|e| invalid("omni", e.to_string()))?;
+        let period_s = omni.increment_period_s;
+        let nyquist = 0.5 / period_s;
+        if profile.motor.tremor_frequency_hz[1] >= nyquist {
+            return Err(invalid(
+                "motor.tremor_frequency_hz",
+                format!(
+                    "{} Hz is at or above the sampling's Nyquist frequency {nyquist} Hz",
+                    profile.motor.tremor_frequency_hz[1]
+                ),
+            ));
+        }
+        let half_min = omni
+            .workspace
+            .size_mm
+            .iter()
+            .fold(f64::INFINITY, |a, b| a.min(*b))
+            * 0.5;
+        if profile.clutch.margin_mm >= 0.8 * half_min {
+            return Err(invalid(
+                "clutch.margin_mm",
+                format!(
+                    "{} mm leaves no room: the workspace's smallest half-extent is {half_min} mm",
+                    profile.clutch.margin_mm
+                ),
+            ));
+        }
+        for (field, v) in [
+            ("translation_scale", mapping.translation_scale),
+            ("rotation_scale", mapping.rotation_scale),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(invalid(
+                    field,
+                    format!("the mapping's {field} {v} is not a finite number above zero"),
+                ));
+            }
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let axis = unit_vector(&mut rng);
+        let r_err = Rotation3::from_axis_angle(
+            &Unit::new_unchecked(axis),
+            profile.mapping.error_deg.to_radians(),
+        );
+        let r_believed = r_err.matrix() * mapping.r_ms();
+        let [f_lo, f_hi] = profile.motor.tremor_frequency_hz;
+        let tremor = |rng: &mut ChaCha8Rng| Tremor {
+            dir: unit_vector(rng),
+            omega: TAU * (f_lo + (f_hi - f_lo) * rng.random::<f64>()),
+            phase: TAU * rng.random::<f64>(),
+        };
+        let tremor_p = [tremor(&mut rng), tremor(&mut rng)];
+        let tremor_r = [tremor(&mut rng), tremor(&mut rng)];
+        let delay_ticks = (profile.perception.reaction_time_s / period_s).round() as usize;
+        let centre = Vector3::from(omni.workspace.centre_m);
+        Ok(Self {
+            profile: profile.clone(),
+            frame: mapping.frame,
+            r_believed_t: r_believed.transpose(),
+            translation_scale: mapping.translation_scale,
+            rotation_scale: mapping.rotation_scale,
+            omni: *omni,
+            period_s,
+            rng,
+            k: 0,
+            delay_ticks,
+            history: VecDeque::with_capacity(delay_ticks + 2),
+            seen_err_p: Vector3::zeros(),
+            seen_err_r: Vector3::zeros(),
+            vel_noise: Vector6::zeros(),
+            motion: Motion::hold(centre, Rotation3::identity(), 0.0),
+            off_p: Vector3::zeros(),
+            off_r: Rotation3::identity(),
+            expect: None,
+            next_plan_s: profile.perception.reaction_time_s,
+            state: State::Start,
+            phase: OperatorPhase::Waiting,
+            clutch: true,
+            tremor_p,
+            tremor_r,
+            last: None,
+            recentre_to: centre,
+            stats: OperatorStats::default(),
+        })
+    }
+
+    /// The same operator with the stylus starting at `pose` (device base frame; its position
+    /// is moved inside the workspace if it is not).
+    pub fn with_start_pose(mut self, pose: &Pose) -> Self {
+        let p = self.omni.workspace.clamp(&pose.translation);
+        self.motion = Motion::hold(p, pose.rotation, 0.0);
+        self
+    }
+
+    /// The profile.
+    pub fn profile(&self) -> &SubjectProfile {
+        &self.profile
+    }
+
+    /// What the operator is doing now.
+    pub fn phase(&self) -> OperatorPhase {
+        self.phase
+    }
+
+    /// Counters of what it did so far.
+    pub fn stats(&self) -> OperatorStats {
+        self.stats
+    }
+
+    /// The operator's internal model of `R_ms` (with its error).
+    pub fn believed_r_ms(&self) -> nalgebra::Matrix3<f64> {
+        self.r_believed_t.transpose()
+    }
+
+    fn now(&self) -> f64 {
+        self.k as f64 * self.period_s
+    }
+
+    /// The planned hand pose and velocity at `t` (without noise offset or tremor).
+    fn planned(&self, t: f64) -> (Vector3<f64>, Rotation3<f64>, Vector6<f64>, Vector6<f64>) {
+        let (x, v, a) = self.motion.traj.eval(t - self.motion.t0);
+        let p = self.motion.start_p + Vector3::new(x[0], x[1], x[2]);
+        let r = Rotation3::from_scaled_axis(Vector3::new(x[3], x[4], x[5])) * self.motion.start_r;
+        (p, r, v, a)
+    }
+
+    fn hand(&self, t: f64) -> (Vector3<f64>, Rotation3<f64>) {
+        let (p, r, _, _) = self.planned(t);
+        (p + self.off_p, self.off_r * r)
+    }
+
+    /// The seen tool pose: one reaction time old, misjudged.
+    fn seen(&self) -> Option<Pose> {
+        let tool = self.history.front()?;
+        Some(Pose::new(
+            Rotation3::from_scaled_axis(self.seen_err_r) * tool.rotation,
+            tool.translation + self.seen_err_p,
+        ))
+    }
+
+    fn tolerances(&self) -> (f64, f64) {
+        (
+            self.profile.task.position_tolerance_mm * 1e-3,
+            self.profile.task.orientation_tolerance_deg.to_radians(),
+        )
+    }
+
+    /// Errors from the seen pose to the target: translation (base frame, m) and rotation
+    /// vector (base frame, rad).
+    fn errors(seen: &Pose, target: &Pose) -> (Vector3<f64>, Vector3<f64>) {
+        let d = target.translation - seen.translation;
+        let r = (target.rotation * seen.rotation.inverse()).scaled_axis();
+        (d, r)
+    }
+
+    fn within(&self, seen: &Pose, target: &Pose, factor: f64) -> bool {
+        let (d, r) = Self::errors(seen, target);
+        let (tp, tr) = self.tolerances();
+        d.norm() <= tp * factor && r.norm() <= tr * factor
+    }
+
+    /// Starts a new motion from the current hand state (position, velocity, acceleration
+    /// kept) by the stylus displacement `d` (six coordinates) over `duration_s`.
+    fn start_motion(&mut self, t: f64, d: Vector6<f64>, duration_s: f64) {
+        let (p, r, v, a) = self.planned(t);
+        let p = p + self.off_p;
+        let r = self.off_r * r;
+        self.off_p = Vector3::zeros();
+        self.off_r = Rotation3::identity();
+        // A motion that starts while the hand still moves can overshoot its end; shorten it
+        // (less travel under the initial velocity) until it keeps clear of the workspace's
+        // faces by half the clutch margin.
+        let clear = 0.5 * self.profile.clutch.margin_mm * 1e-3;
+        let mut duration = duration_s.max(self.period_s);
+        let mut traj = Quintic::new(d, v, a, duration);
+        for _ in 0..4 {
+            let fits = (1..=16).all(|i| {
+                let (x, _, _) = traj.eval(duration * i as f64 / 16.0);
+                let q = p + Vector3::new(x[0], x[1], x[2]);
+                self.omni.workspace.margin_m(&q) >= clear
+            });
+            if fits || duration <= 10.0 * self.period_s {
+                break;
+            }
+            duration *= 0.6;
+            traj = Quintic::new(d, v, a, duration);
+        }
+        self.motion = Motion {
+            start_p: p,
+            start_r: r,
+            traj,
+            t0: t,
+        };
+    }
+
+    /// Largest `lambda` in `[0, 1]` keeping `p + lambda d` inside the workspace shrunk by the
+    /// clutch margin.
+    fn room(&self, p: &Vector3<f64>, d: &Vector3<f64>) -> f64 {
+        let ws = &self.omni.workspace;
+        let c = Vector3::from(ws.centre_m);
+        let m = self.profile.clutch.margin_mm * 1e-3;
+        let mut lambda: f64 = 1.0;
+        for i in 0..3 {
+            let h = ws.size_mm[i] * 0.5e-3 - m;
+            let lim = if d[i] > 0.0 {
+                c[i] + h
+            } else if d[i] < 0.0 {
+                c[i] - h
+            } else {
+                continue;
+            };
+            lambda = lambda.min(((lim - p[i]) / d[i]).max(0.0));
+        }
+        lambda.clamp(0.0, 1.0)
+    }
+
+    /// Plans the next submovement from the seen pose, or starts clutching, or stops.
+    fn plan(&mut self, t: f64, target: &Pose) {
+        let Some(seen) = self.seen() else {
+            return;
+        };
+        if self.within(&seen, target, 1.0) {
+            self.state = State::Done;
+            self.phase = OperatorPhase::Done;
+            self.expect = None;
+            return;
+        }
+        let pl = self.profile.planning;
+        let (tol_p, tol_r) = self.tolerances();
+        let (d, r) = Self::errors(&seen, target);
+        let (dist, angle) = (d.norm(), r.norm());
+        let (gain_p, gain_r, phase) = if dist > pl.coarse_radius_mm * 1e-3 {
+            (
+                pl.aim_fraction,
+                pl.aim_fraction * pl.overlap,
+                OperatorPhase::Coarse,
+            )
+        } else if dist / tol_p >= angle / tol_r {
+            let other = if angle > 0.5 * tol_r { pl.overlap } else { 0.0 };
+            (
+                pl.aim_fraction,
+                pl.aim_fraction * other,
+                OperatorPhase::FinePosition,
+            )
+        } else {
+            let other = if dist > 0.5 * tol_p { pl.overlap } else { 0.0 };
+            (
+                pl.aim_fraction * other,
+                pl.aim_fraction,
+                OperatorPhase::FineOrient,
+            )
+        };
+        // The desired slave displacement, base frame.
+        let mut want_p = d * gain_p;
+        let mut want_r = r * gain_r;
+        let max_r = pl.max_rotation_deg.to_radians();
+        if want_r.norm() > max_r {
+            want_r *= max_r / want_r.norm();
+        }
+        // In the control frame, then through the inverse of the believed mapping.
+        let (vs_p, vs_r) = match self.frame {
+            ControlFrame::Base => (want_p, want_r),
+            ControlFrame::Tool => {
+                let rt = seen.rotation.inverse();
+                (rt * want_p, rt * want_r)
+            }
+        };
+        let mut dm_p = self.r_believed_t * vs_p / self.translation_scale;
+        let dm_r = self.r_believed_t * vs_r / self.rotation_scale;
+        // The workspace: cut the motion at the clutch margin; clutch if little is left.
+        let (hand_p, _) = self.hand(t);
+        let lambda = self.room(&hand_p, &dm_p);
+        let tol_stylus = tol_p / self.translation_scale;
+        if lambda < 1.0 && dm_p.norm() * lambda < 0.3 * dm_p.norm().min(0.03) + tol_stylus * 0.2 {
+            self.begin_clutch(t, &dm_p);
+            return;
+        }
+        if lambda < 1.0 {
+            dm_p *= lambda;
+            want_p *= lambda;
+        }
+        // Signal-dependent endpoint scatter.
+        let en = self.profile.motor.endpoint_noise;
+        let noise_p = normal3(&mut self.rng) * (en * dm_p.norm());
+        let noise_r = normal3(&mut self.rng) * (en * dm_r.norm());
+        let mut exec_p = dm_p + noise_p;
+        // Keep the scattered endpoint inside the margin too.
+        let l2 = self.room(&hand_p, &exec_p);
+        exec_p *= l2;
+        let exec_r = dm_r + noise_r;
+        // Fitts-like duration from the harder channel.
+        let a_t = dm_p.norm() / tol_stylus.max(1e-9);
+        let a_r = dm_r.norm() / (tol_r / self.rotation_scale).max(1e-9);
+        let id_bits = (1.0 + a_t.max(a_r)).log2();
+        let duration = pl.fitts_intercept_s + pl.fitts_slope_s_per_bit * id_bits;
+        let d6 = Vector6::new(exec_p.x, exec_p.y, exec_p.z, exec_r.x, exec_r.y, exec_r.z);
+        self.start_motion(t, d6, duration);
+        self.expect = Some(Expectation {
+            seen_p: seen.translation,
+            seen_r: seen.rotation,
+            d_p: want_p,
+            d_r: want_r,
+            t0: t,
+            duration_s: duration,
+            tol_p: pl.replan_deviation * want_p.norm() + pl.replan_floor_mm * 1e-3,
+            tol_r: pl.replan_deviation * want_r.norm() + pl.replan_floor_deg.to_radians(),
+        });
+        self.next_plan_s = t + duration + self.profile.perception.reaction_time_s + pl.dwell_s;
+        self.state = State::Moving;
+        self.phase = phase;
+        self.stats.submovements += 1;
+    }
+
+    fn begin_clutch(&mut self, t: f64, dm_p: &Vector3<f64>) {
+        // Stop the hand where it is (the current motion is cut short).
+        let (p, r) = self.hand(t);
+        self.motion = Motion::hold(p, r, t);
+        self.off_p = Vector3::zeros();
+        self.off_r = Rotation3::identity();
+        self.expect = None;
+        self.clutch = false;
+        self.state = State::Release {
+            until: t + 2.0 * self.period_s,
+        };
+        self.phase = OperatorPhase::Clutching;
+        self.stats.clutches += 1;
+        // Where to carry the stylus: backed off from the centre against the way still to go.
+        let ws = &self.omni.workspace;
+        let c = Vector3::from(ws.centre_m);
+        let m = self.profile.clutch.margin_mm * 1e-3;
+        let h = Vector3::from_fn(|i, _| ws.size_mm[i] * 0.5e-3 - m);
+        let n = dm_p.norm();
+        let dir = if n > 0.0 { dm_p / n } else { Vector3::zeros() };
+        let back = c - h.component_mul(&dir) * self.profile.clutch.recentre_backoff;
+        self.recentre_to = back;
+    }
+
+    fn update_noise(&mut self) {
+        let dt = self.period_s;
+        let pr = self.profile.perception;
+        let a = (-dt / pr.noise_time_constant_s).exp();
+        let b = (1.0 - a * a).sqrt();
+        let np = normal3(&mut self.rng);
+        let nr = normal3(&mut self.rng);
+        self.seen_err_p = self.seen_err_p * a + np * (b * pr.position_noise_mm * 1e-3);
+        self.seen_err_r = self.seen_err_r * a + nr * (b * pr.orientation_noise_deg.to_radians());
+        let av = (-dt / self.profile.motor.velocity_noise_time_constant_s).exp();
+        let bv = (1.0 - av * av).sqrt();
+        let nv = Vector6::<f64>::from_fn(|_, _| StandardNormal.sample(&mut self.rng));
+        self.vel_noise = self.vel_noise * av + nv * bv;
+    }
+
+    /// Integrates the speed-proportional velocity noise into the hand's offset.
+    fn apply_velocity_noise(&mut self, t: f64) {
+        let (_, _, v, _) = self.planned(t);
+        let sd = self.profile.motor.velocity_noise;
+        let speed_p = Vector3::new(v[0], v[1], v[2]).norm();
+        let speed_r = Vector3::new(v[3], v[4], v[5]).norm();
+        let n = &self.vel_noise;
+        let dp = Vector3::new(n[0], n[1], n[2]) * (sd * speed_p * self.period_s);
+        let dr = Vector3::new(n[3], n[4], n[5]) * (sd * speed_r * self.period_s);
+        self.off_p += dp;
+        self.off_r = Rotation3::from_scaled_axis(dr) * self.off_r;
+    }
+
+    fn tremor(&self, t: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let m = &self.profile.motor;
+        let mut p = Vector3::zeros();
+        let mut r = Vector3::zeros();
+        for tr in &self.tremor_p {
+            p += tr.dir * (m.tremor_amplitude_mm * 1e-3 * (tr.omega * t + tr.phase).sin());
+        }
+        for tr in &self.tremor_r {
+            r += tr.dir * (m.tremor_rotation_deg.to_radians() * (tr.omega * t + tr.phase).sin());
+        }
+        (p, r)
+    }
+
+    /// Whether the seen tool departs from the path expected of the current submovement.
+    fn departs(&self, t: f64, seen: &Pose) -> bool {
+        let Some(e) = &self.expect else {
+            return false;
+        };
+        if t - e.t0 < self.profile.perception.reaction_time_s {
+            return false;
+        }
+        let s = min_jerk((t - e.t0) / e.duration_s);
+        let want_p = e.seen_p + e.d_p * s;
+        let want_r = Rotation3::from_scaled_axis(e.d_r * s) * e.seen_r;
+        let dev_p = (seen.translation - want_p).norm();
+        let dev_r = (seen.rotation * want_r.inverse()).angle();
+        dev_p > e.tol_p || dev_r > e.tol_r
+    }
+}
+
+impl SyntheticOperator {
+    fn step(&mut self, view: &OperatorView) -> Option<MasterSample> {
+        let t = self.now();
+        if t >= self.profile.task.timeout_s {
+            self.state = State::GaveUp;
+            self.phase = OperatorPhase::GaveUp;
+        }
+        if self.state == State::GaveUp {
+            return None;
+        }
+        self.history.push_back(view.tool);
+        while self.history.len() > self.delay_ticks + 1 {
+            self.history.pop_front();
+        }
+        self.update_noise();
+        let target = view.target;
+        match (self.state, target) {
+            (State::Done, Some(goal)) => {
+                if let Some(seen) = self.seen() {
+                    // Hysteresis: resume only when clearly out of tolerance.
+                    if !self.within(&seen, &goal, 1.3) {
+                        self.plan(t, &goal);
+                    }
+                }
+            }
+            (State::Done, None) => {}
+            (State::Start, Some(goal)) => {
+                if t >= self.next_plan_s {
+                    self.plan(t, &goal);
+                }
+            }
+            (State::Moving, Some(goal)) => {
+                if let Some(seen) = self.seen() {
+                    if self.within(&seen, &goal, 1.0) {
+                        self.stop_here(t);
+                    } else if t >= self.next_plan_s {
+                        self.plan(t, &goal);
+                    } else if self.departs(t, &seen) {
+                        self.stats.early_replans += 1;
+                        self.plan(t, &goal);
+                    }
+                }
+            }
+            (State::Release { until }, _) => {
+                if t >= until {
+                    let (p, _) = self.hand(t);
+                    let d = self.recentre_to - p;
+                    let d6 = Vector6::new(d.x, d.y, d.z, 0.0, 0.0, 0.0);
+                    self.start_motion(t, d6, self.profile.clutch.recentre_time_s);
+                    self.state = State::Recentre;
+                }
+            }
+            (State::Recentre, _) => {
+                if t >= self.motion.end_s() {
+                    self.clutch = true;
+                    self.state = State::Regrip {
+                        until: t + self.profile.clutch.regrip_time_s,
+                    };
+                }
+            }
+            (State::Regrip { until }, Some(goal)) => {
+                if t >= until {
+                    self.plan(t, &goal);
+                }
+            }
+            (_, None) => {
+                self.phase = OperatorPhase::Waiting;
+            }
+            (State::GaveUp, _) => return None,
+        }
+        if self.state == State::Done {
+            self.clutch = !self.profile.task.release_clutch_when_done;
+            let mut s = self.last.unwrap_or(MasterSample {
+                t_s: t,
+                pose: Pose::new(self.motion.start_r, self.motion.start_p),
+                buttons: Buttons::CLUTCH,
+            });
+            s.t_s = t;
+            s.buttons = if self.clutch {
+                Buttons::CLUTCH
+            } else {
+                Buttons::RELEASED
+            };
+            return Some(s);
+        }
+        self.apply_velocity_noise(t);
+        let (hp, hr) = self.hand(t);
+        let (tp, tr) = self.tremor(t);
+        let mut p = hp + tp;
+        if !self.omni.workspace.contains(&p) {
+            p = self.omni.workspace.clamp(&p);
+            self.stats.edge_hits += 1;
+        }
+        let r = Rotation3::from_scaled_axis(tr) * hr;
+        Some(MasterSample {
+            t_s: t,
+            pose: Pose::new(r, p),
+            buttons: if self.clutch {
+                Buttons::CLUTCH
+            } else {
+                Buttons::RELEASED
+            },
+        })
+    }
+
+    /// Stops the hand where it is and holds (the task criterion is seen met).
+    fn stop_here(&mut self, t: f64) {
+        let (p, r) = self.hand(t);
+        self.motion = Motion::hold(p, r, t);
+        self.off_p = Vector3::zeros();
+        self.off_r = Rotation3::identity();
+        self.expect = None;
+        self.state = State::Done;
+        self.phase = OperatorPhase::Done;
+    }
+}
+
+impl InputSource for SyntheticOperator {
+    /// The next stylus sample given what the operator sees now; `None` once it has given up.
+    fn next_sample(&mut self, view: &OperatorView) -> Option<MasterSample> {
+        let sample = self.step(view)?;
+        self.k += 1;
+        self.stats.samples += 1;
+        self.last = Some(sample);
+        Some(sample)
+    }
+
+    fn sample_period_s(&self) -> f64 {
+        self.period_s
+    }
+}

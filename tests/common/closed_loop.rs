@@ -1,0 +1,151 @@
+//! Runs the synthetic operator in closed loop with the teleoperation pipeline and a purely
+//! kinematic arm (`q = q_target` each tick), on the default scene, from home.
+#![allow(dead_code)]
+
+use intent_teleop::bench::{DEFAULT_SCENE_TOML, WMRA7_URDF};
+use intent_teleop::kinematics::{
+    orientation_error_rad, position_error_m, Chain, ControlFrame, Pose,
+};
+use intent_teleop::operator::{
+    InputSource, MasterSample, OperatorStats, OperatorView, SubjectProfile, SyntheticOperator,
+};
+use intent_teleop::scene::Scene;
+use intent_teleop::teleop::{FrameMapping, OmniConfig, TeleopConfig, TeleopPipeline};
+
+/// The trial's criterion (SPEC section 11): within 10 mm and 5 degrees for 0.5 s.
+pub const DONE_MM: f64 = 10.0;
+pub const DONE_DEG: f64 = 5.0;
+pub const DONE_HOLD_S: f64 = 0.5;
+
+/// A subject profile shipped in `subjects/`.
+pub fn subject(name: &str) -> SubjectProfile {
+    let text = std::fs::read_to_string(super::path(&format!("subjects/{name}.toml")))
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    SubjectProfile::from_toml_str(&text).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+pub struct Setup {
+    pub chain: Chain,
+    pub home: Vec<f64>,
+    pub scene: Scene,
+}
+
+pub fn setup() -> Setup {
+    let scene = Scene::from_toml_str(DEFAULT_SCENE_TOML).unwrap();
+    let chain =
+        Chain::from_urdf_str(WMRA7_URDF, &scene.arm.base_link, &scene.arm.tip_link).unwrap();
+    Setup {
+        home: scene.arm.home_q.clone(),
+        chain,
+        scene,
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct Run {
+    pub samples: Vec<MasterSample>,
+    pub tools: Vec<Pose>,
+    /// When the criterion had held for 0.5 s, s.
+    pub completion_s: Option<f64>,
+    pub stats: OperatorStats,
+    pub final_error_mm: f64,
+    pub final_error_deg: f64,
+}
+
+pub struct Trial<'a> {
+    pub profile: &'a SubjectProfile,
+    pub target: &'a str,
+    pub assisted: bool,
+    pub seed: u64,
+    pub omni: OmniConfig,
+    pub frame: ControlFrame,
+    /// Stop this long after completion (0: at completion), s.
+    pub run_on_s: f64,
+    pub max_s: f64,
+}
+
+impl<'a> Trial<'a> {
+    pub fn new(profile: &'a SubjectProfile, target: &'a str, seed: u64) -> Self {
+        Self {
+            profile,
+            target,
+            assisted: false,
+            seed,
+            omni: OmniConfig::default(),
+            frame: ControlFrame::Base,
+            run_on_s: 0.0,
+            max_s: 120.0,
+        }
+    }
+
+    pub fn run(&self) -> Run {
+        let s = setup();
+        let target = s.scene.target(self.target).unwrap().pose_arm;
+        let config = TeleopConfig {
+            frame: self.frame,
+            omni: self.omni,
+            ..TeleopConfig::default()
+        };
+        let mut pipeline = TeleopPipeline::new(s.chain.clone(), config).unwrap();
+        let mapping = FrameMapping::new(self.frame);
+        let mut op = SyntheticOperator::new(self.profile, &mapping, &self.omni, self.seed).unwrap();
+        let dt = op.sample_period_s();
+        let mut q = s.home.clone();
+        let mut run = Run {
+            samples: Vec::new(),
+            tools: Vec::new(),
+            completion_s: None,
+            stats: OperatorStats::default(),
+            final_error_mm: f64::NAN,
+            final_error_deg: f64::NAN,
+        };
+        let mut inside_since: Option<f64> = None;
+        let mut k = 0u64;
+        loop {
+            let t = k as f64 * dt;
+            if t > self.max_s {
+                break;
+            }
+            let tool = s.chain.fk(&q).unwrap();
+            let e_mm = position_error_m(&tool, &target) * 1e3;
+            let e_deg = orientation_error_rad(&tool, &target).to_degrees();
+            run.final_error_mm = e_mm;
+            run.final_error_deg = e_deg;
+            if e_mm <= DONE_MM && e_deg <= DONE_DEG {
+                let since = *inside_since.get_or_insert(t);
+                if run.completion_s.is_none() && t - since >= DONE_HOLD_S - 1e-9 {
+                    run.completion_s = Some(t);
+                }
+            } else {
+                inside_since = None;
+            }
+            if let Some(c) = run.completion_s {
+                if t - c >= self.run_on_s {
+                    break;
+                }
+            }
+            let view = OperatorView {
+                t_s: t,
+                tool,
+                target: Some(target),
+            };
+            let Some(sample) = op.next_sample(&view) else {
+                break;
+            };
+            let trace = pipeline
+                .tick(
+                    &sample.pose,
+                    sample.buttons.clutch(),
+                    &q,
+                    self.assisted.then_some(&target),
+                )
+                .unwrap();
+            q.clone_from(&trace.q_target);
+            run.samples.push(sample);
+            run.tools.push(tool);
+            k += 1;
+        }
+        run.stats = op.stats();
+        run
+    }
+}
