@@ -7,6 +7,7 @@ mod kin;
 mod output;
 pub mod scene;
 mod stream;
+mod subject;
 
 use std::process::ExitCode;
 
@@ -43,6 +44,12 @@ enum Command {
     /// Scene files: check that every grasp is reachable and collision-free.
     #[command(subcommand)]
     Scene(scene::SceneCommand),
+    /// Synthetic-operator subjects: print the default profile, or check a subject file.
+    #[command(
+        after_help = "Examples:\n  intent-teleop subject --print-config > subjects/s7.toml\n  \
+        intent-teleop subject check subjects/s1-skilled.toml"
+    )]
+    Subject(subject::SubjectArgs),
     /// Time the hot paths and compare each with its target.
     #[command(
         after_help = "Example:\n  intent-teleop bench\n  intent-teleop bench --json --seconds 2"
@@ -58,6 +65,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Hmm(cmd) => hmm::run(cmd),
         Command::Stream(cmd) => stream::run(cmd),
         Command::Scene(cmd) => scene::run(cmd),
+        Command::Subject(args) => subject::run(args),
         Command::Bench(args) => bench::run(args),
     }
 }
