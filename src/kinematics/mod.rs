@@ -1,9 +1,10 @@
 //! Kinematics of serial arms: chains from URDF or modified DH, forward kinematics, geometric
-//! Jacobians in the base and tool frames, the pose increment of eqs 8-14, and the lab's
+//! Jacobians in the base and tool frames, the pose increment of eqs 8-14, the desired directions towards a target (eqs 11-13), and the lab's
 //! weighted-least-norm, singularity-robust velocity IK.
 
 mod chain;
 mod dh;
+mod directions;
 mod ik;
 mod pose;
 pub mod urdf_gen;
@@ -13,6 +14,7 @@ pub use chain::{
     ChainWorkspace, JointKind, JointLimits,
 };
 pub use dh::{DhRow, DhTable, WMRA7_QDOT_MAX_RAD_S};
+pub use directions::{desired_directions, DesiredDirections};
 pub use ik::{
     damping_si, joint_limit_gradient, sr_damping, ControlFrame, IkConfig, IkReport, VelocityIk,
 };

@@ -10,18 +10,15 @@
 //! - a zero increment gives zero;
 //! - no desired direction (the tool already at the goal position, or orientation) scales the
 //!   whole of that part by `s_d`: at the goal every motion moves away from it (eqs 26-28);
-//! - a goal orientation turned 180 degrees away, where the eqs 11-13 vector `sin(theta) k`
-//!   vanishes, takes the axis of the relative rotation (either sign is as short; the one whose
-//!   largest component is positive is used).
+//! - a goal orientation turned 180 degrees away: see [`desired_directions`] (in
+//!   [`crate::kinematics`], shared with the intention recogniser's reference vectors).
 
-use nalgebra::{Rotation3, Unit, Vector3};
+use nalgebra::{Unit, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::TeleopError;
-use crate::kinematics::{orientation_error_rad, rotation_increment, Pose, Twist};
-
-/// Below this distance (m) or angle (rad) the tool is at the goal and has no desired direction.
-const AT_GOAL: f64 = 1e-9;
+use crate::kinematics::Twist;
+pub use crate::kinematics::{desired_directions, DesiredDirections};
 
 /// The scale-up and scale-down factors, eqs 21-22: `s_u >= 1`, `0 <= s_d <= 1`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -147,76 +144,6 @@ pub fn scale_vector_closed_form(
     } else {
         v_s * gains.s_d
     }
-}
-
-/// The unit directions from the current tool pose towards a target pose.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DesiredDirections {
-    /// Unit vector from the tool position to the target position (`None` at the goal).
-    pub translation: Option<Unit<Vector3<f64>>>,
-    /// Unit rotation vector from the tool orientation to the target's (eqs 11-13; `None` when
-    /// aligned).
-    pub rotation: Option<Unit<Vector3<f64>>>,
-    /// Distance to the target position, metres.
-    pub distance_m: f64,
-    /// Angle to the target orientation, radians.
-    pub angle_rad: f64,
-}
-
-impl DesiredDirections {
-    /// The same directions expressed in another frame: `r` maps this frame's vectors into it
-    /// (for tool-frame control, `r = R_tool^T`).
-    pub fn rotated(&self, r: &Rotation3<f64>) -> Self {
-        Self {
-            translation: self
-                .translation
-                .map(|v| Unit::new_unchecked(r * v.into_inner())),
-            rotation: self
-                .rotation
-                .map(|v| Unit::new_unchecked(r * v.into_inner())),
-            ..*self
-        }
-    }
-}
-
-/// The desired translation and rotation directions from `tool` to `target` (both in the arm's
-/// base frame); the rotation direction is that of eqs 11-13's `w` (see the module docs at 180
-/// degrees).
-pub fn desired_directions(tool: &Pose, target: &Pose) -> DesiredDirections {
-    let d = target.translation - tool.translation;
-    let distance_m = d.norm();
-    let translation = (distance_m > AT_GOAL).then(|| Unit::new_unchecked(d / distance_m));
-    let angle_rad = orientation_error_rad(tool, target);
-    let rotation = if angle_rad <= AT_GOAL {
-        None
-    } else {
-        let w = rotation_increment(tool, target);
-        let n = w.norm();
-        if n > 1e-6 * angle_rad.min(1.0) {
-            Some(Unit::new_unchecked(w / n))
-        } else {
-            Some(half_turn_axis(&(target.rotation * tool.rotation.inverse())))
-        }
-    };
-    DesiredDirections {
-        translation,
-        rotation,
-        distance_m,
-        angle_rad,
-    }
-}
-
-/// The axis of a rotation by (nearly) 180 degrees: `(R + I) / 2 = k k^T`.
-fn half_turn_axis(r: &Rotation3<f64>) -> Unit<Vector3<f64>> {
-    let m = (r.matrix() + nalgebra::Matrix3::identity()) * 0.5;
-    let i = (0..3)
-        .max_by(|&a, &b| m[(a, a)].total_cmp(&m[(b, b)]))
-        .unwrap_or(0);
-    let mut k = m.column(i).into_owned();
-    if k[i] < 0.0 {
-        k = -k;
-    }
-    Unit::new_normalize(k)
 }
 
 /// Eqs 18-39 on a twist: translation about `dirs.translation`, rotation about `dirs.rotation`.
