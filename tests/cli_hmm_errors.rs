@@ -1,7 +1,7 @@
 //! `intent-teleop hmm eval` refuses malformed input with exit code 1, nothing on stdout, and a
 //! message on stderr that names the file and the field or index at fault: rows that do not sum
 //! to 1, negative probabilities and rates, symbols out of range, ragged or negative observation
-//! vectors, empty sequences, unknown model keys and kinds, the not-yet-supported `file` kind,
+//! vectors, empty sequences, unknown model keys and kinds, a `file` model without its `shape`,
 //! bad JSON and a missing file. A missing argument is a usage error (exit code 2).
 
 mod common;
@@ -114,10 +114,7 @@ fn cases() -> Vec<(&'static str, String, Vec<&'static str>)> {
             "file_kind",
             r#"{"model": {"kind": "file", "path": "models/cylinder.json"}, "sequences": [[0]]}"#
                 .into(),
-            vec![
-                "model",
-                "not supported yet: trained model files arrive with the recogniser",
-            ],
+            vec!["model", "missing `shape`"],
         ),
         (
             "matrix_entry_type",

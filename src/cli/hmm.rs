@@ -5,7 +5,10 @@ use std::process::ExitCode;
 
 use anyhow::{anyhow, bail, Context};
 use clap::{Args, Subcommand};
-use intent_teleop::intent::{Categorical, Emission, Evaluation, Exponential, Hmm};
+use intent_teleop::intent::{
+    Categorical, Emission, Evaluation, Exponential, Hmm, ModelBank, TruncatedExponential,
+};
+use intent_teleop::scene::ShapeClass;
 use serde_json::{json, Map, Value};
 
 use super::output::write_json;
@@ -24,7 +27,10 @@ Input (JSON): {\"model\": M, \"sequences\": [...]}; other top-level keys are ign
   M = {\"kind\": \"exponential\", \"startprob\": [S], \"transmat\": [S][S], \"rates\": [S][D]}
       independent exponentials per dimension; a sequence is a list of observation vectors of
       length D, values >= 0, null for a missing value (it contributes nothing).
-  {\"kind\": \"file\"} (trained model files) is not supported yet.
+  M = {\"kind\": \"file\", \"path\": P, \"shape\": \"cylinder\" | \"sphere\" | \"box\"}
+      that shape's HMM from a trained model file (path relative to this JSON file); a sequence
+      is a list of observation vectors of length 2K for its K grasps (the K translation
+      features, then the K rotation features), null for a missing value.
   Unknown keys inside the model are errors; every probability row must sum to 1 within 1e-9.
 
 Output (JSON): {\"results\": [{\"log_likelihood\", \"viterbi_path\", \"viterbi_log_prob\",
@@ -54,11 +60,13 @@ pub fn run(cmd: HmmCommand) -> anyhow::Result<ExitCode> {
 fn eval_file(path: &Path) -> anyhow::Result<Value> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("reading the HMM input {}", path.display()))?;
-    eval_text(&text).with_context(|| format!("{}", path.display()))
+    let base = path.parent().unwrap_or(Path::new(""));
+    eval_text(&text, base).with_context(|| format!("{}", path.display()))
 }
 
-/// Evaluates every sequence; the whole input is checked before anything is returned.
-fn eval_text(text: &str) -> anyhow::Result<Value> {
+/// Evaluates every sequence; the whole input is checked before anything is returned. Model
+/// file paths are relative to `base`.
+fn eval_text(text: &str, base: &Path) -> anyhow::Result<Value> {
     let input: Value = serde_json::from_str(text).map_err(|e| anyhow!("not valid JSON: {e}"))?;
     let Value::Object(top) = input else {
         bail!(
@@ -72,7 +80,7 @@ fn eval_text(text: &str) -> anyhow::Result<Value> {
         .context("missing `sequences`")?
         .as_array()
         .context("`sequences` must be a list of sequences")?;
-    let model = Model::from_json(model).context("model")?;
+    let model = Model::from_json(model, base).context("model")?;
     let mut results = Vec::with_capacity(sequences.len());
     for (j, seq) in sequences.iter().enumerate() {
         let eval = model
@@ -91,6 +99,7 @@ fn eval_text(text: &str) -> anyhow::Result<Value> {
 enum Model {
     Categorical(Hmm<Categorical>),
     Exponential(Hmm<Exponential>),
+    TruncatedExponential(Hmm<TruncatedExponential>),
 }
 
 fn kind_of(v: &Value) -> &'static str {
@@ -168,7 +177,7 @@ fn matrix(v: &Value, name: &str) -> anyhow::Result<Vec<Vec<f64>>> {
 }
 
 impl Model {
-    fn from_json(v: &Value) -> anyhow::Result<Self> {
+    fn from_json(v: &Value, base: &Path) -> anyhow::Result<Self> {
         let map = v
             .as_object()
             .with_context(|| format!("expected an object, got {}", kind_of(v)))?;
@@ -197,9 +206,34 @@ impl Model {
                     emission,
                 )?))
             }
-            "file" => bail!(
-                "kind `file`: not supported yet: trained model files arrive with the recogniser"
-            ),
+            "file" => {
+                let f = fields(map, kind, &["path", "shape"])?;
+                let rel = f[0]
+                    .as_str()
+                    .with_context(|| format!("`path` must be a string, got {}", kind_of(f[0])))?;
+                let shape_name = f[1]
+                    .as_str()
+                    .with_context(|| format!("`shape` must be a string, got {}", kind_of(f[1])))?;
+                let shape: ShapeClass =
+                    serde_json::from_value(Value::String(shape_name.to_owned())).map_err(|_| {
+                        anyhow!("`shape` = `{shape_name}`: expected cylinder, sphere or box")
+                    })?;
+                let path = base.join(rel);
+                let text = std::fs::read_to_string(&path)
+                    .with_context(|| format!("reading the model file {}", path.display()))?;
+                let bank = ModelBank::from_json_str(&text)
+                    .with_context(|| format!("model file {}", path.display()))?;
+                let model = bank.shape(shape).with_context(|| {
+                    let have: Vec<&str> = bank.classes().iter().map(|c| c.name()).collect();
+                    format!(
+                        "model file {} has no {} model (it has: {})",
+                        path.display(),
+                        shape.name(),
+                        have.join(", ")
+                    )
+                })?;
+                Ok(Model::TruncatedExponential(model.hmm().clone()))
+            }
             other => bail!("unknown kind `{other}` (expected categorical, exponential or file)"),
         }
     }
@@ -227,6 +261,14 @@ impl Model {
                 evaluate(hmm, &symbols)
             }
             Model::Exponential(hmm) => {
+                let vectors = items
+                    .iter()
+                    .enumerate()
+                    .map(|(t, x)| observation_vector(t, x))
+                    .collect::<anyhow::Result<Vec<Vec<f64>>>>()?;
+                evaluate(hmm, &vectors)
+            }
+            Model::TruncatedExponential(hmm) => {
                 let vectors = items
                     .iter()
                     .enumerate()

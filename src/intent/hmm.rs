@@ -1163,7 +1163,11 @@ impl<E: Emission> Hmm<E> {
 /// one-step predictive log-likelihood of observation `u`, the variants score as below. An
 /// impossible observation (`ln c_u = -inf`) makes a `Full` or `Forgetting` score `-inf` from
 /// then on, and a `Window` score `-inf` until it leaves the window.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+///
+/// In files: `{"kind": "full"}`, `{"kind": "forgetting", "factor": 0.98}`,
+/// `{"kind": "window", "ticks": 50}`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
 pub enum Memory {
     /// `score_t = sum_{u <= t} ln c_u = ln P(x_1..t)`: the batch forward log-likelihood.
     #[default]

@@ -1,26 +1,43 @@
-//! Intention recognition (SPEC section 7): a generic hidden Markov model in log space and the
-//! maximum-likelihood estimates used to train one.
+//! Intention recognition (SPEC sections 7 and 8): a generic hidden Markov model in log space,
+//! the features, the per-shape HMM recogniser and the maximum-projection baseline, training,
+//! and model files.
 //!
 //! - [`hmm`]: the model ([`Hmm`]) with pluggable emissions ([`Categorical`], [`Exponential`],
 //!   [`TruncatedExponential`]), forward, forward-backward posteriors, Viterbi, the online
 //!   forward filter ([`OnlineForward`]) and online Viterbi ([`OnlineViterbi`]), and Baum-Welch
 //!   re-estimation of a categorical model ([`baum_welch`]).
-//! - [`train`]: closed-form and 1-D maximum-likelihood estimates: exponential and truncated
-//!   exponential rates, and the self-transition probability from labelled sequences.
+//! - [`features`]: reference vectors to every grasp, per-tick cosines and the feature maps.
+//! - [`recognizer`]: the [`Recognizer`] trait, [`HmmRecognizer`] and [`MaxProjection`].
+//! - [`train`]: closed-form and 1-D maximum-likelihood estimates (exponential and truncated
+//!   exponential rates, the self-transition probability) and [`train_shape_model`].
+//! - [`model`]: model files ([`ModelBank`]).
 //!
-//! Nothing here reads files: callers parse their inputs and hand over slices.
+//! Nothing here reads files or knows of physics: callers parse their inputs and hand over
+//! text, slices and poses.
 
+mod error;
+pub mod features;
 pub mod hmm;
+pub mod model;
+pub mod recognizer;
 pub mod train;
 
+pub use error::IntentError;
+pub use features::{Cosines, FeatureConfig, FeatureExtractor, FeatureMap};
 pub use hmm::{
     baum_welch, truncated_exponential_log_normaliser, BaumWelchConfig, BaumWelchFit, Categorical,
     Emission, Evaluation, Exponential, Hmm, HmmError, Location, Memory, ObservationError,
     OnlineForward, OnlineViterbi, PerDimension, TruncatedExponential, ViterbiPath,
     ROW_SUM_TOLERANCE,
 };
+pub use model::{ModelBank, ModelFile, ShapeModel, ShapeModelFile, MODEL_FORMAT_VERSION};
+pub use recognizer::{
+    Fairness, HmmRecognizer, HmmRecognizerConfig, MaxProjection, Recognition, Recognizer,
+    TargetIndex,
+};
 pub use train::{
-    exponential_rate_mle, self_transition_mle, sticky_transmat, truncated_exponential_mean,
-    truncated_exponential_rate_for_mean, truncated_exponential_rate_mle,
-    truncated_exponential_variance, SelfTransitionFit, TrainError,
+    exponential_rate_mle, self_transition_mle, sticky_transmat, train_shape_model,
+    truncated_exponential_mean, truncated_exponential_rate_for_mean,
+    truncated_exponential_rate_mle, truncated_exponential_variance, Demonstration, SelfTransition,
+    SelfTransitionFit, TrainError,
 };

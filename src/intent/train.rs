@@ -298,3 +298,124 @@ pub fn sticky_transmat(n_states: usize, p_stay: f64) -> Result<Vec<Vec<f64>>, Tr
         })
         .collect())
 }
+
+// ---------------------------------------------------------------------------------------------
+// Training a shape class's HMM from labelled demonstrations.
+
+use super::{FeatureMap, IntentError, ShapeModel};
+use crate::scene::ShapeClass;
+
+/// One demonstration: a sequence heading for one grasp of one object, with that object's
+/// features per tick ([`crate::intent::FeatureExtractor::observation`]: `2 K` values, NaN where
+/// missing).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Demonstration {
+    /// The true grasp (state) index.
+    pub grasp: usize,
+    /// The per-tick observations.
+    pub observations: Vec<Vec<f64>>,
+}
+
+/// Where a shape model's self-transition probability comes from.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum SelfTransition {
+    /// A given probability of staying with the same grasp for one more tick.
+    Fixed {
+        /// The probability, in `[0, 1]`.
+        p_stay: f64,
+    },
+    /// The maximum-likelihood estimate from the per-tick labels ([`self_transition_mle`]).
+    /// Each demonstration heads for one grasp throughout, so this is 1 (a model that never
+    /// changes grasp) unless the demonstrations are split where the operator changed their mind.
+    FromLabels,
+}
+
+impl Default for SelfTransition {
+    /// `Fixed { p_stay: 0.95 }` **(assumed)**: a mean dwell of 20 ticks (0.2 s at 100 Hz)
+    /// before the decoder moves to another grasp of the same object without strong evidence.
+    fn default() -> Self {
+        SelfTransition::Fixed { p_stay: 0.95 }
+    }
+}
+
+/// Fits one shape class's HMM from demonstrations labelled by their true grasp: per state and
+/// dimension, the truncated-exponential rate on `[0, map.upper()]` by maximum likelihood
+/// ([`truncated_exponential_rate_mle`]) over every tick of the demonstrations of that state
+/// (missing values skipped); the transition matrix from `self_transition`
+/// ([`sticky_transmat`]); a uniform initial distribution.
+pub fn train_shape_model(
+    class: ShapeClass,
+    grasps: Vec<String>,
+    demonstrations: &[Demonstration],
+    map: FeatureMap,
+    self_transition: SelfTransition,
+) -> Result<ShapeModel, IntentError> {
+    let k = grasps.len();
+    let param = |error| IntentError::TrainParameter {
+        class: class.name(),
+        error,
+    };
+    if k == 0 {
+        return Err(param(TrainError::InvalidParameter {
+            field: "grasps",
+            value: 0.0,
+            expected: "at least one grasp",
+        }));
+    }
+    let dims = 2 * k;
+    // samples[state][dim]: every value of that dimension on that state's ticks.
+    let mut samples = vec![vec![Vec::new(); dims]; k];
+    for (sequence, demo) in demonstrations.iter().enumerate() {
+        let Some(per_dim) = samples.get_mut(demo.grasp) else {
+            return Err(IntentError::GraspOutOfRange {
+                sequence,
+                grasp: demo.grasp,
+                n_grasps: k,
+            });
+        };
+        for (tick, obs) in demo.observations.iter().enumerate() {
+            if obs.len() != dims {
+                return Err(IntentError::ObservationLength {
+                    sequence,
+                    tick,
+                    expected: dims,
+                    got: obs.len(),
+                });
+            }
+            for (d, &x) in obs.iter().enumerate() {
+                per_dim[d].push(x);
+            }
+        }
+    }
+    let mut rates = Vec::with_capacity(k);
+    for (state, per_dim) in samples.iter().enumerate() {
+        let mut row = Vec::with_capacity(dims);
+        for (dim, xs) in per_dim.iter().enumerate() {
+            let rate = truncated_exponential_rate_mle(xs, map.upper()).map_err(|error| {
+                IntentError::Train {
+                    class: class.name(),
+                    state,
+                    grasp: grasps[state].clone(),
+                    dim,
+                    error,
+                }
+            })?;
+            row.push(rate);
+        }
+        rates.push(row);
+    }
+    let p_stay = match self_transition {
+        SelfTransition::Fixed { p_stay } => p_stay,
+        SelfTransition::FromLabels => {
+            let labels: Vec<Vec<usize>> = demonstrations
+                .iter()
+                .map(|d| vec![d.grasp; d.observations.len()])
+                .collect();
+            self_transition_mle(&labels).map_err(param)?.p_stay
+        }
+    };
+    let transmat = sticky_transmat(k, p_stay).map_err(param)?;
+    let startprob = vec![1.0 / k as f64; k];
+    ShapeModel::new(class, grasps, &startprob, &transmat, &rates, map)
+}

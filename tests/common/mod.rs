@@ -144,6 +144,9 @@ pub fn scratch_file(name: &str, text: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("intent-teleop-tests");
     std::fs::create_dir_all(&dir).expect("scratch folder");
     let path = dir.join(name);
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent).expect("scratch folder");
+    }
     std::fs::write(&path, text).expect("scratch file");
     path
 }
@@ -168,3 +171,95 @@ pub const MCAP: &str = "data/recordings/wpi_geomagic_touch_pose.mcap";
 pub const USF: &str = "data/recordings/usf_omni_increments_trans.txt";
 
 pub mod ros2;
+
+/// A scene with one cylinder (grasps top, side-60, side0, side+60) and one sphere (top, side),
+/// in that order; the arm URDF path is not read.
+pub const CYLINDER_SPHERE_SCENE: &str = r#"
+name = "cylinder-sphere"
+description = "one cylinder with four grasps, one sphere with two"
+
+[arm]
+urdf = "robots/wmra7.urdf"
+base_link = "base_link"
+tip_link = "tool"
+home_deg = [184.2, 40.0, 62.8, -95.1, -0.5, 61.5, -18.7]
+mount = { xyz = [0.0, 0.0, 0.95], rpy_deg = [0.0, 0.0, 0.0] }
+
+[table]
+centre = [0.658, 0.469]
+height = 0.601
+size = [0.453, 0.616, 0.04]
+
+[grasps]
+standoff_m = 0.04
+cylinder_side_deg = [-60.0, 0.0, 60.0]
+side_tilt_deg = 30.0
+box_faces = ["front", "right"]
+
+[[objects]]
+id = "C1"
+shape = "cylinder"
+radius = 0.035
+height = 0.14
+position = [0.582, 0.311]
+yaw_deg = -17.8
+mass = 0.30
+
+[[objects]]
+id = "B1"
+shape = "sphere"
+radius = 0.045
+position = [0.582, 0.438]
+yaw_deg = -27.8
+mass = 0.25
+"#;
+
+/// The cylinder-and-sphere scene.
+pub fn cylinder_sphere_scene() -> intent_teleop::scene::Scene {
+    intent_teleop::scene::Scene::from_toml_str(CYLINDER_SPHERE_SCENE)
+        .expect("the test scene parses")
+}
+
+/// A model bank for the cylinder-and-sphere scene in which every state `s` of a shape with `K`
+/// grasps has rate `own` on every translation dimension and on its own rotation dimension
+/// (`K + s`), and rate `other` on the other rotation dimensions: an object's grasps lie close
+/// together seen from the tool, so all its translation deviations are small together.
+pub fn sticky_bank(own: f64, other: f64) -> intent_teleop::intent::ModelBank {
+    use intent_teleop::intent::{FeatureConfig, ModelBank, ShapeModel};
+    use intent_teleop::scene::ShapeClass;
+    let config = FeatureConfig::default();
+    let mut shapes = std::collections::BTreeMap::new();
+    for (class, names) in [
+        (
+            ShapeClass::Cylinder,
+            vec!["top", "side-60", "side0", "side+60"],
+        ),
+        (ShapeClass::Sphere, vec!["top", "side"]),
+    ] {
+        let k = names.len();
+        let rates: Vec<Vec<f64>> = (0..k)
+            .map(|s| {
+                (0..2 * k)
+                    .map(|d| if d < k || d == k + s { own } else { other })
+                    .collect()
+            })
+            .collect();
+        let transmat = intent_teleop::intent::sticky_transmat(k, 0.95).unwrap();
+        let model = ShapeModel::new(
+            class,
+            names.into_iter().map(String::from).collect(),
+            &vec![1.0 / k as f64; k],
+            &transmat,
+            &rates,
+            config.map,
+        )
+        .unwrap();
+        shapes.insert(class, model);
+    }
+    ModelBank::new(
+        config,
+        shapes,
+        serde_json::json!({"made_by": "tests/common"}),
+    )
+    .unwrap()
+}

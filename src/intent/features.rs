@@ -1,0 +1,291 @@
+//! Observations for intention recognition (SPEC section 7): how well each tick's slave increment
+//! points at every grasp of every object.
+//!
+//! For every scene target (object, grasp) the **reference vectors** are the unit translation
+//! direction from the tool position to the grasp's preshape position and the unit rotation
+//! vector from the tool orientation to the preshape's (eqs 11-13, with the 180-degree case
+//! handled: [`desired_directions`]). Each tick gives, per target, the cosine between the
+//! increment's translation and the reference translation, and between the increment's rotation
+//! vector and the reference rotation ([`Cosines`]). Both the increment and the tool pose are in
+//! the arm's base frame.
+//!
+//! An object with `K` grasps observes `2 K` values per tick, laid out as the `K` translation
+//! features (grasp order) followed by the `K` rotation features, each the cosine through the
+//! [`FeatureMap`]:
+//! - [`FeatureMap::Deviation`] (default **(assumed)**): `1 - c` in `[0, 2]`, 0 when the motion
+//!   points straight at the grasp;
+//! - [`FeatureMap::AbsCos`]: the lab prototype's `|c|` in `[0, 1]`.
+//!
+//! **Missing channels (assumed).** A channel (translation or rotation) whose increment is below
+//! its noise threshold that tick ([`FeatureConfig::min_translation_m`],
+//! [`FeatureConfig::min_rotation_deg`]) carries no direction: its cosines are NaN, which the
+//! per-dimension emission models read as missing (contributing nothing). A reference vector that
+//! does not exist (the tool already at the grasp position, or orientation) makes that one
+//! cosine missing too. Non-finite inputs make the whole tick missing.
+
+use std::ops::Range;
+
+use serde::{Deserialize, Serialize};
+
+use super::IntentError;
+use crate::kinematics::{desired_directions, Pose, Twist};
+use crate::scene::Target;
+
+/// How a cosine becomes an observation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FeatureMap {
+    /// `1 - c`, in `[0, 2]` (the default **(assumed)**).
+    #[default]
+    Deviation,
+    /// `|c|`, in `[0, 1]` (the lab prototype's `|u . r_g|`).
+    AbsCos,
+}
+
+impl FeatureMap {
+    /// The name used in files: `deviation`, `abs-cos`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            FeatureMap::Deviation => "deviation",
+            FeatureMap::AbsCos => "abs-cos",
+        }
+    }
+
+    /// The map of a name used in files.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "deviation" => Some(FeatureMap::Deviation),
+            "abs-cos" => Some(FeatureMap::AbsCos),
+            _ => None,
+        }
+    }
+
+    /// The feature of cosine `c` (NaN stays NaN: missing).
+    #[inline]
+    pub fn apply(&self, c: f64) -> f64 {
+        match self {
+            FeatureMap::Deviation => 1.0 - c,
+            FeatureMap::AbsCos => c.abs(),
+        }
+    }
+
+    /// The upper end of the feature's range (its lower end is 0): 2 for `deviation`, 1 for
+    /// `abs-cos`. The truncated exponentials modelling the feature live on `[0, upper]`.
+    pub fn upper(&self) -> f64 {
+        match self {
+            FeatureMap::Deviation => 2.0,
+            FeatureMap::AbsCos => 1.0,
+        }
+    }
+
+    /// The log-density of one feature under the null model of **undirected motion**: for a
+    /// direction uniform on the sphere, the cosine with any fixed unit vector in 3-D is uniform
+    /// on `[-1, 1]` (Archimedes), so `1 - c` is uniform on `[0, 2]` (log density `-ln 2`) and
+    /// `|c|` uniform on `[0, 1]` (log density 0). Either way it is `-ln upper`.
+    pub fn null_log_density(&self) -> f64 {
+        -self.upper().ln()
+    }
+}
+
+/// The feature settings: the map and the noise thresholds below which a channel is missing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FeatureConfig {
+    /// The feature map (`deviation` or `abs-cos`).
+    pub map: FeatureMap,
+    /// A translation increment shorter than this (m per tick) is missing. Default `5e-5` (0.05
+    /// mm per tick, 5 mm/s at 100 Hz) **(assumed)**: above the tremor's tenths of a millimetre
+    /// spread over a 10 ms tick, below a slow deliberate fine-positioning motion.
+    pub min_translation_m: f64,
+    /// A rotation increment smaller than this (degrees per tick) is missing. Default 0.05
+    /// degrees per tick (5 deg/s at 100 Hz) **(assumed)**.
+    pub min_rotation_deg: f64,
+}
+
+impl Default for FeatureConfig {
+    fn default() -> Self {
+        Self {
+            map: FeatureMap::Deviation,
+            min_translation_m: 5e-5,
+            min_rotation_deg: 0.05,
+        }
+    }
+}
+
+impl FeatureConfig {
+    /// Checks that both thresholds are finite and not negative.
+    pub fn validate(&self) -> Result<(), IntentError> {
+        for (field, value) in [
+            ("min_translation_m", self.min_translation_m),
+            ("min_rotation_deg", self.min_rotation_deg),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(IntentError::InvalidConfig {
+                    field,
+                    value,
+                    expected: "a finite threshold, zero or above",
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One tick's cosines, one per scene target (object then grasp order); NaN where missing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cosines {
+    /// Cosine between the increment's translation and each target's reference translation.
+    pub translation: Vec<f64>,
+    /// Cosine between the increment's rotation vector and each target's reference rotation.
+    pub rotation: Vec<f64>,
+}
+
+impl Cosines {
+    /// All missing, for `n_targets` targets.
+    pub fn missing(n_targets: usize) -> Self {
+        Self {
+            translation: vec![f64::NAN; n_targets],
+            rotation: vec![f64::NAN; n_targets],
+        }
+    }
+
+    /// The number of targets.
+    pub fn len(&self) -> usize {
+        self.translation.len()
+    }
+
+    /// Whether there are no targets.
+    pub fn is_empty(&self) -> bool {
+        self.translation.is_empty()
+    }
+
+    /// Whether any cosine is present this tick.
+    pub fn any_present(&self) -> bool {
+        self.translation
+            .iter()
+            .chain(&self.rotation)
+            .any(|c| !c.is_nan())
+    }
+}
+
+/// The reference vectors of every target and the per-tick cosines and features.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeatureExtractor {
+    config: FeatureConfig,
+    min_rotation_rad: f64,
+    targets: Vec<Pose>,
+    objects: Vec<Range<usize>>,
+}
+
+impl FeatureExtractor {
+    /// An extractor for the targets of a scene ([`crate::scene::Scene::targets`]): grouped by
+    /// object, grasps numbered from 0 within each.
+    pub fn new(config: FeatureConfig, targets: &[Target]) -> Result<Self, IntentError> {
+        config.validate()?;
+        if targets.is_empty() {
+            return Err(IntentError::NoTargets);
+        }
+        let mut objects: Vec<Range<usize>> = Vec::new();
+        for (index, t) in targets.iter().enumerate() {
+            let n = objects.len();
+            let next_grasp = objects.last().map_or(0, |r| r.len());
+            let in_order = if n > 0 && t.object == n - 1 && t.grasp == next_grasp {
+                if let Some(r) = objects.last_mut() {
+                    r.end = index + 1;
+                }
+                true
+            } else if t.object == n && t.grasp == 0 {
+                objects.push(index..index + 1);
+                true
+            } else {
+                false
+            };
+            if !in_order {
+                return Err(IntentError::TargetOrder {
+                    index,
+                    label: t.label.clone(),
+                });
+            }
+        }
+        Ok(Self {
+            config,
+            min_rotation_rad: config.min_rotation_deg.to_radians(),
+            targets: targets.iter().map(|t| t.pose_arm).collect(),
+            objects,
+        })
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &FeatureConfig {
+        &self.config
+    }
+
+    /// The number of objects.
+    pub fn n_objects(&self) -> usize {
+        self.objects.len()
+    }
+
+    /// The number of targets (all grasps of all objects).
+    pub fn n_targets(&self) -> usize {
+        self.targets.len()
+    }
+
+    /// The targets of object `object` as indices into the target list (empty if unknown).
+    pub fn object_targets(&self, object: usize) -> Range<usize> {
+        self.objects.get(object).cloned().unwrap_or(0..0)
+    }
+
+    /// The cosines of one tick, written into `out` (resized to the number of targets):
+    /// `increment` is the slave increment `[v; w]` and `tool` the tool pose, both in the arm's
+    /// base frame.
+    pub fn cosines(&self, tool: &Pose, increment: &Twist, out: &mut Cosines) {
+        let n = self.targets.len();
+        out.translation.resize(n, f64::NAN);
+        out.rotation.resize(n, f64::NAN);
+        let v = increment.fixed_rows::<3>(0).into_owned();
+        let w = increment.fixed_rows::<3>(3).into_owned();
+        let (vn, wn) = (v.norm(), w.norm());
+        let finite = tool.is_finite() && vn.is_finite() && wn.is_finite();
+        // `>=` and `> 0` so that a zero threshold still leaves a zero increment missing.
+        let has_v = finite && vn >= self.config.min_translation_m && vn > 0.0;
+        let has_w = finite && wn >= self.min_rotation_rad && wn > 0.0;
+        for ((pose, tc), rc) in self
+            .targets
+            .iter()
+            .zip(out.translation.iter_mut())
+            .zip(out.rotation.iter_mut())
+        {
+            *tc = f64::NAN;
+            *rc = f64::NAN;
+            if !(has_v || has_w) {
+                continue;
+            }
+            let dirs = desired_directions(tool, pose);
+            if has_v {
+                if let Some(k) = dirs.translation {
+                    *tc = (v.dot(&k) / vn).clamp(-1.0, 1.0);
+                }
+            }
+            if has_w {
+                if let Some(k) = dirs.rotation {
+                    *rc = (w.dot(&k) / wn).clamp(-1.0, 1.0);
+                }
+            }
+        }
+    }
+
+    /// Object `object`'s observation from a tick's cosines, written into `out` (resized to
+    /// `2 K`): the `K` mapped translation cosines, then the `K` mapped rotation cosines, NaN
+    /// where missing. Returns the number of present values.
+    pub fn observation(&self, cosines: &Cosines, object: usize, out: &mut Vec<f64>) -> usize {
+        let range = self.object_targets(object);
+        out.clear();
+        let map = self.config.map;
+        let (t, r) = (
+            cosines.translation.get(range.clone()).unwrap_or(&[]),
+            cosines.rotation.get(range).unwrap_or(&[]),
+        );
+        out.extend(t.iter().chain(r).map(|&c| map.apply(c)));
+        out.iter().filter(|x| !x.is_nan()).count()
+    }
+}

@@ -1,0 +1,290 @@
+//! Model files: one HMM per shape class, with the features they were trained on.
+//!
+//! A model file is JSON (`*.json`):
+//! ```json
+//! {
+//!   "format_version": 1,
+//!   "features": {"map": "deviation", "min_translation_m": 5e-5, "min_rotation_deg": 0.05},
+//!   "shapes": {
+//!     "sphere": {
+//!       "grasps": ["top", "side"],
+//!       "startprob": [0.5, 0.5],
+//!       "transmat": [[0.95, 0.05], [0.05, 0.95]],
+//!       "rates": [[8.0, 1.0, 8.0, 1.0], [1.0, 8.0, 1.0, 8.0]]
+//!     }
+//!   },
+//!   "provenance": {"sequences": 40, "ticks": 12000, "seed": 7}
+//! }
+//! ```
+//! Per shape class: the grasp names in state order (they must be the scene's grasp names of
+//! that class, in the same order), the initial distribution, the transition matrix, and per
+//! state the truncated-exponential rate of each of the `2 K` feature dimensions (the `K`
+//! translation features, then the `K` rotation features; [`crate::intent::features`]) on
+//! `[0, upper]` of the feature map. The feature map and its noise thresholds are one setting
+//! for the whole file, not per class: the recogniser compares objects of different classes,
+//! which is only meaningful on the same features. `provenance` is free-form: what the models
+//! were trained on. Unknown keys are errors.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use super::{FeatureConfig, FeatureMap, Hmm, IntentError, TruncatedExponential};
+use crate::scene::{Scene, ShapeClass};
+
+/// The model file format this program reads and writes.
+pub const MODEL_FORMAT_VERSION: u64 = 1;
+
+/// One shape class's model as written in a file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShapeModelFile {
+    /// The grasp names, one per state.
+    pub grasps: Vec<String>,
+    /// The initial distribution over grasps.
+    pub startprob: Vec<f64>,
+    /// The transition matrix.
+    pub transmat: Vec<Vec<f64>>,
+    /// Per state, the rate of each of the `2 K` feature dimensions.
+    pub rates: Vec<Vec<f64>>,
+}
+
+/// A model file as written.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelFile {
+    /// [`MODEL_FORMAT_VERSION`].
+    pub format_version: u64,
+    /// The feature map and noise thresholds the models were trained on.
+    pub features: FeatureConfig,
+    /// One model per shape class.
+    pub shapes: BTreeMap<ShapeClass, ShapeModelFile>,
+    /// What the models were trained on (free-form).
+    #[serde(default)]
+    pub provenance: serde_json::Value,
+}
+
+/// One shape class's HMM: states are the class's grasps, observations the `2 K` features.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShapeModel {
+    grasps: Vec<String>,
+    hmm: Hmm<TruncatedExponential>,
+}
+
+impl ShapeModel {
+    /// A model from its parts; the rates are on `[0, map.upper()]`.
+    pub fn new(
+        class: ShapeClass,
+        grasps: Vec<String>,
+        startprob: &[f64],
+        transmat: &[Vec<f64>],
+        rates: &[Vec<f64>],
+        map: FeatureMap,
+    ) -> Result<Self, IntentError> {
+        let model = |error| IntentError::Model {
+            class: class.name(),
+            error,
+        };
+        let emission = TruncatedExponential::new(rates, map.upper()).map_err(model)?;
+        let hmm = Hmm::new(startprob, transmat, emission).map_err(model)?;
+        let k = hmm.n_states();
+        if grasps.len() != k {
+            return Err(IntentError::GraspCount {
+                class: class.name(),
+                expected: k,
+                got: grasps.len(),
+            });
+        }
+        if hmm.emission().rates().first().map_or(0, Vec::len) != 2 * k {
+            return Err(model(super::HmmError::WrongLength {
+                at: super::Location::field("rates").child(0),
+                what: "entries (2 per grasp)",
+                expected: 2 * k,
+                got: hmm.emission().rates().first().map_or(0, Vec::len),
+            }));
+        }
+        Ok(Self { grasps, hmm })
+    }
+
+    /// The grasp names, in state order.
+    pub fn grasps(&self) -> &[String] {
+        &self.grasps
+    }
+
+    /// The number of grasps (states).
+    pub fn n_grasps(&self) -> usize {
+        self.grasps.len()
+    }
+
+    /// The HMM.
+    pub fn hmm(&self) -> &Hmm<TruncatedExponential> {
+        &self.hmm
+    }
+
+    fn to_file(&self) -> ShapeModelFile {
+        ShapeModelFile {
+            grasps: self.grasps.clone(),
+            startprob: self.hmm.startprob().to_vec(),
+            transmat: self.hmm.transmat(),
+            rates: self.hmm.emission().rates(),
+        }
+    }
+}
+
+/// A checked set of per-shape models with their feature settings: what a model file holds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelBank {
+    features: FeatureConfig,
+    shapes: BTreeMap<ShapeClass, ShapeModel>,
+    provenance: serde_json::Value,
+}
+
+#[derive(Deserialize)]
+struct VersionProbe {
+    format_version: Option<u64>,
+}
+
+fn syntax(e: &serde_json::Error) -> IntentError {
+    IntentError::ModelSyntax {
+        line: e.line(),
+        column: e.column(),
+        message: e.to_string(),
+    }
+}
+
+impl ModelBank {
+    /// A bank from its models; every model's rates must be on the feature map's range.
+    pub fn new(
+        features: FeatureConfig,
+        shapes: BTreeMap<ShapeClass, ShapeModel>,
+        provenance: serde_json::Value,
+    ) -> Result<Self, IntentError> {
+        features.validate()?;
+        for (class, m) in &shapes {
+            let upper = m.hmm.emission().upper();
+            if upper != features.map.upper() {
+                return Err(IntentError::Model {
+                    class: class.name(),
+                    error: super::HmmError::InvalidParameter {
+                        at: super::Location::field("upper"),
+                        value: upper,
+                        expected: "the feature map's upper end",
+                    },
+                });
+            }
+        }
+        Ok(Self {
+            features,
+            shapes,
+            provenance,
+        })
+    }
+
+    /// A bank from a model file's contents, checked (format version first).
+    pub fn from_file(file: ModelFile) -> Result<Self, IntentError> {
+        if file.format_version != MODEL_FORMAT_VERSION {
+            return Err(IntentError::FormatVersion {
+                found: file.format_version,
+                expected: MODEL_FORMAT_VERSION,
+            });
+        }
+        let mut shapes = BTreeMap::new();
+        for (class, m) in file.shapes {
+            let model = ShapeModel::new(
+                class,
+                m.grasps,
+                &m.startprob,
+                &m.transmat,
+                &m.rates,
+                file.features.map,
+            )?;
+            shapes.insert(class, model);
+        }
+        Self::new(file.features, shapes, file.provenance)
+    }
+
+    /// Reads a model file's JSON text. A file of another format version is rejected before
+    /// anything else in it is read.
+    pub fn from_json_str(text: &str) -> Result<Self, IntentError> {
+        let probe: VersionProbe = serde_json::from_str(text).map_err(|e| syntax(&e))?;
+        if let Some(found) = probe.format_version {
+            if found != MODEL_FORMAT_VERSION {
+                return Err(IntentError::FormatVersion {
+                    found,
+                    expected: MODEL_FORMAT_VERSION,
+                });
+            }
+        }
+        let file: ModelFile = serde_json::from_str(text).map_err(|e| syntax(&e))?;
+        Self::from_file(file)
+    }
+
+    /// Reads a model file and checks it against a scene ([`ModelBank::check_scene`]).
+    pub fn from_json_str_for_scene(text: &str, scene: &Scene) -> Result<Self, IntentError> {
+        let bank = Self::from_json_str(text)?;
+        bank.check_scene(scene)?;
+        Ok(bank)
+    }
+
+    /// The file contents.
+    pub fn to_file(&self) -> ModelFile {
+        ModelFile {
+            format_version: MODEL_FORMAT_VERSION,
+            features: self.features,
+            shapes: self.shapes.iter().map(|(c, m)| (*c, m.to_file())).collect(),
+            provenance: self.provenance.clone(),
+        }
+    }
+
+    /// The model file's JSON text (pretty-printed, ending in a newline).
+    pub fn to_json_string(&self) -> String {
+        let mut s = serde_json::to_string_pretty(&self.to_file()).unwrap_or_default();
+        s.push('\n');
+        s
+    }
+
+    /// The feature settings.
+    pub fn features(&self) -> &FeatureConfig {
+        &self.features
+    }
+
+    /// The model of a shape class, if the bank has one.
+    pub fn shape(&self, class: ShapeClass) -> Option<&ShapeModel> {
+        self.shapes.get(&class)
+    }
+
+    /// The shape classes the bank has models for.
+    pub fn classes(&self) -> Vec<ShapeClass> {
+        self.shapes.keys().copied().collect()
+    }
+
+    /// What the models were trained on.
+    pub fn provenance(&self) -> &serde_json::Value {
+        &self.provenance
+    }
+
+    /// Checks that every object of the scene has a model of its shape class whose grasp names
+    /// are the object's, in order.
+    pub fn check_scene(&self, scene: &Scene) -> Result<(), IntentError> {
+        for o in &scene.objects {
+            let class = o.shape.class();
+            let Some(m) = self.shapes.get(&class) else {
+                return Err(IntentError::MissingModel {
+                    object: o.id.clone(),
+                    class: class.name(),
+                    available: self.shapes.keys().map(ShapeClass::name).collect(),
+                });
+            };
+            let names: Vec<String> = o.grasps.iter().map(|g| g.name.clone()).collect();
+            if names != m.grasps {
+                return Err(IntentError::GraspMismatch {
+                    class: class.name(),
+                    object: o.id.clone(),
+                    model: m.grasps.clone(),
+                    scene: names,
+                });
+            }
+        }
+        Ok(())
+    }
+}

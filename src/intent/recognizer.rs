@@ -1,0 +1,501 @@
+//! The two recognisers, one tick at a time: the HMM bank (SPEC section 7) and the
+//! maximum-projection baseline (SPEC section 8), behind one trait.
+//!
+//! Both report a [`Recognition`]: the recognised target (object, grasp) or none, a score for
+//! every scene target in [`crate::scene::Scene::targets`] order, and whether the answer is
+//! confident. Both take the slave increment and the tool pose in the arm's base frame.
+//!
+//! # The HMM recogniser
+//! One HMM per shape class (states: that class's grasps); one online forward filter and one
+//! online Viterbi decoder per scene object, fed that object's `2 K` features. The object is the
+//! one with the best score, the grasp that object's current Viterbi end state, and the posterior
+//! over all targets is `P(object) P(grasp | object)` with `P(object)` the softmax of the
+//! objects' scores and `P(grasp | object)` the object's filtered state distribution.
+//!
+//! **Memory (assumed).** The score forgets: [`Memory::Forgetting`] with factor 0.98 by default,
+//! a memory of about 50 ticks (0.5 s at 100 Hz), so a change of mind shows within about half a
+//! second. A tick on which both channels are missing changes nothing: the recogniser keeps its
+//! answer through a pause.
+//!
+//! **Fairness between objects.** Log-likelihoods of objects with different numbers of grasps
+//! are not comparable as they stand: a cylinder with four grasps scores eight feature
+//! dimensions, a sphere with two only four. The default, [`Fairness::PerGraspRatio`], scores each
+//! object by the log-likelihood **ratio against a null model of undirected motion**, divided
+//! by its number of grasps:
+//! - the ratio: under undirected motion the cosine between the increment and any fixed
+//!   reference is uniform on `[-1, 1]`, so every feature has the null density `1 / upper`
+//!   ([`super::FeatureMap::null_log_density`]: `-ln 2` per present `deviation` value). Each tick's
+//!   emission log-likelihoods are shifted by `-(present dims) * null_log_density`, which moves
+//!   no filtered probability and no Viterbi state, and makes the filter's score the log ratio.
+//!   An uninformative dimension (a model density near the null's) then contributes about 0
+//!   instead of `ln(density)` per dimension, which is what penalises (or rewards) long
+//!   vectors in a raw comparison. Equivalently, hypothesis "object `o`" explains every
+//!   object's features, `o`'s by its model and the others' by the null, so all hypotheses
+//!   explain the same numbers.
+//! - per grasp: the `K` translation cosines of one object are nearly one measurement (its
+//!   grasps lie close together, seen from the tool), and the product over dimensions counts
+//!   that measurement `K` times. Dividing the ratio by `K` counts each channel once per
+//!   object whatever its number of grasps, so a cylinder's extra grasps do not multiply its
+//!   evidence.
+//!
+//! [`Fairness::NullRatio`] keeps the plain ratio and [`Fairness::Raw`] the uncorrected
+//! log-likelihood (for comparison; the test `tests/recognizer_fairness.rs` shows it fail).
+//!
+//! `confident` holds once at least `min_informative_ticks` ticks carried a feature and the
+//! recognised target's posterior is at least `confidence`.
+//!
+//! # The maximum-projection recogniser
+//! Every tick, every target: score = translation cosine + rotation cosine, a missing channel
+//! contributing 0 **(assumed)**; the recognised target is the argmax (the first on a tie). No
+//! memory and no smoothing. On a tick where both channels are missing it reports **none**
+//! (scores all 0, not confident): it keeps nothing from earlier ticks. Otherwise it is always
+//! `confident`: it has no other notion of confidence.
+
+use serde::{Deserialize, Serialize};
+
+use super::{
+    Cosines, Emission, FeatureConfig, FeatureExtractor, IntentError, Memory, ModelBank,
+    OnlineForward, OnlineViterbi,
+};
+use crate::kinematics::{Pose, Twist};
+use crate::scene::Scene;
+
+/// One target of a scene by index: object, and grasp within the object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct TargetIndex {
+    /// The object's index in the scene.
+    pub object: usize,
+    /// The grasp's index in the object's grasps.
+    pub grasp: usize,
+}
+
+/// A recogniser's answer after a tick.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recognition {
+    /// The recognised target, or none.
+    pub target: Option<TargetIndex>,
+    /// The recognised target's position in the target list, or none.
+    pub target_position: Option<usize>,
+    /// One value per scene target, in target order: the posterior probability (HMM; sums to
+    /// 1) or the score, translation cosine + rotation cosine (maximum projection).
+    pub scores: Vec<f64>,
+    /// Whether the answer is confident enough to act on.
+    pub confident: bool,
+}
+
+impl Recognition {
+    fn none(n_targets: usize, fill: f64) -> Self {
+        Self {
+            target: None,
+            target_position: None,
+            scores: vec![fill; n_targets],
+            confident: false,
+        }
+    }
+}
+
+/// A per-tick intention recogniser.
+pub trait Recognizer {
+    /// The recogniser's name (`hmm`, `max-projection`).
+    fn name(&self) -> &'static str;
+
+    /// Forgets every tick: back to no answer.
+    fn reset(&mut self);
+
+    /// One tick: the slave increment `[v; w]` and the tool pose, both in the arm's base frame.
+    fn update(&mut self, tool: &Pose, increment: &Twist) -> &Recognition;
+
+    /// One tick from cosines already computed (by an extractor with the same targets and
+    /// thresholds, so one computation can feed both recognisers). Cosines for a different
+    /// number of targets are ignored: the answer stays as it was.
+    fn update_cosines(&mut self, cosines: &Cosines) -> &Recognition;
+
+    /// The answer after the last tick.
+    fn recognition(&self) -> &Recognition;
+
+    /// The feature extractor (targets, thresholds).
+    fn extractor(&self) -> &FeatureExtractor;
+}
+
+/// How the HMM recogniser makes objects with different numbers of grasps comparable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Fairness {
+    /// The log-likelihood ratio against undirected motion, divided by the object's number of
+    /// grasps (the default).
+    #[default]
+    PerGraspRatio,
+    /// The log-likelihood ratio against undirected motion.
+    NullRatio,
+    /// The raw log-likelihood (not comparable between shapes; for comparison only).
+    Raw,
+}
+
+/// Settings of the HMM recogniser.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HmmRecognizerConfig {
+    /// The score's memory (default forgetting with factor 0.98 **(assumed)**).
+    pub memory: Memory,
+    /// How objects are compared.
+    pub fairness: Fairness,
+    /// The posterior the recognised target needs to be confident (default 0.6 **(assumed)**).
+    pub confidence: f64,
+    /// Ticks carrying a feature before an answer can be confident (default 10, 0.1 s at 100
+    /// Hz **(assumed)**).
+    pub min_informative_ticks: usize,
+}
+
+impl Default for HmmRecognizerConfig {
+    fn default() -> Self {
+        Self {
+            memory: Memory::Forgetting { factor: 0.98 },
+            fairness: Fairness::PerGraspRatio,
+            confidence: 0.6,
+            min_informative_ticks: 10,
+        }
+    }
+}
+
+impl HmmRecognizerConfig {
+    /// Checks the confidence threshold (the memory is checked by the filters).
+    pub fn validate(&self) -> Result<(), IntentError> {
+        if !(self.confidence.is_finite() && (0.0..=1.0).contains(&self.confidence)) {
+            return Err(IntentError::InvalidConfig {
+                field: "confidence",
+                value: self.confidence,
+                expected: "a probability in [0, 1]",
+            });
+        }
+        Ok(())
+    }
+}
+
+#[derive(Debug, Clone)]
+struct ObjectTrack {
+    model: usize,
+    n_grasps: usize,
+    forward: OnlineForward,
+    viterbi: OnlineViterbi,
+    obs: Vec<f64>,
+    log_em: Vec<f64>,
+    score: f64,
+}
+
+/// The HMM recogniser: one HMM per shape class, one online filter and decoder per object.
+#[derive(Debug, Clone)]
+pub struct HmmRecognizer {
+    extractor: FeatureExtractor,
+    config: HmmRecognizerConfig,
+    models: Vec<super::Hmm<super::TruncatedExponential>>,
+    objects: Vec<ObjectTrack>,
+    cosines: Cosines,
+    informative: usize,
+    null_log_density: f64,
+    out: Recognition,
+}
+
+impl HmmRecognizer {
+    /// A recogniser for `scene` with the models of `bank` (checked against the scene's grasps).
+    pub fn new(
+        bank: &ModelBank,
+        scene: &Scene,
+        config: HmmRecognizerConfig,
+    ) -> Result<Self, IntentError> {
+        config.validate()?;
+        bank.check_scene(scene)?;
+        let targets = scene.targets();
+        let extractor = FeatureExtractor::new(*bank.features(), &targets)?;
+        let classes = bank.classes();
+        let models: Vec<_> = classes
+            .iter()
+            .filter_map(|c| bank.shape(*c).map(|m| m.hmm().clone()))
+            .collect();
+        let mut objects = Vec::with_capacity(scene.objects.len());
+        for o in &scene.objects {
+            let class = o.shape.class();
+            let model = classes.iter().position(|c| *c == class).ok_or_else(|| {
+                IntentError::MissingModel {
+                    object: o.id.clone(),
+                    class: class.name(),
+                    available: classes.iter().map(|c| c.name()).collect(),
+                }
+            })?;
+            let hmm = &models[model];
+            let err = |error| IntentError::Model {
+                class: class.name(),
+                error,
+            };
+            let k = hmm.n_states();
+            objects.push(ObjectTrack {
+                model,
+                n_grasps: k,
+                forward: OnlineForward::for_model(hmm, config.memory).map_err(err)?,
+                viterbi: OnlineViterbi::for_model(hmm).map_err(err)?,
+                obs: Vec::with_capacity(2 * k),
+                log_em: vec![0.0; k],
+                score: 0.0,
+            });
+        }
+        let n = extractor.n_targets();
+        let mut r = Self {
+            null_log_density: bank.features().map.null_log_density(),
+            extractor,
+            config,
+            models,
+            objects,
+            cosines: Cosines::missing(n),
+            informative: 0,
+            out: Recognition::none(n, 0.0),
+        };
+        r.reset();
+        Ok(r)
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &HmmRecognizerConfig {
+        &self.config
+    }
+
+    /// Each object's current score (log-likelihood ratio per grasp, by default), in scene order.
+    pub fn object_scores(&self) -> impl Iterator<Item = f64> + '_ {
+        self.objects.iter().map(|o| o.score)
+    }
+
+    /// The number of ticks so far that carried a feature.
+    pub fn informative_ticks(&self) -> usize {
+        self.informative
+    }
+
+    fn uniform_prior(&mut self) {
+        let n_obj = self.objects.len().max(1) as f64;
+        for (o, track) in self.objects.iter().enumerate() {
+            let range = self.extractor.object_targets(o);
+            let p = 1.0 / (n_obj * track.n_grasps.max(1) as f64);
+            for s in self.out.scores.get_mut(range).unwrap_or(&mut []) {
+                *s = p;
+            }
+        }
+    }
+
+    fn step(&mut self) {
+        let mut any = false;
+        for (o, track) in self.objects.iter_mut().enumerate() {
+            let present = self.extractor.observation(&self.cosines, o, &mut track.obs);
+            if present == 0 {
+                continue;
+            }
+            let Some(hmm) = self.models.get(track.model) else {
+                continue;
+            };
+            let (shift, divisor) = match self.config.fairness {
+                Fairness::Raw => (0.0, 1.0),
+                Fairness::NullRatio => (present as f64 * self.null_log_density, 1.0),
+                Fairness::PerGraspRatio => (
+                    present as f64 * self.null_log_density,
+                    track.n_grasps.max(1) as f64,
+                ),
+            };
+            if hmm.emission().check_observation(&track.obs).is_err() {
+                continue;
+            }
+            for (s, slot) in track.log_em.iter_mut().enumerate() {
+                *slot = hmm.emission().log_likelihood(s, &track.obs) - shift;
+            }
+            if track
+                .forward
+                .update_log_emissions(hmm, &track.log_em)
+                .is_err()
+            {
+                continue;
+            }
+            let _ = track.viterbi.update_log_emissions(hmm, &track.log_em);
+            track.score = track.forward.log_likelihood() / divisor;
+            any = true;
+        }
+        if !any {
+            return;
+        }
+        self.informative += 1;
+        // P(object) by softmax of the scores; objects not yet updated count as score 0.
+        let max = self
+            .objects
+            .iter()
+            .map(|t| t.score)
+            .fold(f64::NEG_INFINITY, f64::max);
+        if !max.is_finite() {
+            self.uniform_prior();
+            self.out.target = None;
+            self.out.target_position = None;
+            self.out.confident = false;
+            return;
+        }
+        let total: f64 = self.objects.iter().map(|t| (t.score - max).exp()).sum();
+        let mut best: Option<(usize, f64)> = None;
+        for (o, track) in self.objects.iter().enumerate() {
+            let p_obj = (track.score - max).exp() / total;
+            let range = self.extractor.object_targets(o);
+            let filtered = track.forward.filtered_log();
+            for (g, s) in self
+                .out
+                .scores
+                .get_mut(range)
+                .unwrap_or(&mut [])
+                .iter_mut()
+                .enumerate()
+            {
+                let p_g = match filtered {
+                    Some(f) => f.get(g).map_or(0.0, |x| x.exp()),
+                    None => 1.0 / track.n_grasps.max(1) as f64,
+                };
+                *s = p_obj * p_g;
+            }
+            if best.is_none_or(|(_, b)| track.score > b) {
+                best = Some((o, track.score));
+            }
+        }
+        let target = best.map(|(o, _)| {
+            let grasp = self.objects[o].viterbi.best_state().unwrap_or(0);
+            TargetIndex { object: o, grasp }
+        });
+        let position = target.map(|t| self.extractor.object_targets(t.object).start + t.grasp);
+        let mass = position
+            .and_then(|p| self.out.scores.get(p))
+            .copied()
+            .unwrap_or(0.0);
+        self.out.target = target;
+        self.out.target_position = position;
+        self.out.confident =
+            self.informative >= self.config.min_informative_ticks && mass >= self.config.confidence;
+    }
+}
+
+impl Recognizer for HmmRecognizer {
+    fn name(&self) -> &'static str {
+        "hmm"
+    }
+
+    fn reset(&mut self) {
+        for t in &mut self.objects {
+            t.forward.reset();
+            t.viterbi.reset();
+            t.score = 0.0;
+        }
+        self.informative = 0;
+        self.out.target = None;
+        self.out.target_position = None;
+        self.out.confident = false;
+        self.uniform_prior();
+    }
+
+    fn update(&mut self, tool: &Pose, increment: &Twist) -> &Recognition {
+        self.extractor.cosines(tool, increment, &mut self.cosines);
+        self.step();
+        &self.out
+    }
+
+    fn update_cosines(&mut self, cosines: &Cosines) -> &Recognition {
+        if cosines.len() == self.cosines.len() {
+            self.cosines.clone_from(cosines);
+            self.step();
+        }
+        &self.out
+    }
+
+    fn recognition(&self) -> &Recognition {
+        &self.out
+    }
+
+    fn extractor(&self) -> &FeatureExtractor {
+        &self.extractor
+    }
+}
+
+/// The maximum-projection baseline: per tick, the argmax over targets of translation cosine +
+/// rotation cosine; no memory.
+#[derive(Debug, Clone)]
+pub struct MaxProjection {
+    extractor: FeatureExtractor,
+    cosines: Cosines,
+    out: Recognition,
+}
+
+impl MaxProjection {
+    /// The baseline for `scene`'s targets with the given noise thresholds (the map is unused).
+    pub fn new(features: FeatureConfig, scene: &Scene) -> Result<Self, IntentError> {
+        let extractor = FeatureExtractor::new(features, &scene.targets())?;
+        let n = extractor.n_targets();
+        Ok(Self {
+            extractor,
+            cosines: Cosines::missing(n),
+            out: Recognition::none(n, 0.0),
+        })
+    }
+
+    fn step(&mut self) {
+        let mut best: Option<(usize, f64)> = None;
+        let mut any = false;
+        for (i, ((s, &t), &r)) in self
+            .out
+            .scores
+            .iter_mut()
+            .zip(&self.cosines.translation)
+            .zip(&self.cosines.rotation)
+            .enumerate()
+        {
+            any |= !(t.is_nan() && r.is_nan());
+            let zero_if_missing = |c: f64| if c.is_nan() { 0.0 } else { c };
+            *s = zero_if_missing(t) + zero_if_missing(r);
+            if best.is_none_or(|(_, b)| *s > b) {
+                best = Some((i, *s));
+            }
+        }
+        let position = if any { best.map(|(i, _)| i) } else { None };
+        self.out.target_position = position;
+        self.out.target = position.and_then(|p| {
+            (0..self.extractor.n_objects()).find_map(|o| {
+                let r = self.extractor.object_targets(o);
+                r.contains(&p).then(|| TargetIndex {
+                    object: o,
+                    grasp: p - r.start,
+                })
+            })
+        });
+        self.out.confident = self.out.target.is_some();
+    }
+}
+
+impl Recognizer for MaxProjection {
+    fn name(&self) -> &'static str {
+        "max-projection"
+    }
+
+    fn reset(&mut self) {
+        self.out.scores.iter_mut().for_each(|s| *s = 0.0);
+        self.out.target = None;
+        self.out.target_position = None;
+        self.out.confident = false;
+    }
+
+    fn update(&mut self, tool: &Pose, increment: &Twist) -> &Recognition {
+        self.extractor.cosines(tool, increment, &mut self.cosines);
+        self.step();
+        &self.out
+    }
+
+    fn update_cosines(&mut self, cosines: &Cosines) -> &Recognition {
+        if cosines.len() == self.cosines.len() {
+            self.cosines.clone_from(cosines);
+            self.step();
+        }
+        &self.out
+    }
+
+    fn recognition(&self) -> &Recognition {
+        &self.out
+    }
+
+    fn extractor(&self) -> &FeatureExtractor {
+        &self.extractor
+    }
+}

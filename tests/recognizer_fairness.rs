@@ -1,0 +1,131 @@
+//! The HMM recogniser compares objects with different numbers of grasps fairly: motion aimed
+//! at a sphere's grasp (two grasps, four features) is recognised as the sphere although a
+//! cylinder just behind it (four grasps, eight features) has the larger raw log-likelihood,
+//! and motion aimed at the cylinder's grasp is recognised as the cylinder. The raw comparison
+//! ([`Fairness::Raw`]) gets the first case wrong, so the test has teeth.
+
+mod common;
+
+use intent_teleop::intent::{
+    Cosines, Fairness, HmmRecognizer, HmmRecognizerConfig, Recognizer, TargetIndex,
+};
+
+/// Targets: C1/top, C1/side-60, C1/side0, C1/side+60, B1/top, B1/side. Deviations `1 - c`.
+fn cosines(translation_dev: [f64; 6], rotation_dev: [f64; 6]) -> Cosines {
+    Cosines {
+        translation: translation_dev.iter().map(|d| 1.0 - d).collect(),
+        rotation: rotation_dev.iter().map(|d| 1.0 - d).collect(),
+    }
+}
+
+/// Aimed at B1/top exactly; C1 lies almost on the same line, turned a little away.
+fn aimed_at_sphere() -> Cosines {
+    cosines(
+        [0.03, 0.03, 0.03, 0.03, 0.0, 0.02],
+        [0.3, 0.4, 0.5, 0.6, 0.0, 0.7],
+    )
+}
+
+/// Aimed at C1/side0 exactly; B1 somewhat off.
+fn aimed_at_cylinder() -> Cosines {
+    cosines(
+        [0.01, 0.01, 0.0, 0.01, 0.05, 0.05],
+        [0.5, 0.5, 0.0, 0.5, 0.4, 0.6],
+    )
+}
+
+fn run(fairness: Fairness, c: &Cosines, ticks: usize) -> HmmRecognizer {
+    let scene = common::cylinder_sphere_scene();
+    let config = HmmRecognizerConfig {
+        fairness,
+        ..HmmRecognizerConfig::default()
+    };
+    let mut r = HmmRecognizer::new(&common::sticky_bank(6.0, 1.0), &scene, config).unwrap();
+    for _ in 0..ticks {
+        r.update_cosines(c);
+    }
+    r
+}
+
+#[test]
+fn the_raw_comparison_prefers_the_longer_vector() {
+    let r = run(Fairness::Raw, &aimed_at_sphere(), 40);
+    assert_eq!(r.recognition().target.map(|t| t.object), Some(0));
+    let r = run(Fairness::NullRatio, &aimed_at_sphere(), 40);
+    assert_eq!(
+        r.recognition().target.map(|t| t.object),
+        Some(0),
+        "the plain ratio adds ln 2 per dimension, so it favours the longer vector too"
+    );
+}
+
+#[test]
+fn motion_aimed_at_the_sphere_is_the_sphere() {
+    let r = run(Fairness::default(), &aimed_at_sphere(), 40);
+    let rec = r.recognition();
+    assert_eq!(
+        rec.target,
+        Some(TargetIndex {
+            object: 1,
+            grasp: 0
+        })
+    );
+    assert_eq!(rec.target_position, Some(4));
+    assert!(rec.confident, "{rec:?}");
+    let sum: f64 = rec.scores.iter().sum();
+    assert!((sum - 1.0).abs() < 1e-12, "{sum}");
+}
+
+#[test]
+fn motion_aimed_at_the_cylinder_is_the_cylinder() {
+    let r = run(Fairness::default(), &aimed_at_cylinder(), 40);
+    let rec = r.recognition();
+    assert_eq!(
+        rec.target,
+        Some(TargetIndex {
+            object: 0,
+            grasp: 2
+        })
+    );
+    assert!(rec.confident, "{rec:?}");
+}
+
+#[test]
+fn a_change_of_mind_is_followed() {
+    let scene = common::cylinder_sphere_scene();
+    let mut r = HmmRecognizer::new(
+        &common::sticky_bank(6.0, 1.0),
+        &scene,
+        HmmRecognizerConfig::default(),
+    )
+    .unwrap();
+    for _ in 0..200 {
+        r.update_cosines(&aimed_at_cylinder());
+    }
+    assert_eq!(r.recognition().target.map(|t| t.object), Some(0));
+    for _ in 0..100 {
+        r.update_cosines(&aimed_at_sphere());
+    }
+    assert_eq!(
+        r.recognition().target,
+        Some(TargetIndex {
+            object: 1,
+            grasp: 0
+        })
+    );
+}
+
+#[test]
+fn not_confident_before_the_minimum_ticks_nor_on_missing_ticks() {
+    let r = run(Fairness::default(), &aimed_at_sphere(), 3);
+    assert!(!r.recognition().confident);
+    let mut r = run(Fairness::default(), &aimed_at_sphere(), 40);
+    let before = r.recognition().clone();
+    // A tick with both channels missing changes nothing.
+    r.update_cosines(&Cosines::missing(6));
+    assert_eq!(r.recognition(), &before);
+    assert_eq!(r.informative_ticks(), 40);
+    r.reset();
+    assert_eq!(r.recognition().target, None);
+    assert!(!r.recognition().confident);
+}
