@@ -217,6 +217,194 @@ impl Workload for PhysicsStep {
     }
 }
 
+/// Six objects with four grasps each (three cylinders: top and three sides; three boxes: top,
+/// front, left and right), for the recogniser workload.
+pub const SIX_BY_FOUR_SCENE_TOML: &str = r#"
+name = "six-by-four"
+description = "three cylinders and three boxes, four grasps each"
+
+[arm]
+urdf = "robots/wmra7.urdf"
+base_link = "base_link"
+tip_link = "tool"
+home_deg = [184.2, 40.0, 62.8, -95.1, -0.5, 61.5, -18.7]
+mount = { xyz = [0.0, 0.0, 0.95], rpy_deg = [0.0, 0.0, 0.0] }
+
+[table]
+centre = [0.658, 0.469]
+height = 0.601
+size = [0.453, 0.616, 0.04]
+
+[grasps]
+standoff_m = 0.04
+cylinder_side_deg = [-60.0, 0.0, 60.0]
+side_tilt_deg = 30.0
+box_faces = ["front", "left", "right"]
+
+[[objects]]
+id = "C1"
+shape = "cylinder"
+radius = 0.035
+height = 0.14
+position = [0.55, 0.28]
+yaw_deg = -17.8
+mass = 0.30
+
+[[objects]]
+id = "P1"
+shape = "box"
+size = [0.06, 0.08, 0.10]
+position = [0.55, 0.47]
+yaw_deg = -31.6
+mass = 0.35
+
+[[objects]]
+id = "C2"
+shape = "cylinder"
+radius = 0.03
+height = 0.12
+position = [0.55, 0.66]
+yaw_deg = 10.0
+mass = 0.30
+
+[[objects]]
+id = "P2"
+shape = "box"
+size = [0.06, 0.06, 0.12]
+position = [0.75, 0.28]
+yaw_deg = -15.4
+mass = 0.30
+
+[[objects]]
+id = "C3"
+shape = "cylinder"
+radius = 0.04
+height = 0.16
+position = [0.75, 0.47]
+yaw_deg = 25.0
+mass = 0.30
+
+[[objects]]
+id = "P3"
+shape = "box"
+size = [0.05, 0.07, 0.09]
+position = [0.75, 0.66]
+yaw_deg = 5.0
+mass = 0.30
+"#;
+
+/// A model bank for `scene` in which every state `s` of a shape with `K` grasps has rate 6 on
+/// every translation dimension and on its own rotation dimension and rate 1 on the other
+/// rotation dimensions: a stand-in for trained models, for timing.
+pub fn synthetic_model_bank(
+    scene: &crate::scene::Scene,
+) -> Result<crate::intent::ModelBank, crate::intent::IntentError> {
+    use crate::intent::{sticky_transmat, FeatureConfig, ModelBank, ShapeModel};
+    let features = FeatureConfig::default();
+    let mut shapes = std::collections::BTreeMap::new();
+    for o in &scene.objects {
+        let class = o.shape.class();
+        if shapes.contains_key(&class) {
+            continue;
+        }
+        let k = o.grasps.len();
+        let rates: Vec<Vec<f64>> = (0..k)
+            .map(|s| {
+                (0..2 * k)
+                    .map(|d| if d < k || d == k + s { 6.0 } else { 1.0 })
+                    .collect()
+            })
+            .collect();
+        let transmat = sticky_transmat(k, 0.95).map_err(|error| {
+            crate::intent::IntentError::TrainParameter {
+                class: class.name(),
+                error,
+            }
+        })?;
+        let model = ShapeModel::new(
+            class,
+            o.grasps.iter().map(|g| g.name.clone()).collect(),
+            &vec![1.0 / k.max(1) as f64; k],
+            &transmat,
+            &rates,
+            features.map,
+        )?;
+        shapes.insert(class, model);
+    }
+    ModelBank::new(features, shapes, serde_json::json!({"synthetic": true}))
+}
+
+/// One recognition tick of both recognisers (the HMM bank and maximum projection) for six
+/// objects with four grasps each: features to all 24 targets, six online forward and Viterbi
+/// updates, the posterior; on a seeded stream of tool poses and increments.
+pub struct RecognizerUpdate {
+    hmm: crate::intent::HmmRecognizer,
+    max_projection: crate::intent::MaxProjection,
+    tools: Vec<Pose>,
+    increments: Vec<Twist>,
+    i: usize,
+}
+
+impl RecognizerUpdate {
+    /// The workload, from `seed`.
+    pub fn new(seed: u64) -> Self {
+        use crate::intent::{HmmRecognizer, HmmRecognizerConfig, MaxProjection};
+        let scene = crate::scene::Scene::from_toml_str(SIX_BY_FOUR_SCENE_TOML)
+            .expect("the benchmark scene parses");
+        let bank = synthetic_model_bank(&scene).expect("the synthetic models are valid");
+        let hmm = HmmRecognizer::new(&bank, &scene, HmmRecognizerConfig::default())
+            .expect("the synthetic models fit the scene");
+        let max_projection =
+            MaxProjection::new(*bank.features(), &scene).expect("the scene has targets");
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let tools = (0..256)
+            .map(|_| {
+                let p = nalgebra::Vector3::new(
+                    rng.random_range(0.35..0.6),
+                    rng.random_range(0.2..0.7),
+                    rng.random_range(-0.25..0.0),
+                );
+                let r =
+                    nalgebra::Rotation3::from_scaled_axis(nalgebra::Vector3::from_fn(|_, _| {
+                        rng.random_range(-3.0..3.0)
+                    }));
+                Pose::new(r, p)
+            })
+            .collect();
+        let increments = (0..256)
+            .map(|_| {
+                Twist::from_fn(|r, _| if r < 3 { 1e-3 } else { 5e-3 } * rng.random_range(-1.0..1.0))
+            })
+            .collect();
+        Self {
+            hmm,
+            max_projection,
+            tools,
+            increments,
+            i: 0,
+        }
+    }
+}
+
+impl Workload for RecognizerUpdate {
+    fn name(&self) -> &'static str {
+        "recognizer_update"
+    }
+    fn target_ns(&self) -> f64 {
+        3000.0
+    }
+    #[inline]
+    fn run_once(&mut self) {
+        use crate::intent::Recognizer;
+        let k = self.i & 255;
+        self.i = self.i.wrapping_add(1);
+        let tool = black_box(&self.tools[k]);
+        let inc = black_box(&self.increments[k]);
+        black_box(self.hmm.update(tool, inc).target);
+        black_box(self.max_projection.update(tool, inc).target);
+    }
+}
+
 /// The median time of one operation of `w`, nanoseconds: batches of operations are timed for
 /// about `budget`, and the median over batches is taken.
 pub fn measure(w: &mut dyn Workload, budget: Duration) -> f64 {
@@ -248,5 +436,6 @@ pub fn all_workloads(seed: u64) -> Vec<Box<dyn Workload>> {
         Box::new(IkTick::new(seed)),
         Box::new(PipelineTick::new(seed)),
         Box::new(PhysicsStep::new()),
+        Box::new(RecognizerUpdate::new(seed)),
     ]
 }

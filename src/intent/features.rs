@@ -28,7 +28,11 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 
 use super::IntentError;
-use crate::kinematics::{desired_directions, Pose, Twist};
+use crate::kinematics::{desired_directions, rotation_increment, Pose, Twist};
+
+/// Below this distance (m) the tool is at a grasp position and has no reference translation
+/// (as [`desired_directions`]).
+const AT_GOAL: f64 = 1e-9;
 use crate::scene::Target;
 
 /// How a cosine becomes an observation.
@@ -260,14 +264,26 @@ impl FeatureExtractor {
             if !(has_v || has_w) {
                 continue;
             }
-            let dirs = desired_directions(tool, pose);
             if has_v {
-                if let Some(k) = dirs.translation {
-                    *tc = (v.dot(&k) / vn).clamp(-1.0, 1.0);
+                let d = pose.translation - tool.translation;
+                let dist = d.norm();
+                if dist > AT_GOAL {
+                    *tc = (v.dot(&d) / (vn * dist)).clamp(-1.0, 1.0);
                 }
             }
             if has_w {
-                if let Some(k) = dirs.rotation {
+                // Eqs 11-13's vector is the direction whenever it is clearly non-zero; near
+                // zero (aligned, or turned 180 degrees) `desired_directions` decides.
+                let r = rotation_increment(tool, pose);
+                let rn = r.norm();
+                let k = if rn > 1e-6 {
+                    Some(r / rn)
+                } else {
+                    desired_directions(tool, pose)
+                        .rotation
+                        .map(|k| k.into_inner())
+                };
+                if let Some(k) = k {
                     *rc = (w.dot(&k) / wn).clamp(-1.0, 1.0);
                 }
             }
