@@ -52,6 +52,7 @@ fn a_joint_driven_into_its_limit_stops_there() {
     let chain = dh.to_chain();
     let cfg = IkConfig {
         joint_limit_avoidance: false,
+        null_space_centring: 0.0,
         ..IkConfig::default()
     };
     let mut ik = VelocityIk::new(&chain, cfg).unwrap();

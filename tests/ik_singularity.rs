@@ -111,6 +111,7 @@ fn si_step_equals_the_lab_millimetre_computation() {
     let cfg = IkConfig {
         joint_limit_avoidance: true,
         dt_s: 10.0,
+        null_space_centring: 0.0,
         ..IkConfig::default()
     };
     let q = [0.6, 0.2, 0.1, 0.25, 0.1, 0.6, 0.0];

@@ -55,6 +55,13 @@ pub struct IkConfig {
     /// but since `w` of the weighted Jacobian is always the smaller, it damps earlier everywhere,
     /// and the lab's damping (uniform in millimetre units) all but stops rotation once it is on.
     pub weighted_manipulability: bool,
+    /// Self-motion towards mid-range **(assumed; the lab's controller had none)**: the
+    /// redundant seventh degree of freedom pulls each joint towards the middle of its range at
+    /// up to this fraction of its speed limit (at the limit; proportionally less nearer the
+    /// middle), projected into the null space of the weighted task so that the tool's motion is
+    /// unchanged; only on ticks with a commanded motion, so an idle arm stays still. Without it an operator's long reach drives joints into their limits, where
+    /// the weighted least norm can only stop them. 0 switches it off.
+    pub null_space_centring: f64,
 }
 
 impl Default for IkConfig {
@@ -65,6 +72,7 @@ impl Default for IkConfig {
             joint_limit_avoidance: true,
             dt_s: 0.01,
             weighted_manipulability: false,
+            null_space_centring: 0.1,
         }
     }
 }
@@ -89,6 +97,13 @@ impl IkConfig {
         }
         if !(self.dt_s > 0.0 && self.dt_s.is_finite()) {
             return Err(bad("dt_s", self.dt_s));
+        }
+        if !(0.0..=1.0).contains(&self.null_space_centring) {
+            return Err(KinematicsError::InvalidConfig {
+                field: "null_space_centring",
+                value: self.null_space_centring,
+                expected: "a fraction from 0 to 1",
+            });
         }
         Ok(())
     }
@@ -160,6 +175,8 @@ pub struct VelocityIk {
     winv: Vec<f64>,
     locked: Vec<bool>,
     fixed: Vec<f64>,
+    centre: Vec<f64>,
+    z: Vec<f64>,
 }
 
 impl VelocityIk {
@@ -175,6 +192,8 @@ impl VelocityIk {
             winv: vec![1.0; n],
             locked: vec![false; n],
             fixed: vec![0.0; n],
+            centre: vec![0.0; n],
+            z: vec![0.0; n],
         })
     }
 
@@ -266,6 +285,24 @@ impl VelocityIk {
         let k_lab = sr_damping(w_damping, self.config.w0_m3, self.config.k0_lab);
         let damping = damping_si(k_lab);
 
+        // The centring self-motion (zero for joints without finite limits), only while the tool
+        // is commanded to move: with no command the arm stays still.
+        let commanded = v.iter().any(|x| *x != 0.0);
+        for (i, joint) in chain.joints.iter().enumerate() {
+            let l = &joint.limits;
+            self.centre[i] = if commanded
+                && self.config.null_space_centring > 0.0
+                && l.is_bounded()
+                && l.upper > l.lower
+            {
+                let half = 0.5 * (l.upper - l.lower);
+                let off = ((q[i] - (l.lower + half)) / half).clamp(-1.0, 1.0);
+                -self.config.null_space_centring * off * l.velocity.min(1e3) * self.config.dt_s
+            } else {
+                0.0
+            };
+        }
+
         // Solve, shrink the whole step to the joint speeds (keeping the tool's direction of
         // motion), then hold at its limit any joint that would pass one and re-solve the rest
         // for what remains of the command.
@@ -278,7 +315,10 @@ impl VelocityIk {
                     v_rem -= col * self.fixed[i];
                 }
             }
-            solve_weighted(j, &self.winv, &damping, &v_rem, dq);
+            for (z, (c, locked)) in self.z.iter_mut().zip(self.centre.iter().zip(&self.locked)) {
+                *z = if *locked { 0.0 } else { *c };
+            }
+            solve_weighted(j, &self.winv, &damping, &v_rem, &self.z, dq);
             step_scale = 1.0;
             for (i, joint) in chain.joints.iter().enumerate() {
                 if self.locked[i] {
@@ -360,20 +400,28 @@ fn weighted_gram(
     a
 }
 
-/// `dq = W^-1 J^T (J W^-1 J^T + diag(damping))^-1 v`, with a tiny extra damping if the matrix is
-/// not positive definite (every joint held, or an exact singularity with `k = 0`).
+/// `dq = W^-1 J^T A^-1 v + (z - W^-1 J^T A^-1 J z)` with `A = J W^-1 J^T + diag(damping)`: the
+/// weighted least-norm step plus the self-motion `z` projected into the task's null space; a
+/// tiny extra damping if `A` is not positive definite (every joint held, or an exact
+/// singularity with `k = 0`).
 fn solve_weighted(
     j: &nalgebra::Matrix6xX<f64>,
     winv: &[f64],
     damping: &Vector6<f64>,
     v: &Twist,
+    z: &[f64],
     dq: &mut [f64],
 ) {
     let mut a = weighted_gram(j, winv, damping);
     let mut eps = 1e-12 * (a.trace().abs() + 1.0);
+    let jz: Vector6<f64> = j
+        .column_iter()
+        .zip(z)
+        .fold(Vector6::zeros(), |acc, (col, zi)| acc + col * *zi);
+    let rhs = v - jz;
     let x = loop {
         if let Some(ch) = a.cholesky() {
-            break ch.solve(v);
+            break ch.solve(&rhs);
         }
         if !eps.is_finite() || eps > 1e6 {
             break Vector6::zeros();
@@ -383,7 +431,8 @@ fn solve_weighted(
         }
         eps *= 100.0;
     };
+    // W^-1 J^T A^-1 (v - J z) + z: the task step and the projected self-motion together.
     for (c, col) in j.column_iter().enumerate() {
-        dq[c] = winv[c] * col.dot(&x);
+        dq[c] = winv[c] * col.dot(&x) + z[c];
     }
 }
