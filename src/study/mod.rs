@@ -4,6 +4,7 @@
 pub mod merge;
 mod plan;
 mod record;
+pub mod training;
 pub mod trial;
 
 pub use plan::{

@@ -155,7 +155,7 @@ impl TickRecord {
             if i > 0 {
                 write!(out, ";")?;
             }
-            write!(out, "{p}")?;
+            write!(out, "{p:.4}")?;
         }
         writeln!(out)
     }
@@ -166,7 +166,7 @@ impl TrialRecord {
     pub fn write_csv(&self, out: &mut dyn Write) -> std::io::Result<()> {
         writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{:.3},{:.6},{:.6},{:.6},{:.6},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.3},{:.3},{:.6},{:.6},{},{:.6},{}",
             self.trial_id,
             self.scene,
             self.subject,

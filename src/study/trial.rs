@@ -34,6 +34,26 @@ pub trait TargetRecognizer {
     fn posterior(&self) -> &[f64];
 }
 
+impl<R: crate::intent::Recognizer> TargetRecognizer for R {
+    fn reset(&mut self) {
+        crate::intent::Recognizer::reset(self);
+    }
+    fn update(&mut self, tool: &Pose, increment: &Twist) -> Answer {
+        let r = crate::intent::Recognizer::update(self, tool, increment);
+        Answer {
+            target: r.target_position,
+            probability: r
+                .target_position
+                .and_then(|i| r.scores.get(i).copied())
+                .unwrap_or(0.0),
+            confident: r.confident,
+        }
+    }
+    fn posterior(&self) -> &[f64] {
+        &self.recognition().scores
+    }
+}
+
 /// Errors of a trial.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]

@@ -1,0 +1,211 @@
+//! Training the HMM bank end to end, as the excerpt's training: a skilled (synthetic) operator
+//! repeatedly preshapes to every grasp of every object from random starts, and each shape
+//! class's HMM is fitted on those demonstrations.
+//!
+//! The demonstrations run on the kinematic arm (the joint targets are taken as reached) rather
+//! than in the physics world **(assumed)**: the features depend on the operator's motion and
+//! the tool pose only, and the kinematic loop is about a hundred times faster.
+
+use std::collections::BTreeMap;
+
+use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
+use serde::{Deserialize, Serialize};
+
+use crate::intent::{
+    train_shape_model, Cosines, Demonstration, FeatureConfig, FeatureExtractor, IntentError,
+    ModelBank, SelfTransition,
+};
+use crate::kinematics::{orientation_error_rad, position_error_m, Chain};
+use crate::operator::{InputSource, OperatorView, SubjectError, SubjectProfile, SyntheticOperator};
+use crate::scene::{Scene, ShapeClass};
+use crate::teleop::{FrameMapping, TeleopConfig, TeleopError, TeleopPipeline};
+
+/// How the demonstrations are made.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainingSettings {
+    /// Demonstrations of each grasp of each object.
+    pub repetitions: usize,
+    /// Each joint of the start pose is home plus a uniform draw in +/- this, rad.
+    pub start_jitter_rad: f64,
+    /// A demonstration ends here if it has not reached the preshape, s.
+    pub timeout_s: f64,
+    /// A demonstration with fewer ticks of motion above the noise thresholds is dropped.
+    pub min_informative_ticks: usize,
+    /// Where the HMMs' self-transition probability comes from.
+    pub self_transition: SelfTransition,
+    /// The seed.
+    pub seed: u64,
+}
+
+impl Default for TrainingSettings {
+    fn default() -> Self {
+        Self {
+            repetitions: 4,
+            start_jitter_rad: 0.25,
+            timeout_s: 30.0,
+            min_informative_ticks: 100,
+            self_transition: SelfTransition::default(),
+            seed: 2013,
+        }
+    }
+}
+
+/// Errors of training.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum TrainingError {
+    /// The subject cannot drive.
+    #[error(transparent)]
+    Subject(#[from] SubjectError),
+    /// The pipeline refused a tick.
+    #[error(transparent)]
+    Teleop(#[from] TeleopError),
+    /// Fitting failed.
+    #[error(transparent)]
+    Intent(#[from] IntentError),
+    /// No usable demonstration of a grasp.
+    #[error("no demonstration of {class} grasp `{grasp}` had enough motion in {attempts} attempts: more repetitions or a longer timeout")]
+    NoDemonstration {
+        /// The shape class.
+        class: &'static str,
+        /// The grasp.
+        grasp: String,
+        /// How many were tried.
+        attempts: usize,
+    },
+}
+
+/// What training did, for the model's provenance and the user.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct TrainingReport {
+    /// Demonstrations attempted.
+    pub attempted: usize,
+    /// Demonstrations used (enough informative ticks).
+    pub used: usize,
+    /// Demonstrations that reached the preshape within the timeout.
+    pub reached: usize,
+    /// Ticks used.
+    pub ticks: usize,
+}
+
+/// Makes the demonstrations and fits one HMM per shape class of `scene`.
+pub fn train_bank(
+    scene: &Scene,
+    chain: &Chain,
+    subject: &SubjectProfile,
+    teleop: &TeleopConfig,
+    features: FeatureConfig,
+    settings: &TrainingSettings,
+) -> Result<(ModelBank, TrainingReport), TrainingError> {
+    let targets = scene.targets();
+    let extractor = FeatureExtractor::new(features, &targets)?;
+    let mapping =
+        FrameMapping::new(teleop.frame).with_scale(teleop.translation_scale, teleop.rotation_scale);
+    let dt = teleop.omni.increment_period_s;
+    let max_ticks = (settings.timeout_s / dt).ceil() as usize;
+    let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+    let mut demos: BTreeMap<ShapeClass, Vec<Demonstration>> = BTreeMap::new();
+    let mut report = TrainingReport::default();
+    let mut cosines = Cosines::missing(targets.len());
+    let mut obs = Vec::new();
+    for (ti, target) in targets.iter().enumerate() {
+        let object = &scene.objects[target.object];
+        let class = object.shape.class();
+        let mut got = 0;
+        for _ in 0..settings.repetitions {
+            report.attempted += 1;
+            let q0: Vec<f64> = scene
+                .arm
+                .home_q
+                .iter()
+                .zip(&chain.joints)
+                .map(|(h, j)| {
+                    let d =
+                        rng.random_range(-settings.start_jitter_rad..=settings.start_jitter_rad);
+                    (h + d).clamp(j.limits.lower, j.limits.upper)
+                })
+                .collect();
+            let seed = rng.random::<u64>();
+            let mut op = SyntheticOperator::new(subject, &mapping, &teleop.omni, seed)?;
+            let mut pipeline = TeleopPipeline::new(chain.clone(), *teleop)?;
+            let mut q = q0;
+            let mut tool = chain.fk(&q).map_err(TeleopError::from)?;
+            let mut observations = Vec::new();
+            let mut reached = false;
+            for k in 0..max_ticks {
+                let view = OperatorView {
+                    t_s: k as f64 * dt,
+                    tool,
+                    target: Some(target.pose_arm),
+                };
+                let Some(sample) = op.next_sample(&view) else {
+                    break;
+                };
+                let trace =
+                    pipeline.tick_with(&sample.pose, sample.buttons.clutch(), &q, |tool, v| {
+                        extractor.cosines(tool, v, &mut cosines);
+                        None
+                    })?;
+                if trace.clutch {
+                    extractor.observation(&cosines, target.object, &mut obs);
+                    observations.push(obs.clone());
+                }
+                q.clone_from(&trace.q_target);
+                tool = chain.fk(&q).map_err(TeleopError::from)?;
+                if position_error_m(&tool, &target.pose_arm)
+                    <= subject.task.position_tolerance_mm * 1e-3
+                    && orientation_error_rad(&tool, &target.pose_arm)
+                        <= subject.task.orientation_tolerance_deg.to_radians()
+                {
+                    reached = true;
+                    break;
+                }
+            }
+            let _ = ti;
+            // The demonstrator heads for this grasp throughout, whether or not the arm gets
+            // there in time: every demonstration with enough motion counts.
+            report.reached += reached as usize;
+            let informative = observations
+                .iter()
+                .filter(|o| o.iter().any(|x| x.is_finite()))
+                .count();
+            if informative >= settings.min_informative_ticks {
+                got += 1;
+                report.used += 1;
+                report.ticks += observations.len();
+                demos.entry(class).or_default().push(Demonstration {
+                    grasp: target.grasp,
+                    observations,
+                });
+            }
+        }
+        if got == 0 {
+            return Err(TrainingError::NoDemonstration {
+                class: class.name(),
+                grasp: target.label.clone(),
+                attempts: settings.repetitions,
+            });
+        }
+    }
+    let mut shapes = BTreeMap::new();
+    for (class, list) in &demos {
+        let Some(first) = scene.objects.iter().find(|o| o.shape.class() == *class) else {
+            continue;
+        };
+        let grasps: Vec<String> = first.grasps.iter().map(|g| g.name.clone()).collect();
+        shapes.insert(
+            *class,
+            train_shape_model(*class, grasps, list, features.map, settings.self_transition)?,
+        );
+    }
+    let provenance = serde_json::json!({
+        "trained_on": "synthetic-operator demonstrations on the kinematic arm",
+        "scene": scene.name,
+        "subject": subject.id,
+        "settings": settings,
+        "report": report,
+    });
+    Ok((ModelBank::new(features, shapes, provenance)?, report))
+}
