@@ -7,6 +7,7 @@ mod kin;
 mod output;
 pub mod scene;
 mod stream;
+mod study;
 mod subject;
 
 use std::process::ExitCode;
@@ -32,6 +33,18 @@ enum Command {
         after_help = "Example:\n  intent-teleop demo\n  intent-teleop demo --out results/demo"
     )]
     Demo(demo::DemoArgs),
+    /// Train the HMM bank on a skilled synthetic subject's demonstrations and write the model.
+    Train(study::TrainArgs),
+    /// Run one trial with a chosen subject, target and mode, for debugging.
+    Trial(study::TrialArgs),
+    /// Run a study (in parallel, resumable, one shard of it for a job array).
+    Run(study::RunArgs),
+    /// Replay a recorded stream open loop through the trial loop, in any mode.
+    Replay(study::ReplayArgs),
+    /// List a study's trials (ids, seeds), or one shard's.
+    Plan(study::PlanArgs),
+    /// Join the results of every shard of a study into one result.
+    Merge(study::MergeArgs),
     /// Kinematics of a serial arm: forward kinematics, Jacobians, the arm's URDF.
     #[command(subcommand)]
     Kin(kin::KinCommand),
@@ -61,6 +74,12 @@ enum Command {
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Demo(args) => demo::run(args),
+        Command::Train(args) => study::train(args),
+        Command::Trial(args) => study::trial(args),
+        Command::Run(args) => study::run(args),
+        Command::Plan(args) => study::plan(args),
+        Command::Replay(args) => study::replay(args),
+        Command::Merge(args) => study::merge(args),
         Command::Kin(cmd) => kin::run(cmd),
         Command::Hmm(cmd) => hmm::run(cmd),
         Command::Stream(cmd) => stream::run(cmd),

@@ -110,11 +110,25 @@ pub struct ConvertArgs {
     out: PathBuf,
 }
 
+impl InputArgs {
+    /// The recording's file name, as a label.
+    pub fn file_name(&self) -> String {
+        self.file
+            .file_name()
+            .map_or("recording".into(), |n| n.to_string_lossy().into_owned())
+    }
+}
+
 pub fn run(cmd: StreamCommand) -> anyhow::Result<ExitCode> {
     match cmd {
         StreamCommand::Inspect(args) => inspect(args),
         StreamCommand::Convert(args) => convert(args),
     }
+}
+
+/// Reads the recording that `args` names.
+pub fn load_stream(args: &InputArgs) -> anyhow::Result<RecordedStream> {
+    Ok(load(args)?.stream)
 }
 
 /// A stream read from a file, and what else the file says about itself.
