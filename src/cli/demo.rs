@@ -1,148 +1,146 @@
-//! `intent-teleop demo`: the end-to-end demonstration of what the program can do so far.
+//! `intent-teleop demo`: a small study on the default scene, end to end.
 //!
-//! Until the study runner lands, the demo drives the remote arm's velocity IK in closed loop
-//! with forward kinematics through three reaches from the home pose (a straight line, a
-//! rotation in place, and a combined approach), as the teleoperation loop will, and writes the
-//! tool path and the solver's state to `ik_reaches.csv`.
+//! Trains the HMM bank if no model exists, runs `studies/demo.toml` (skilled and unskilled
+//! synthetic subjects, three targets, all four modes) in the physics world, and prints a summary
+//! per mode and where the results are.
 
+use std::collections::BTreeMap;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Instant;
 
 use anyhow::Context;
 use clap::Args;
-use intent_teleop::kinematics::{
-    orientation_error_rad, pose_increment, position_error_m, ControlFrame, DhTable, IkConfig, Pose,
-    VelocityIk,
-};
-use nalgebra::{Rotation3, Unit, Vector3};
 
-use super::output::write_atomic;
+use super::study::{run_study_into, train_model};
 
 #[derive(Debug, Args)]
 pub struct DemoArgs {
     /// Where to write the results.
     #[arg(long, default_value = "results/demo", value_name = "DIR")]
     out: PathBuf,
+    /// The demo study.
+    #[arg(long, default_value = "studies/demo.toml", value_name = "FILE")]
+    study: PathBuf,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
 }
 
-/// A home pose of the arm with the tool in front of it, well away from singularities.
-pub const HOME_Q: [f64; 7] = [std::f64::consts::FRAC_PI_2, 0.5, 0.0, 1.2, 0.0, 0.8, 0.0];
+const MODEL: &str = "results/models/default.json";
 
-struct Reach {
-    name: &'static str,
-    goal: Pose,
+#[derive(Default)]
+struct ModeSummary {
+    trials: usize,
+    successes: usize,
+    time_sum: f64,
+    hmm_fluct: f64,
+    mp_fluct: f64,
+    hmm_acc: f64,
+    mp_acc: f64,
 }
 
 pub fn run(args: DemoArgs) -> anyhow::Result<ExitCode> {
-    let chain = DhTable::wmra7().to_chain();
-    let home = chain.fk(&HOME_Q)?;
-    let reaches = [
-        Reach {
-            name: "line-20cm",
-            goal: Pose::new(
-                home.rotation,
-                home.translation + Vector3::new(0.1, -0.15, -0.08),
-            ),
-        },
-        Reach {
-            name: "rotate-30deg",
-            goal: Pose::new(
-                Rotation3::from_axis_angle(&Unit::new_normalize(Vector3::new(0.0, 0.0, 1.0)), 0.52)
-                    * home.rotation,
-                home.translation,
-            ),
-        },
-        Reach {
-            name: "approach",
-            goal: Pose::new(
-                Rotation3::from_axis_angle(&Unit::new_normalize(Vector3::new(0.3, 1.0, -0.4)), 0.4)
-                    * home.rotation,
-                home.translation + Vector3::new(0.05, 0.1, -0.12),
-            ),
-        },
-    ];
-    let csv_path = args.out.join("ik_reaches.csv");
-    let mut summary = Vec::new();
-    write_atomic(&csv_path, |out| {
-        writeln!(
-            out,
-            "reach,tick,t_s,x_m,y_m,z_m,position_error_m,orientation_error_rad,manipulability_m3,damping_lab,q1,q2,q3,q4,q5,q6,q7"
-        )?;
-        let cfg = IkConfig::default();
-        for reach in &reaches {
-            let mut ik = VelocityIk::new(&chain, cfg)?;
-            let mut q = HOME_Q.to_vec();
-            let mut dq = vec![0.0; 7];
-            let mut done_at = None;
-            let mut tool = home;
-            for tick in 0..1000 {
-                tool = chain.fk(&q)?;
-                let (pe, oe) = (position_error_m(&tool, &reach.goal), orientation_error_rad(&tool, &reach.goal));
-                if done_at.is_none() && pe < 1e-3 && oe < 1e-3 {
-                    done_at = Some(tick);
-                }
-                // 3 mm and 1 degree per 10 ms tick at most: an operator's brisk motion.
-                let mut v = pose_increment(&tool, &reach.goal);
-                let (t, r) = (v.fixed_rows::<3>(0).norm(), v.fixed_rows::<3>(3).norm());
-                v *= (0.003 / t.max(1e-12)).min(0.0175 / r.max(1e-12)).min(1.0);
-                let rep = ik.solve(&chain, &q, &v, ControlFrame::Base, &mut dq)?;
-                write!(
-                    out,
-                    "{},{tick},{:.2},{},{},{},{pe},{oe},{},{}",
-                    reach.name,
-                    tick as f64 * cfg.dt_s,
-                    tool.translation.x,
-                    tool.translation.y,
-                    tool.translation.z,
-                    rep.manipulability,
-                    rep.damping_lab
-                )?;
-                for qi in &q {
-                    write!(out, ",{qi}")?;
-                }
-                writeln!(out)?;
-                for (qi, d) in q.iter_mut().zip(&dq) {
-                    *qi += d;
-                }
-            }
-            summary.push((
-                reach.name,
-                done_at,
-                position_error_m(&tool, &reach.goal),
-                orientation_error_rad(&tool, &reach.goal),
-            ));
-        }
-        Ok(())
-    })
-    .context("writing the demo results")?;
-
+    let start = Instant::now();
     let mut stdout = std::io::stdout().lock();
-    writeln!(
-        stdout,
-        "intent-teleop demo: the remote arm's velocity IK (WLN + SR) in closed loop with FK."
-    )?;
-    writeln!(stdout, "(The full study demo arrives with the study runner; this is the kinematics core it stands on.)\n")?;
-    writeln!(
-        stdout,
-        "{:<14} {:>16} {:>18} {:>20}",
-        "reach", "within 1 mm/mrad", "final error (mm)", "final error (mrad)"
-    )?;
-    for (name, done, pe, oe) in &summary {
-        let done = done.map_or("not reached".to_string(), |t| {
-            format!("{:.2} s", t as f64 * 0.01)
-        });
+    if !Path::new(MODEL).exists() {
         writeln!(
             stdout,
-            "{name:<14} {done:>16} {:>18.4} {:>20.4}",
-            pe * 1e3,
-            oe * 1e3
+            "No model at {MODEL}: training one on the skilled subject's demonstrations..."
         )?;
+        let summary = train_model(
+            Path::new("scenes/default.toml"),
+            Path::new("subjects/s1-skilled.toml"),
+            Path::new(MODEL),
+            4,
+            2013,
+        )?;
+        writeln!(stdout, "{summary}")?;
     }
     writeln!(
         stdout,
-        "\nTool paths and solver state: {}",
-        csv_path.display()
+        "Running {} (synthetic subjects at the Omni, the arm in Rapier at 1 kHz)...",
+        args.study.display()
     )?;
+    drop(stdout);
+    let outcome = run_study_into(&args.study, &args.out, args.threads)?;
+    let trials_path = outcome.dir.join("trials.csv");
+    let mut reader = csv::Reader::from_path(&trials_path)
+        .with_context(|| format!("reading {}", trials_path.display()))?;
+    let headers = reader.headers()?.clone();
+    let col = |name: &str| {
+        headers
+            .iter()
+            .position(|h| h == name)
+            .with_context(|| format!("{} has no column {name}", trials_path.display()))
+    };
+    let (c_mode, c_succ, c_time) = (col("mode")?, col("success")?, col("completion_time_s")?);
+    let (c_hf, c_mf, c_ha, c_ma) = (
+        col("hmm_fluctuations")?,
+        col("max_projection_fluctuations")?,
+        col("hmm_accuracy")?,
+        col("max_projection_accuracy")?,
+    );
+    let mut modes: BTreeMap<String, ModeSummary> = BTreeMap::new();
+    for row in reader.records() {
+        let row = row.with_context(|| format!("reading {}", trials_path.display()))?;
+        let num = |i: usize| {
+            row.get(i)
+                .and_then(|v| v.parse::<f64>().ok())
+                .unwrap_or(f64::NAN)
+        };
+        let m = modes
+            .entry(row.get(c_mode).unwrap_or("?").to_string())
+            .or_default();
+        m.trials += 1;
+        if row.get(c_succ) == Some("1") {
+            m.successes += 1;
+            m.time_sum += num(c_time);
+        }
+        m.hmm_fluct += num(c_hf);
+        m.mp_fluct += num(c_mf);
+        m.hmm_acc += num(c_ha);
+        m.mp_acc += num(c_ma);
+    }
+    let mut out = std::io::stdout().lock();
+    writeln!(
+        out,
+        "\n{:<16} {:>8} {:>14} {:>12} {:>12} {:>10} {:>10}",
+        "mode", "success", "mean time (s)", "HMM fluct.", "MP fluct.", "HMM acc.", "MP acc."
+    )?;
+    for name in ["unassisted", "max-projection", "hmm", "oracle"] {
+        let Some(m) = modes.get(name) else { continue };
+        let n = m.trials.max(1) as f64;
+        let time = if m.successes > 0 {
+            format!("{:.1}", m.time_sum / m.successes as f64)
+        } else {
+            "-".into()
+        };
+        writeln!(
+            out,
+            "{name:<16} {:>8} {time:>14} {:>12.1} {:>12.1} {:>10.2} {:>10.2}",
+            format!("{}/{}", m.successes, m.trials),
+            m.hmm_fluct / n,
+            m.mp_fluct / n,
+            m.hmm_acc / n,
+            m.mp_acc / n
+        )?;
+    }
+    writeln!(out, "\n(mean time over successful trials; fluctuations = changes of the recognised target per trial; accuracy = fraction of ticks on the true target)")?;
+    writeln!(
+        out,
+        "\n{} trials in {:.0} s. Results: {}",
+        outcome.trials,
+        start.elapsed().as_secs_f64(),
+        outcome.dir.display()
+    )?;
+    writeln!(
+        out,
+        "  manifest.json  the resolved study, seeds, program version and git commit"
+    )?;
+    writeln!(out, "  trials.csv     one row per trial: success, times, path lengths, clutches, recognition metrics")?;
+    writeln!(out, "  ticks.csv      one row per 10 ms tick: tool pose, joints, both recognisers' answers, the HMM posterior")?;
+    writeln!(out, "Figures and a written report are not produced by this version yet; the CSVs hold everything they will be drawn from.")?;
     Ok(ExitCode::SUCCESS)
 }
