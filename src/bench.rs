@@ -481,6 +481,102 @@ impl Workload for RecognizerUpdate {
     }
 }
 
+/// A 30-simulated-second closed-loop trial on the default scene: the default skilled subject
+/// reaching for `C1/top` unassisted (the criterion made unreachable so every trial lasts the full
+/// 30 s), both recognisers every tick, physics at 1 kHz. Target: 0.5 s (60 times real time).
+pub struct Trial30s {
+    scene: crate::scene::Scene,
+    chain: Chain,
+    bank: crate::intent::ModelBank,
+    seed: u64,
+}
+
+/// The shipped default model.
+pub const DEFAULT_MODEL_JSON: &str = include_str!("../results/models/default.json");
+
+impl Trial30s {
+    /// The workload.
+    pub fn new(seed: u64) -> Self {
+        let scene = crate::scene::Scene::from_toml_str(DEFAULT_SCENE_TOML)
+            .expect("the shipped default scene parses");
+        let chain = Chain::from_urdf_str(WMRA7_URDF, &scene.arm.base_link, &scene.arm.tip_link)
+            .expect("the shipped arm loads");
+        let bank = crate::intent::ModelBank::from_json_str_for_scene(DEFAULT_MODEL_JSON, &scene)
+            .expect("the shipped model fits the shipped scene");
+        Self {
+            scene,
+            chain,
+            bank,
+            seed,
+        }
+    }
+
+    fn run(&mut self) -> u64 {
+        use crate::study::trial::{run_trial, TrialLabels, TrialSetup};
+        let targets = self.scene.targets();
+        let teleop = TeleopConfig::default();
+        let task = crate::study::TaskCriterion {
+            position_tolerance_mm: 1e-9,
+            orientation_tolerance_deg: 1e-9,
+            hold_s: 0.0,
+            timeout_s: 30.0,
+        };
+        let setup = TrialSetup {
+            scene: &self.scene,
+            urdf: WMRA7_URDF,
+            chain: &self.chain,
+            targets: &targets,
+            teleop,
+            physics: crate::sim::SimConfig::default(),
+            task,
+        };
+        let subject = crate::operator::SubjectProfile::default();
+        let mapping = crate::teleop::FrameMapping::new(teleop.frame);
+        self.seed = self.seed.wrapping_add(1);
+        let Ok(mut op) =
+            crate::operator::SyntheticOperator::new(&subject, &mapping, &teleop.omni, self.seed)
+        else {
+            return 0;
+        };
+        let (Ok(mut hmm), Ok(mut mp)) = (
+            crate::intent::HmmRecognizer::new(
+                &self.bank,
+                &self.scene,
+                crate::intent::HmmRecognizerConfig::default(),
+            ),
+            crate::intent::MaxProjection::new(*self.bank.features(), &self.scene),
+        ) else {
+            return 0;
+        };
+        let labels = TrialLabels {
+            trial_id: 0,
+            subject: subject.id.clone(),
+            skill: "skilled".into(),
+            target: "C1/top".into(),
+            mode: crate::study::Mode::Unassisted,
+            repetition: 0,
+            seed: self.seed,
+        };
+        let mut sink = crate::study::CsvObserver {
+            ticks: std::io::sink(),
+            trials: std::io::sink(),
+        };
+        run_trial(&setup, &labels, &mut op, &mut hmm, &mut mp, &mut sink).map_or(0, |r| r.trial_id)
+    }
+}
+
+impl Workload for Trial30s {
+    fn name(&self) -> &'static str {
+        "trial_30s"
+    }
+    fn target_ns(&self) -> f64 {
+        0.5e9
+    }
+    fn run_once(&mut self) {
+        black_box(self.run());
+    }
+}
+
 /// The median time of one operation of `w`, nanoseconds: batches of operations are timed for
 /// about `budget`, and the median over batches is taken.
 pub fn measure(w: &mut dyn Workload, budget: Duration) -> f64 {
@@ -514,5 +610,6 @@ pub fn all_workloads(seed: u64) -> Vec<Box<dyn Workload>> {
         Box::new(OperatorTick::new(seed)),
         Box::new(PhysicsStep::new()),
         Box::new(RecognizerUpdate::new(seed)),
+        Box::new(Trial30s::new(seed)),
     ]
 }

@@ -70,6 +70,7 @@ fn link_poses_match_fk() {
         }
         assert_eq!(compared, 8, "base and seven links compared");
     }
+    eprintln!("link poses vs FK: {:.3e} m, {:.3e} rad", worst.0, worst.1);
     assert!(worst.0 < 1e-5, "link positions differ by {} m", worst.0);
     assert!(
         worst.1 < 1e-4,
@@ -131,6 +132,7 @@ fn motors_track_a_moving_target() {
         }
         assert!(!world.contacts().arm_table && !world.contacts().arm_object);
     }
+    eprintln!("tracking: max error {max_err:.6} rad; kinetic energy max {energy_first:.4} J (0-10 s), {energy_last:.4} J (20-30 s)");
     assert!(max_err <= 5e-3, "tracking error {max_err} rad");
     assert!(
         energy_last <= 1.2 * energy_first + 1e-6,
@@ -148,7 +150,9 @@ fn objects_settle_and_stay_put() {
         world.set_joint_targets(&home, &zero).unwrap();
         world.step();
     }
-    for (o, d) in scene.objects.iter().zip(world.object_displacements_m()) {
+    let drift = world.object_displacements_m();
+    eprintln!("settling: object drift over 30 s {drift:?} m");
+    for (o, d) in scene.objects.iter().zip(drift) {
         assert!(d < 1e-3, "{} drifted {d} m", o.id);
     }
 }
@@ -183,6 +187,7 @@ fn a_gripper_driven_through_an_object_pushes_it() {
         }
     }
     let moved = world.object_displacements_m()[0];
+    eprintln!("push: C1 moved {moved:.4} m, contact reported {touched}");
     assert!(touched, "no contact with C1 was reported");
     assert!(moved > 0.02, "C1 moved only {moved} m");
     // Another object far from the push stays where it was.
