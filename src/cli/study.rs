@@ -535,6 +535,26 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+fn parse_mode(text: &str) -> anyhow::Result<Mode> {
+    text.parse()
+        .map_err(|e: String| anyhow::anyhow!(e))
+        .context("--mode")
+}
+
+/// The scene's targets, once `label` is known to be one of them.
+fn scene_targets(scene: &LoadedScene, path: &Path, label: &str) -> anyhow::Result<Vec<Target>> {
+    let targets = scene.scene.targets();
+    if !targets.iter().any(|t| t.label == label) {
+        let all: Vec<&str> = targets.iter().map(|t| t.label.as_str()).collect();
+        bail!(
+            "--target {label}: the scene {} has {}",
+            path.display(),
+            all.join(", ")
+        );
+    }
+    Ok(targets)
+}
+
 /// Writes one trial's rows under headers into `dir` and prints its summary.
 fn write_single(dir: &Path, n_joints: usize, ticks: &[u8], trial: &[u8]) -> anyhow::Result<()> {
     write_atomic(&dir.join("ticks.csv"), |w| {
@@ -583,27 +603,11 @@ pub struct TrialArgs {
 }
 
 pub fn trial(args: TrialArgs) -> anyhow::Result<ExitCode> {
-    let mode: Mode = args
-        .mode
-        .parse()
-        .map_err(|e: String| anyhow::anyhow!(e))
-        .context("--mode")?;
+    let mode = parse_mode(&args.mode)?;
     let scene = load_scene(&args.scene)?;
     let subject = load_subject(&args.subject)?;
     let model = load_model(&args.model, &scene)?;
-    let targets = scene.scene.targets();
-    if !targets.iter().any(|t| t.label == args.target) {
-        bail!(
-            "--target {}: the scene {} has {}",
-            args.target,
-            args.scene.display(),
-            targets
-                .iter()
-                .map(|t| t.label.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-    }
+    let targets = scene_targets(&scene, &args.scene, &args.target)?;
     let study = single_study(
         &args.scene,
         &args.subject,
@@ -799,26 +803,10 @@ pub struct ReplayArgs {
 /// Replays a recording open loop through the same trial loop: the recorded motion drives the
 /// arm in every mode, and both recognisers report what they saw.
 pub fn replay(args: ReplayArgs) -> anyhow::Result<ExitCode> {
-    let mode: Mode = args
-        .mode
-        .parse()
-        .map_err(|e: String| anyhow::anyhow!(e))
-        .context("--mode")?;
+    let mode = parse_mode(&args.mode)?;
     let scene = load_scene(&args.scene)?;
     let model = load_model(&args.model, &scene)?;
-    let targets = scene.scene.targets();
-    if !targets.iter().any(|t| t.label == args.target) {
-        bail!(
-            "--target {}: the scene {} has {}",
-            args.target,
-            args.scene.display(),
-            targets
-                .iter()
-                .map(|t| t.label.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-    }
+    let targets = scene_targets(&scene, &args.scene, &args.target)?;
     let mut stream = super::stream::load_stream(&args.input)?;
     let study = Study::from_toml_str("name = \"replay\"\nseed = 0\nscenes = [\"-\"]\nsubjects = [\"-\"]\ntargets = \"all\"\nmodes = [\"hmm\"]\n")?;
     let setup = TrialSetup {
