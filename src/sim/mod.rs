@@ -68,6 +68,9 @@ pub struct SimConfig {
     pub jaw_opening_m: f64,
     /// Friction coefficient of objects and table.
     pub friction: f64,
+    /// Simulate the fingers' prismatic joints under motors; off, they are fixed at the preshape
+    /// opening, which the trials never change, and the arm simulates a quarter faster.
+    pub driven_fingers: bool,
 }
 
 impl Default for SimConfig {
@@ -80,6 +83,7 @@ impl Default for SimConfig {
             gravity_m_s2: 9.81,
             jaw_opening_m: 0.05,
             friction: 0.7,
+            driven_fingers: false,
         }
     }
 }
@@ -199,8 +203,25 @@ impl SimWorld {
             rigid_body_blueprint: RigidBodyBuilder::dynamic().can_sleep(false),
             ..UrdfLoaderOptions::default()
         };
-        let (robot, urdf) = UrdfRobot::from_str(urdf_text, options, Path::new("."))
-            .map_err(|e| SimError::Urdf(e.to_string()))?;
+        let mut urdf =
+            urdf_rs::read_from_string(urdf_text).map_err(|e| SimError::Urdf(e.to_string()))?;
+        if !config.driven_fingers {
+            // The jaws hold their preshape opening: fold the finger joints (movable joints off
+            // the arm's chain) into fixed ones there, so the multibody has only the arm's dofs.
+            for j in urdf.joints.iter_mut() {
+                let on_chain = chain.joints.iter().any(|c| c.name == j.name);
+                if !on_chain && matches!(j.joint_type, urdf_rs::JointType::Prismatic) {
+                    let a = *j.axis.xyz;
+                    let o = Pose::from_xyz_rpy(*j.origin.xyz, *j.origin.rpy);
+                    let shifted = o.compose(&Pose::from_translation(
+                        Vector3::from(a).normalize() * config.jaw_opening_m,
+                    ));
+                    j.origin.xyz = urdf_rs::Vec3(shifted.translation.into());
+                    j.joint_type = urdf_rs::JointType::Fixed;
+                }
+            }
+        }
+        let robot = UrdfRobot::from_robot(&urdf, options, Path::new("."));
         let link_names: Vec<String> = robot
             .links
             .iter()
