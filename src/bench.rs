@@ -512,14 +512,34 @@ impl Trial30s {
     }
 
     fn run(&mut self) -> u64 {
+        self.seed = self.seed.wrapping_add(1);
+        self.trial(
+            self.seed,
+            "C1/top",
+            crate::study::Mode::Unassisted,
+            30.0,
+            1e-9,
+        )
+    }
+
+    /// One trial of the default subject: `timeout_s` long, or until within `tolerance` (mm and
+    /// degrees) of `target` for 0.5 s.
+    fn trial(
+        &self,
+        seed: u64,
+        target: &str,
+        mode: crate::study::Mode,
+        timeout_s: f64,
+        tolerance: f64,
+    ) -> u64 {
         use crate::study::trial::{run_trial, TrialLabels, TrialSetup};
         let targets = self.scene.targets();
         let teleop = TeleopConfig::default();
         let task = crate::study::TaskCriterion {
-            position_tolerance_mm: 1e-9,
-            orientation_tolerance_deg: 1e-9,
-            hold_s: 0.0,
-            timeout_s: 30.0,
+            position_tolerance_mm: tolerance,
+            orientation_tolerance_deg: tolerance,
+            hold_s: 0.5f64.min(timeout_s / 2.0),
+            timeout_s,
         };
         let setup = TrialSetup {
             scene: &self.scene,
@@ -532,9 +552,8 @@ impl Trial30s {
         };
         let subject = crate::operator::SubjectProfile::default();
         let mapping = crate::teleop::FrameMapping::new(teleop.frame);
-        self.seed = self.seed.wrapping_add(1);
         let Ok(mut op) =
-            crate::operator::SyntheticOperator::new(&subject, &mapping, &teleop.omni, self.seed)
+            crate::operator::SyntheticOperator::new(&subject, &mapping, &teleop.omni, seed)
         else {
             return 0;
         };
@@ -552,10 +571,10 @@ impl Trial30s {
             trial_id: 0,
             subject: subject.id.clone(),
             skill: "skilled".into(),
-            target: "C1/top".into(),
-            mode: crate::study::Mode::Unassisted,
+            target: target.into(),
+            mode,
             repetition: 0,
-            seed: self.seed,
+            seed,
         };
         let mut sink = crate::study::CsvObserver {
             ticks: std::io::sink(),
@@ -577,6 +596,76 @@ impl Workload for Trial30s {
     }
 }
 
+/// A study of 100 trials (the default subject, cycling through every target of the default
+/// scene and the four modes, 5 simulated seconds at most each) on a pool of `threads` threads.
+/// Targets: 100 trials at 60 times real time on one thread, and 1.8 times that throughput on two.
+pub struct StudyThroughput {
+    trials: Trial30s,
+    pool: Option<rayon::ThreadPool>,
+    threads: usize,
+    round: u64,
+}
+
+impl StudyThroughput {
+    /// The workload on `threads` threads.
+    pub fn new(seed: u64, threads: usize) -> Self {
+        Self {
+            trials: Trial30s::new(seed),
+            pool: rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .ok(),
+            threads,
+            round: 0,
+        }
+    }
+}
+
+impl Workload for StudyThroughput {
+    fn name(&self) -> &'static str {
+        if self.threads == 1 {
+            "study_100_trials_1_thread"
+        } else {
+            "study_100_trials_2_threads"
+        }
+    }
+    fn target_ns(&self) -> f64 {
+        let one = 100.0 * 5.0 / 60.0 * 1e9;
+        if self.threads == 1 {
+            one
+        } else {
+            one / 1.8
+        }
+    }
+    fn run_once(&mut self) {
+        use rayon::prelude::*;
+        let targets: Vec<String> = self
+            .trials
+            .scene
+            .targets()
+            .into_iter()
+            .map(|t| t.label)
+            .collect();
+        let round = self.round;
+        self.round += 1;
+        let trials = &self.trials;
+        let work = || {
+            (0..100u64)
+                .into_par_iter()
+                .map(|i| {
+                    let mode = crate::study::Mode::ALL[(i % 4) as usize];
+                    let target = &targets[(i as usize / 4) % targets.len()];
+                    trials.trial(crate::study::trial_seed(round, i), target, mode, 5.0, 10.0)
+                })
+                .sum::<u64>()
+        };
+        black_box(match &self.pool {
+            Some(pool) => pool.install(work),
+            None => work(),
+        });
+    }
+}
+
 /// The median time of one operation of `w`, nanoseconds: batches of operations are timed for
 /// about `budget`, and the median over batches is taken.
 pub fn measure(w: &mut dyn Workload, budget: Duration) -> f64 {
@@ -590,8 +679,15 @@ pub fn measure(w: &mut dyn Workload, budget: Duration) -> f64 {
     let per_op = start.elapsed().as_secs_f64() / n.max(1) as f64;
     let batch = ((1e-3 / per_op).ceil() as u64).max(1);
     let mut samples = Vec::new();
+    // A slow operation (a whole trial or study) counts its warm-up run and takes three samples.
+    let min_samples = if per_op > 0.1 {
+        samples.push(per_op * 1e9);
+        3
+    } else {
+        5
+    };
     let start = Instant::now();
-    while start.elapsed() < budget || samples.len() < 5 {
+    while start.elapsed() < budget || samples.len() < min_samples {
         let t = Instant::now();
         for _ in 0..batch {
             w.run_once();
@@ -611,5 +707,7 @@ pub fn all_workloads(seed: u64) -> Vec<Box<dyn Workload>> {
         Box::new(PhysicsStep::new()),
         Box::new(RecognizerUpdate::new(seed)),
         Box::new(Trial30s::new(seed)),
+        Box::new(StudyThroughput::new(seed, 1)),
+        Box::new(StudyThroughput::new(seed, 2)),
     ]
 }

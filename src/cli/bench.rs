@@ -21,6 +21,9 @@ pub struct BenchArgs {
     /// Seed of the benchmark inputs.
     #[arg(long, default_value_t = 7)]
     seed: u64,
+    /// Only the hot paths whose names contain this (e.g. `tick`, `study`).
+    #[arg(long, value_name = "TEXT")]
+    only: Option<String>,
 }
 
 pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
@@ -30,6 +33,9 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
     let budget = Duration::from_secs_f64(args.seconds);
     let mut rows = Vec::new();
     for mut w in all_workloads(args.seed) {
+        if args.only.as_deref().is_some_and(|o| !w.name().contains(o)) {
+            continue;
+        }
         let median = measure(w.as_mut(), budget);
         rows.push((w.name(), median, w.target_ns()));
     }
@@ -55,6 +61,10 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
                 fmt_ns(*t)
             )?;
         }
+        writeln!(
+            out,
+            "\nWhole trials and studies take a minute or two; `--only tick` skips them."
+        )?;
         writeln!(out, "\nMedians of ~1 ms batches over {:.1} s each; the criterion benchmarks (`cargo bench`) measure the same workloads.", args.seconds)?;
     }
     Ok(ExitCode::SUCCESS)
