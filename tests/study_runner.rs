@@ -222,6 +222,10 @@ fn bad_inputs_are_refused_before_any_trial() {
             "telepathy",
         ),
         (good.replace("default.json", "none.json"), "none.json"),
+        (
+            good.replace("scenes/default.toml", "scenes/nowhere.toml"),
+            "nowhere.toml",
+        ),
     ];
     for (i, (text, needle)) in cases.iter().enumerate() {
         let p = dir.join(format!("bad{i}.toml"));

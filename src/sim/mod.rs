@@ -206,20 +206,7 @@ impl SimWorld {
         let mut urdf =
             urdf_rs::read_from_string(urdf_text).map_err(|e| SimError::Urdf(e.to_string()))?;
         if !config.driven_fingers {
-            // The jaws hold their preshape opening: fold the finger joints (movable joints off
-            // the arm's chain) into fixed ones there, so the multibody has only the arm's dofs.
-            for j in urdf.joints.iter_mut() {
-                let on_chain = chain.joints.iter().any(|c| c.name == j.name);
-                if !on_chain && matches!(j.joint_type, urdf_rs::JointType::Prismatic) {
-                    let a = *j.axis.xyz;
-                    let o = Pose::from_xyz_rpy(*j.origin.xyz, *j.origin.rpy);
-                    let shifted = o.compose(&Pose::from_translation(
-                        Vector3::from(a).normalize() * config.jaw_opening_m,
-                    ));
-                    j.origin.xyz = urdf_rs::Vec3(shifted.translation.into());
-                    j.joint_type = urdf_rs::JointType::Fixed;
-                }
-            }
+            hold_fingers_open(&mut urdf, chain, config.jaw_opening_m);
         }
         let robot = UrdfRobot::from_robot(&urdf, options, Path::new("."));
         let link_names: Vec<String> = robot
@@ -467,6 +454,12 @@ impl SimWorld {
         self.update_contacts();
     }
 
+    /// One physics step without reading its contacts ([`SimWorld::contacts`] keeps the last
+    /// read ones): for the steps of a control interval before its last.
+    pub fn step_without_contacts(&mut self) {
+        self.world.step();
+    }
+
     fn update_contacts(&mut self) {
         let mut report = ContactReport::default();
         for pair in self.world.narrow_phase.contact_pairs() {
@@ -625,6 +618,55 @@ impl SimWorld {
 fn principal_inertia_mean(b: &RigidBody) -> f64 {
     let i = b.mass_properties().local_mprops.principal_inertia();
     ((i.x + i.y + i.z) / 3.0) as f64
+}
+
+/// The jaws hold their preshape opening: every movable joint off the arm's chain (the fingers)
+/// becomes rigid at `opening`, and its link's shapes and mass join the parent link, so the
+/// multibody has only the arm's links and degrees of freedom.
+fn hold_fingers_open(urdf: &mut urdf_rs::Robot, chain: &Chain, opening: f64) {
+    let mut merged = Vec::new();
+    for j in &urdf.joints {
+        let on_chain = chain.joints.iter().any(|c| c.name == j.name);
+        if on_chain || !matches!(j.joint_type, urdf_rs::JointType::Prismatic) {
+            continue;
+        }
+        let axis = Vector3::from(*j.axis.xyz);
+        let Some(axis) = axis.try_normalize(1e-12) else {
+            continue;
+        };
+        let origin = Pose::from_xyz_rpy(*j.origin.xyz, *j.origin.rpy)
+            .compose(&Pose::from_translation(axis * opening));
+        merged.push((
+            j.name.clone(),
+            j.parent.link.clone(),
+            j.child.link.clone(),
+            origin,
+        ));
+    }
+    for (joint, parent, child, origin) in merged {
+        let Some(ci) = urdf.links.iter().position(|l| l.name == child) else {
+            continue;
+        };
+        // Only a leaf can be folded into its parent.
+        if urdf.joints.iter().any(|j| j.parent.link == child) {
+            continue;
+        }
+        let child_link = urdf.links.remove(ci);
+        let Some(p) = urdf.links.iter_mut().find(|l| l.name == parent) else {
+            continue;
+        };
+        for mut c in child_link.collision {
+            let pose = origin.compose(&Pose::from_xyz_rpy(*c.origin.xyz, *c.origin.rpy));
+            let (roll, pitch, yaw) = pose.rotation.euler_angles();
+            c.origin.xyz = urdf_rs::Vec3(pose.translation.into());
+            c.origin.rpy = urdf_rs::Vec3([roll, pitch, yaw]);
+            p.collision.push(c);
+        }
+        // The finger's mass joins the parent at the parent's centre of mass (fingers are a few
+        // per cent of the last link; their inertia about it is neglected).
+        p.inertial.mass.value += child_link.inertial.mass.value;
+        urdf.joints.retain(|j| j.name != joint);
+    }
 }
 
 fn robot_joint_index(urdf: &urdf_rs::Robot, name: &str) -> usize {

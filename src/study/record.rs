@@ -36,10 +36,13 @@ pub struct TickRecord {
     pub max_projection_target: String,
     /// The target assistance scaled towards this tick (or empty: no assistance).
     pub assist_target: String,
-    /// The arm or gripper touched an object or the table.
+    /// The arm or gripper touched an object or the table at the end of the tick (contacts are
+    /// read once per tick, at its last physics step).
     pub contact: bool,
     /// The HMM posterior over every target, in the manifest's target order, `;`-separated.
     pub hmm_posterior: Vec<f64>,
+    /// The maximum-projection score of its answer (translation cosine + rotation cosine).
+    pub max_projection_score: f64,
 }
 
 /// One trial's outcome (the `trials.csv` row).
@@ -109,7 +112,7 @@ pub fn tick_header(n_joints: usize) -> String {
     for j in 1..=n_joints {
         h.push_str(&format!(",q{j}_rad"));
     }
-    h.push_str(",position_error_m,orientation_error_rad,hmm_target,hmm_probability,hmm_confident,max_projection_target,assist_target,contact,hmm_posterior");
+    h.push_str(",position_error_m,orientation_error_rad,hmm_target,hmm_probability,hmm_confident,max_projection_target,assist_target,contact,hmm_posterior,max_projection_score");
     h
 }
 
@@ -157,7 +160,7 @@ impl TickRecord {
             }
             write!(out, "{p:.4}")?;
         }
-        writeln!(out)
+        writeln!(out, ",{:.4}", self.max_projection_score)
     }
 }
 

@@ -237,9 +237,13 @@ pub fn run_trial(
                 *st = c + (t - c) * f;
             }
             world.set_joint_targets(&step_target, &qd)?;
-            world.step();
-            let c = world.contacts();
-            contact |= c.arm_object || c.arm_table;
+            if s < substeps {
+                world.step_without_contacts();
+            } else {
+                world.step();
+                let c = world.contacts();
+                contact = c.arm_object || c.arm_table;
+            }
         }
         q_cmd.clone_from(&trace.q_target);
         q = world.joint_positions();
@@ -279,6 +283,7 @@ pub fn run_trial(
             } else {
                 Vec::new()
             },
+            max_projection_score: mp_answer.probability,
         })?;
         ticks = tick + 1;
         t_end = t_after;
