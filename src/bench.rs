@@ -522,6 +522,24 @@ impl Trial30s {
         )
     }
 
+    /// One trial's CSV rows (ticks and trial), `timeout_s` long at most.
+    fn trial_rows(
+        &self,
+        seed: u64,
+        target: &str,
+        mode: crate::study::Mode,
+        timeout_s: f64,
+    ) -> Vec<u8> {
+        let mut sink = crate::study::CsvObserver {
+            ticks: Vec::new(),
+            trials: Vec::new(),
+        };
+        self.trial_into(seed, target, mode, timeout_s, 10.0, &mut sink);
+        let mut out = sink.ticks;
+        out.extend(sink.trials);
+        out
+    }
+
     /// One trial of the default subject: `timeout_s` long, or until within `tolerance` (mm and
     /// degrees) of `target` for 0.5 s.
     fn trial(
@@ -531,6 +549,22 @@ impl Trial30s {
         mode: crate::study::Mode,
         timeout_s: f64,
         tolerance: f64,
+    ) -> u64 {
+        let mut sink = crate::study::CsvObserver {
+            ticks: std::io::sink(),
+            trials: std::io::sink(),
+        };
+        self.trial_into(seed, target, mode, timeout_s, tolerance, &mut sink)
+    }
+
+    fn trial_into(
+        &self,
+        seed: u64,
+        target: &str,
+        mode: crate::study::Mode,
+        timeout_s: f64,
+        tolerance: f64,
+        sink: &mut dyn crate::study::TrialObserver,
     ) -> u64 {
         use crate::study::trial::{run_trial, TrialLabels, TrialSetup};
         let targets = self.scene.targets();
@@ -576,11 +610,7 @@ impl Trial30s {
             repetition: 0,
             seed,
         };
-        let mut sink = crate::study::CsvObserver {
-            ticks: std::io::sink(),
-            trials: std::io::sink(),
-        };
-        run_trial(&setup, &labels, &mut op, &mut hmm, &mut mp, &mut sink).map_or(0, |r| r.trial_id)
+        run_trial(&setup, &labels, &mut op, &mut hmm, &mut mp, sink).map_or(0, |r| r.trial_id)
     }
 }
 
@@ -664,6 +694,45 @@ impl Workload for StudyThroughput {
             None => work(),
         });
     }
+}
+
+/// Peak memory of a study of `trials` short (1 s) trials run as the study runner does (chunks of
+/// 16 trials in parallel on `threads` threads, each trial's rows held until its chunk is
+/// written): this process's resident-set high-water mark afterwards, bytes (`None` where the
+/// system does not report it). Run it before anything else in the process.
+pub fn study_peak_memory_bytes(trials: usize, threads: usize, seed: u64) -> Option<u64> {
+    use rayon::prelude::*;
+    let w = Trial30s::new(seed);
+    let targets: Vec<String> = w.scene.targets().into_iter().map(|t| t.label).collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .ok()?;
+    let ids: Vec<u64> = (0..trials as u64).collect();
+    let mut written = 0usize;
+    for chunk in ids.chunks(16) {
+        let rows: Vec<Vec<u8>> = pool.install(|| {
+            chunk
+                .par_iter()
+                .map(|&i| {
+                    let mode = crate::study::Mode::ALL[(i % 4) as usize];
+                    let target = &targets[(i as usize / 4) % targets.len()];
+                    w.trial_rows(crate::study::trial_seed(seed, i), target, mode, 1.0)
+                })
+                .collect()
+        });
+        written += rows.iter().map(|r| r.len()).sum::<usize>();
+    }
+    black_box(written);
+    peak_rss_bytes()
+}
+
+/// This process's resident-set high-water mark, bytes (Linux `/proc/self/status` `VmHWM`).
+pub fn peak_rss_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
 }
 
 /// The median time of one operation of `w`, nanoseconds: batches of operations are timed for

@@ -31,6 +31,13 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
         anyhow::bail!("--seconds must be a positive number, got {}", args.seconds);
     }
     let budget = Duration::from_secs_f64(args.seconds);
+    // Memory first (text only; the JSON lists times): the high-water mark is then the study's.
+    let wants = |name: &str| args.only.as_deref().is_none_or(|o| name.contains(o));
+    let memory = if !args.json && wants("study_1000_trials_peak_memory") {
+        intent_teleop::bench::study_peak_memory_bytes(1000, 2, args.seed)
+    } else {
+        None
+    };
     let mut rows = Vec::new();
     for mut w in all_workloads(args.seed) {
         if args.only.as_deref().is_some_and(|o| !w.name().contains(o)) {
@@ -59,6 +66,15 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
                 "{n:<28} {:>14} {:>14}  {verdict}",
                 fmt_ns(*m),
                 fmt_ns(*t)
+            )?;
+        }
+        if let Some(bytes) = memory {
+            let mb = bytes as f64 / 1e6;
+            let verdict = if mb <= 300.0 { "ok" } else { "ABOVE TARGET" };
+            writeln!(
+                out,
+                "{:<28} {:>11.1} MB {:>11} MB  {verdict}",
+                "study_1000_trials_peak_memory", mb, 300
             )?;
         }
         writeln!(

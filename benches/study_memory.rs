@@ -1,0 +1,15 @@
+//! Peak memory of a 1,000-trial study run as the study runner runs it; target under 300 MB.
+//! (Memory, not time: a plain harness that prints the process's high-water mark.)
+
+fn main() {
+    match intent_teleop::bench::study_peak_memory_bytes(1000, 2, 7) {
+        Some(bytes) => {
+            let mb = bytes as f64 / 1e6;
+            println!("study_1000_trials_peak_memory: {mb:.1} MB (target 300 MB)");
+            if mb > 300.0 {
+                std::process::exit(1);
+            }
+        }
+        None => println!("study_1000_trials_peak_memory: not reported by this system"),
+    }
+}
