@@ -202,10 +202,11 @@ pub fn run_trial(
         let mut hmm_answer = Answer::default();
         let mut mp_answer = Answer::default();
         let mode = labels.mode;
+        let mut chosen = None;
         let trace = pipeline.tick_with(&sample.pose, clutch, &q, |tool, v_s| {
             hmm_answer = hmm.update(tool, v_s);
             mp_answer = max_projection.update(tool, v_s);
-            let chosen = match mode {
+            chosen = match mode {
                 Mode::Unassisted => None,
                 Mode::MaxProjection => mp_answer.target,
                 Mode::Hmm => hmm_answer.target.filter(|_| hmm_answer.confident),
@@ -213,16 +214,7 @@ pub fn run_trial(
             };
             chosen.map(|i| setup.targets[i].pose_arm)
         })?;
-        let assist_target = if trace.assisted {
-            match mode {
-                Mode::Unassisted => None,
-                Mode::MaxProjection => mp_answer.target,
-                Mode::Hmm => hmm_answer.target,
-                Mode::Oracle => Some(truth),
-            }
-        } else {
-            None
-        };
+        let assist_target = chosen.filter(|_| trace.assisted);
         master_path += trace.v_m.fixed_rows::<3>(0).norm();
         master_rot += trace.v_m.fixed_rows::<3>(3).norm();
 
