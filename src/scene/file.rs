@@ -271,15 +271,15 @@ pub(super) fn parse(text: &str) -> Result<Scene, SceneError> {
             ));
         }
         let kind = *o.shape.get_ref();
-        let needs = |name: &str, present: bool, line: usize| -> Result<(), SceneError> {
-            if present {
-                Err(invalid(
+        // A field given (on `line`) that the shape has no use for.
+        let needs = |name: &str, given_on: Option<usize>| -> Result<(), SceneError> {
+            match given_on {
+                Some(line) => Err(invalid(
                     line,
                     field(name),
                     format!("does not apply to a {kind:?}").to_lowercase(),
-                ))
-            } else {
-                Ok(())
+                )),
+                None => Ok(()),
             }
         };
         let shape_line = lines.of(&o.shape);
@@ -295,42 +295,22 @@ pub(super) fn parse(text: &str) -> Result<Scene, SceneError> {
         };
         let shape = match kind {
             RawShape::Cylinder => {
-                needs(
-                    "size",
-                    o.size.is_some(),
-                    o.size.as_ref().map_or(shape_line, |s| lines.of(s)),
-                )?;
+                needs("size", o.size.as_ref().map(|s| lines.of(s)))?;
                 Shape::Cylinder {
                     radius_m: require(&o.radius, "radius")?,
                     height_m: require(&o.height, "height")?,
                 }
             }
             RawShape::Sphere => {
-                needs(
-                    "size",
-                    o.size.is_some(),
-                    o.size.as_ref().map_or(shape_line, |s| lines.of(s)),
-                )?;
-                needs(
-                    "height",
-                    o.height.is_some(),
-                    o.height.as_ref().map_or(shape_line, |s| lines.of(s)),
-                )?;
+                needs("size", o.size.as_ref().map(|s| lines.of(s)))?;
+                needs("height", o.height.as_ref().map(|s| lines.of(s)))?;
                 Shape::Sphere {
                     radius_m: require(&o.radius, "radius")?,
                 }
             }
             RawShape::Box => {
-                needs(
-                    "radius",
-                    o.radius.is_some(),
-                    o.radius.as_ref().map_or(shape_line, |s| lines.of(s)),
-                )?;
-                needs(
-                    "height",
-                    o.height.is_some(),
-                    o.height.as_ref().map_or(shape_line, |s| lines.of(s)),
-                )?;
+                needs("radius", o.radius.as_ref().map(|s| lines.of(s)))?;
+                needs("height", o.height.as_ref().map(|s| lines.of(s)))?;
                 let size = o.size.as_ref().ok_or_else(|| {
                     invalid(shape_line, field("size"), "a box needs a size = [x, y, z]")
                 })?;
