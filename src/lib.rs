@@ -5,6 +5,7 @@ pub mod bench;
 pub mod intent;
 pub mod kinematics;
 pub mod operator;
+pub mod report;
 pub mod scene;
 pub mod sim;
 pub mod study;

@@ -19,7 +19,7 @@ use intent_teleop::scene::Target;
 use intent_teleop::study::merge::merge_csv;
 use intent_teleop::study::trial::{run_trial, TrialLabels, TrialSetup};
 use intent_teleop::study::{
-    fnv1a64, tick_header, CsvObserver, Mode, Shard, Study, TrialSpec, TRIAL_HEADER,
+    fnv1a64, tick_header, CsvObserver, Mode, SceneLayout, Shard, Study, TrialSpec, TRIAL_HEADER,
 };
 use intent_teleop::teleop::FrameMapping;
 use rayon::prelude::*;
@@ -298,6 +298,7 @@ fn manifest(
         "first_trial_id": trials.first().map(|t| t.id),
         "targets": loaded.targets.iter().map(|t| t.iter().map(|x| x.label.clone()).collect::<Vec<_>>()).collect::<Vec<_>>(),
         "subjects": loaded.subjects.iter().map(|s| json!({"id": s.id, "skill": skill_name(s)})).collect::<Vec<_>>(),
+        "layout": loaded.scenes.iter().map(|s| SceneLayout::of(&s.scene)).collect::<Vec<_>>(),
         "complete": complete,
     })
 }

@@ -10,4 +10,7 @@ pub mod trial;
 pub use plan::{
     fnv1a64, trial_seed, Mode, Shard, Study, StudyError, TargetSelection, TaskCriterion, TrialSpec,
 };
-pub use record::{tick_header, CsvObserver, TickRecord, TrialObserver, TrialRecord, TRIAL_HEADER};
+pub use record::{
+    tick_header, CsvObserver, ObjectLayout, SceneLayout, TableLayout, TargetLayout, TickRecord,
+    TrialObserver, TrialRecord, TRIAL_HEADER,
+};

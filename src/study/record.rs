@@ -227,3 +227,93 @@ impl<W1: Write, W2: Write> TrialObserver for CsvObserver<W1, W2> {
         trial.write_csv(&mut self.trials)
     }
 }
+
+/// Where a scene's table, objects and targets are, in the arm's base frame (the frame of the
+/// tool poses in `ticks.csv`): written into the manifest so that figures need no scene file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SceneLayout {
+    /// Scene name (the `scene` column of `trials.csv`).
+    pub scene: String,
+    /// The table: centre of its top face and its size, m.
+    pub table: TableLayout,
+    /// The objects, in scene-file order.
+    pub objects: Vec<ObjectLayout>,
+    /// Every target, in the manifest's target order.
+    pub targets: Vec<TargetLayout>,
+}
+
+/// The table in the arm's base frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TableLayout {
+    /// Centre of the top face, m.
+    pub top_centre_m: [f64; 3],
+    /// Size along the world axes, m.
+    pub size_m: [f64; 3],
+}
+
+/// One object in the arm's base frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ObjectLayout {
+    /// Object id (`C1`).
+    pub id: String,
+    /// Shape and dimensions.
+    #[serde(flatten)]
+    pub shape: crate::scene::Shape,
+    /// Centre, m.
+    pub position_m: [f64; 3],
+    /// Orientation, unit quaternion `x, y, z, w`.
+    pub quaternion_xyzw: [f64; 4],
+}
+
+/// One target preshape in the arm's base frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TargetLayout {
+    /// Label (`C1/top`).
+    pub label: String,
+    /// Tool position at the preshape, m.
+    pub position_m: [f64; 3],
+    /// Approach direction (the tool's z axis) at the preshape.
+    pub approach: [f64; 3],
+}
+
+impl SceneLayout {
+    /// The layout of `scene`.
+    pub fn of(scene: &crate::scene::Scene) -> Self {
+        let arm = |p: &crate::kinematics::Pose| scene.world_to_arm(p);
+        let v3 = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
+        let table_top = arm(&crate::kinematics::Pose::from_translation(
+            scene.table.top_centre_m,
+        ))
+        .translation;
+        SceneLayout {
+            scene: scene.name.clone(),
+            table: TableLayout {
+                top_centre_m: v3(&table_top),
+                size_m: scene.table.size_m,
+            },
+            objects: scene
+                .objects
+                .iter()
+                .map(|o| {
+                    let p = arm(&o.pose);
+                    let q = p.quaternion();
+                    ObjectLayout {
+                        id: o.id.clone(),
+                        shape: o.shape,
+                        position_m: v3(&p.translation),
+                        quaternion_xyzw: [q.i, q.j, q.k, q.w],
+                    }
+                })
+                .collect(),
+            targets: scene
+                .targets()
+                .into_iter()
+                .map(|t| TargetLayout {
+                    label: t.label,
+                    position_m: v3(&t.pose_arm.translation),
+                    approach: v3(&t.pose_arm.rotation.matrix().column(2).into_owned()),
+                })
+                .collect(),
+        }
+    }
+}

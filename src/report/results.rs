@@ -1,0 +1,522 @@
+//! Reading a results folder (`manifest.json`, `trials.csv`, `ticks.csv`) with errors that name
+//! the file, the line and the column. `ticks.csv` is streamed one trial at a time: a study's
+//! ticks never sit in memory together.
+
+use std::collections::HashMap;
+use std::fs::File;
+use std::io::BufReader;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::study::{Mode, SceneLayout};
+
+use super::ReportError;
+
+/// What the manifest says about the study (the fields figures and reports use; the whole study
+/// as run is kept as JSON in `study`).
+#[derive(Debug, Clone, Deserialize)]
+pub struct Manifest {
+    /// Manifest format.
+    pub format: u32,
+    /// Program version that wrote it.
+    #[serde(default)]
+    pub version: String,
+    /// Commit of the program's source, or `unknown`.
+    #[serde(default)]
+    pub git_commit: String,
+    /// The study file as given to `run`.
+    #[serde(default)]
+    pub study_file: String,
+    /// Fingerprint of the study file and what it names.
+    #[serde(default)]
+    pub study_hash: String,
+    /// The study as run (its TOML, resolved, as JSON).
+    pub study: serde_json::Value,
+    /// Number of trials.
+    pub trials: u64,
+    /// Every scene's targets in posterior order.
+    pub targets: Vec<Vec<String>>,
+    /// The subjects and their skill.
+    pub subjects: Vec<SubjectEntry>,
+    /// Every scene's table, objects and targets in the arm's base frame.
+    pub layout: Option<Vec<SceneLayout>>,
+    /// Whether every trial finished.
+    pub complete: bool,
+}
+
+/// A subject as the manifest lists it.
+#[derive(Debug, Clone, Deserialize)]
+pub struct SubjectEntry {
+    /// Subject id.
+    pub id: String,
+    /// `skilled` or `unskilled`.
+    pub skill: String,
+}
+
+impl Manifest {
+    /// The study's name.
+    pub fn name(&self) -> &str {
+        self.study["name"].as_str().unwrap_or("study")
+    }
+
+    /// The study's seed.
+    pub fn seed(&self) -> Option<u64> {
+        self.study["seed"].as_u64()
+    }
+}
+
+/// One row of `trials.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialRow {
+    /// Trial id.
+    pub trial_id: u64,
+    /// Scene name.
+    pub scene: String,
+    /// Subject id.
+    pub subject: String,
+    /// `skilled` or `unskilled`.
+    pub skill: String,
+    /// True target label.
+    pub target: String,
+    /// Mode.
+    pub mode: Mode,
+    /// Repetition.
+    pub repetition: u32,
+    /// Task criterion met.
+    pub success: bool,
+    /// Time to success or timeout, s.
+    pub completion_time_s: f64,
+    /// Stylus path while clutched, m.
+    pub master_path_m: f64,
+    /// Tool path, m.
+    pub slave_path_m: f64,
+    /// Clutch openings.
+    pub clutches: u32,
+    /// HMM changes of answer.
+    pub hmm_fluctuations: u32,
+    /// Maximum-projection changes of answer.
+    pub max_projection_fluctuations: u32,
+    /// HMM fraction of ticks on the true target.
+    pub hmm_accuracy: f64,
+    /// HMM fraction of ticks on the true object.
+    pub hmm_object_accuracy: f64,
+    /// Maximum-projection fraction of ticks on the true target.
+    pub max_projection_accuracy: f64,
+    /// Maximum-projection fraction of ticks on the true object.
+    pub max_projection_object_accuracy: f64,
+    /// HMM time to its final stable correct answer, s (NaN: none).
+    pub hmm_time_to_stable_s: f64,
+    /// The same for maximum projection, s.
+    pub max_projection_time_to_stable_s: f64,
+    /// Final position error, m.
+    pub final_position_error_m: f64,
+    /// Ticks in contact.
+    pub contact_ticks: u64,
+    /// Objects moved more than 5 mm.
+    pub objects_knocked: u32,
+}
+
+/// One row of `ticks.csv` (the columns figures use).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TickRow {
+    /// Tick number.
+    pub tick: u64,
+    /// Time since the trial began, s.
+    pub t_s: f64,
+    /// Clutch held.
+    pub clutch: bool,
+    /// Tool position in the arm's base frame, m.
+    pub xyz_m: [f64; 3],
+    /// Distance to the true target's preshape, m.
+    pub position_error_m: f64,
+    /// HMM answer (empty: none).
+    pub hmm_target: String,
+    /// Its posterior probability.
+    pub hmm_probability: f64,
+    /// Maximum-projection answer (empty: none).
+    pub max_projection_target: String,
+    /// Target assisted towards (empty: none).
+    pub assist_target: String,
+    /// Arm touching something.
+    pub contact: bool,
+}
+
+/// A results folder, read and checked: the manifest and every trial row; ticks on demand.
+#[derive(Debug, Clone)]
+pub struct Results {
+    /// The folder.
+    pub dir: PathBuf,
+    /// Its manifest.
+    pub manifest: Manifest,
+    /// `trials.csv`, in file order.
+    pub trials: Vec<TrialRow>,
+}
+
+/// Column positions found from a CSV header, for errors that name the column.
+struct Columns {
+    path: PathBuf,
+    index: HashMap<String, usize>,
+}
+
+impl Columns {
+    fn new(
+        path: &Path,
+        header: &csv::StringRecord,
+        required: &[&str],
+    ) -> Result<Self, ReportError> {
+        let index: HashMap<String, usize> = header
+            .iter()
+            .enumerate()
+            .map(|(i, h)| (h.to_string(), i))
+            .collect();
+        let missing: Vec<&str> = required
+            .iter()
+            .copied()
+            .filter(|c| !index.contains_key(*c))
+            .collect();
+        if !missing.is_empty() {
+            return Err(ReportError::MissingColumns {
+                path: path.to_path_buf(),
+                columns: missing.join(", "),
+            });
+        }
+        Ok(Self {
+            path: path.to_path_buf(),
+            index,
+        })
+    }
+
+    fn raw<'r>(&self, rec: &'r csv::StringRecord, column: &str) -> Result<&'r str, ReportError> {
+        let line = rec.position().map_or(0, |p| p.line());
+        self.index
+            .get(column)
+            .and_then(|&i| rec.get(i))
+            .ok_or_else(|| ReportError::Field {
+                path: self.path.clone(),
+                line,
+                column: column.into(),
+                message: "the row is shorter than the header".into(),
+            })
+    }
+
+    fn parse<T: std::str::FromStr>(
+        &self,
+        rec: &csv::StringRecord,
+        column: &str,
+        what: &str,
+    ) -> Result<T, ReportError> {
+        let text = self.raw(rec, column)?;
+        text.trim().parse().map_err(|_| ReportError::Field {
+            path: self.path.clone(),
+            line: rec.position().map_or(0, |p| p.line()),
+            column: column.into(),
+            message: format!("`{text}` is not {what}"),
+        })
+    }
+
+    fn number(&self, rec: &csv::StringRecord, column: &str) -> Result<f64, ReportError> {
+        self.parse(rec, column, "a number")
+    }
+
+    fn flag(&self, rec: &csv::StringRecord, column: &str) -> Result<bool, ReportError> {
+        match self.raw(rec, column)?.trim() {
+            "0" => Ok(false),
+            "1" => Ok(true),
+            other => Err(ReportError::Field {
+                path: self.path.clone(),
+                line: rec.position().map_or(0, |p| p.line()),
+                column: column.into(),
+                message: format!("`{other}` is not 0 or 1"),
+            }),
+        }
+    }
+}
+
+fn open_csv(path: &Path) -> Result<csv::Reader<BufReader<File>>, ReportError> {
+    let file = File::open(path).map_err(|source| ReportError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    Ok(csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .from_reader(BufReader::with_capacity(1 << 16, file)))
+}
+
+fn csv_error(path: &Path, e: csv::Error) -> ReportError {
+    let line = e.position().map_or(0, |p| p.line());
+    ReportError::Field {
+        path: path.to_path_buf(),
+        line,
+        column: String::new(),
+        message: e.to_string(),
+    }
+}
+
+const TRIAL_COLUMNS: [&str; 24] = [
+    "trial_id",
+    "scene",
+    "subject",
+    "skill",
+    "target",
+    "mode",
+    "repetition",
+    "success",
+    "completion_time_s",
+    "master_path_m",
+    "slave_path_m",
+    "clutches",
+    "hmm_fluctuations",
+    "max_projection_fluctuations",
+    "hmm_accuracy",
+    "hmm_object_accuracy",
+    "max_projection_accuracy",
+    "max_projection_object_accuracy",
+    "hmm_time_to_stable_s",
+    "max_projection_time_to_stable_s",
+    "final_position_error_m",
+    "contact_ticks",
+    "objects_knocked",
+    "seed",
+];
+
+const TICK_COLUMNS: [&str; 13] = [
+    "trial_id",
+    "tick",
+    "t_s",
+    "clutch",
+    "x_m",
+    "y_m",
+    "z_m",
+    "position_error_m",
+    "hmm_target",
+    "hmm_probability",
+    "max_projection_target",
+    "assist_target",
+    "contact",
+];
+
+impl Results {
+    /// Reads `dir/manifest.json` and `dir/trials.csv`, and checks `dir/ticks.csv`'s header.
+    pub fn load(dir: &Path) -> Result<Self, ReportError> {
+        let manifest_path = dir.join("manifest.json");
+        let text = std::fs::read_to_string(&manifest_path).map_err(|source| ReportError::Io {
+            path: manifest_path.clone(),
+            source,
+        })?;
+        let manifest: Manifest =
+            serde_json::from_str(&text).map_err(|e| ReportError::Manifest {
+                path: manifest_path.clone(),
+                message: format!("line {}: {e}", e.line()),
+            })?;
+        if !manifest.complete {
+            return Err(ReportError::Manifest {
+                path: manifest_path,
+                message: "the study did not finish (`complete` is false); resume it with `intent-teleop run STUDY --resume`".into(),
+            });
+        }
+        let trials_path = dir.join("trials.csv");
+        let mut reader = open_csv(&trials_path)?;
+        let header = reader
+            .headers()
+            .map_err(|e| csv_error(&trials_path, e))?
+            .clone();
+        let cols = Columns::new(&trials_path, &header, &TRIAL_COLUMNS)?;
+        let mut trials = Vec::new();
+        for rec in reader.records() {
+            let rec = rec.map_err(|e| csv_error(&trials_path, e))?;
+            let mode_text = cols.raw(&rec, "mode")?;
+            let mode: Mode = mode_text.parse().map_err(|m: String| ReportError::Field {
+                path: trials_path.clone(),
+                line: rec.position().map_or(0, |p| p.line()),
+                column: "mode".into(),
+                message: m,
+            })?;
+            trials.push(TrialRow {
+                trial_id: cols.parse(&rec, "trial_id", "a trial id")?,
+                scene: cols.raw(&rec, "scene")?.to_string(),
+                subject: cols.raw(&rec, "subject")?.to_string(),
+                skill: cols.raw(&rec, "skill")?.to_string(),
+                target: cols.raw(&rec, "target")?.to_string(),
+                mode,
+                repetition: cols.parse(&rec, "repetition", "a repetition number")?,
+                success: cols.flag(&rec, "success")?,
+                completion_time_s: cols.number(&rec, "completion_time_s")?,
+                master_path_m: cols.number(&rec, "master_path_m")?,
+                slave_path_m: cols.number(&rec, "slave_path_m")?,
+                clutches: cols.parse(&rec, "clutches", "a count")?,
+                hmm_fluctuations: cols.parse(&rec, "hmm_fluctuations", "a count")?,
+                max_projection_fluctuations: cols.parse(
+                    &rec,
+                    "max_projection_fluctuations",
+                    "a count",
+                )?,
+                hmm_accuracy: cols.number(&rec, "hmm_accuracy")?,
+                hmm_object_accuracy: cols.number(&rec, "hmm_object_accuracy")?,
+                max_projection_accuracy: cols.number(&rec, "max_projection_accuracy")?,
+                max_projection_object_accuracy: cols
+                    .number(&rec, "max_projection_object_accuracy")?,
+                hmm_time_to_stable_s: cols.number(&rec, "hmm_time_to_stable_s")?,
+                max_projection_time_to_stable_s: cols
+                    .number(&rec, "max_projection_time_to_stable_s")?,
+                final_position_error_m: cols.number(&rec, "final_position_error_m")?,
+                contact_ticks: cols.parse(&rec, "contact_ticks", "a count")?,
+                objects_knocked: cols.parse(&rec, "objects_knocked", "a count")?,
+            });
+        }
+        if trials.is_empty() {
+            return Err(ReportError::Empty { path: trials_path });
+        }
+        if trials.len() as u64 != manifest.trials {
+            return Err(ReportError::Manifest {
+                path: manifest_path,
+                message: format!(
+                    "it lists {} trials but {} has {}",
+                    manifest.trials,
+                    trials_path.display(),
+                    trials.len()
+                ),
+            });
+        }
+        let results = Results {
+            dir: dir.to_path_buf(),
+            manifest,
+            trials,
+        };
+        // The tick file's header is checked now, so a missing column fails before any work.
+        let ticks_path = results.ticks_path();
+        let mut ticks = open_csv(&ticks_path)?;
+        let header = ticks.headers().map_err(|e| csv_error(&ticks_path, e))?;
+        Columns::new(&ticks_path, header, &TICK_COLUMNS)?;
+        Ok(results)
+    }
+
+    /// `ticks.csv`'s path.
+    pub fn ticks_path(&self) -> PathBuf {
+        self.dir.join("ticks.csv")
+    }
+
+    /// The layout of the scene called `scene`, if the manifest has it.
+    pub fn layout(&self, scene: &str) -> Option<&SceneLayout> {
+        self.manifest
+            .layout
+            .as_ref()
+            .and_then(|l| l.iter().find(|s| s.scene == scene))
+    }
+
+    /// The trial with id `id`.
+    pub fn trial(&self, id: u64) -> Option<&TrialRow> {
+        self.trials.iter().find(|t| t.trial_id == id)
+    }
+
+    /// Streams `ticks.csv`, calling `visit(trial, ticks)` once per trial whose id `wanted`
+    /// accepts, with that trial's ticks in order. Checks that ticks come grouped by trial, in
+    /// tick order, and only for trials `trials.csv` has.
+    pub fn for_each_trial_ticks(
+        &self,
+        mut wanted: impl FnMut(&TrialRow) -> bool,
+        mut visit: impl FnMut(&TrialRow, &[TickRow]) -> Result<(), ReportError>,
+    ) -> Result<(), ReportError> {
+        let path = self.ticks_path();
+        let mut reader = open_csv(&path)?;
+        let header = reader.headers().map_err(|e| csv_error(&path, e))?.clone();
+        let cols = Columns::new(&path, &header, &TICK_COLUMNS)?;
+        let by_id: HashMap<u64, usize> = self
+            .trials
+            .iter()
+            .enumerate()
+            .map(|(i, t)| (t.trial_id, i))
+            .collect();
+        let mut current: Option<(usize, bool)> = None;
+        let mut done = vec![false; self.trials.len()];
+        let mut buffer: Vec<TickRow> = Vec::new();
+        let mut rec = csv::StringRecord::new();
+        loop {
+            let more = reader
+                .read_record(&mut rec)
+                .map_err(|e| csv_error(&path, e))?;
+            let id: Option<u64> = if more {
+                Some(cols.parse(&rec, "trial_id", "a trial id")?)
+            } else {
+                None
+            };
+            let line = rec.position().map_or(0, |p| p.line());
+            let index = match id {
+                Some(id) => Some(*by_id.get(&id).ok_or_else(|| ReportError::Field {
+                    path: path.clone(),
+                    line,
+                    column: "trial_id".into(),
+                    message: format!("trial {id} is not in trials.csv"),
+                })?),
+                None => None,
+            };
+            if let Some((ci, keep)) = current {
+                if index != Some(ci) {
+                    if keep {
+                        visit(&self.trials[ci], &buffer)?;
+                    }
+                    buffer.clear();
+                    done[ci] = true;
+                    current = None;
+                }
+            }
+            let Some(i) = index else { break };
+            if current.is_none() {
+                if done[i] {
+                    return Err(ReportError::Field {
+                        path: path.clone(),
+                        line,
+                        column: "trial_id".into(),
+                        message: format!(
+                            "trial {} appears again after other trials' ticks",
+                            self.trials[i].trial_id
+                        ),
+                    });
+                }
+                current = Some((i, wanted(&self.trials[i])));
+            }
+            if current.is_some_and(|(_, keep)| keep) {
+                let row = TickRow {
+                    tick: cols.parse(&rec, "tick", "a tick number")?,
+                    t_s: cols.number(&rec, "t_s")?,
+                    clutch: cols.flag(&rec, "clutch")?,
+                    xyz_m: [
+                        cols.number(&rec, "x_m")?,
+                        cols.number(&rec, "y_m")?,
+                        cols.number(&rec, "z_m")?,
+                    ],
+                    position_error_m: cols.number(&rec, "position_error_m")?,
+                    hmm_target: cols.raw(&rec, "hmm_target")?.to_string(),
+                    hmm_probability: cols.number(&rec, "hmm_probability")?,
+                    max_projection_target: cols.raw(&rec, "max_projection_target")?.to_string(),
+                    assist_target: cols.raw(&rec, "assist_target")?.to_string(),
+                    contact: cols.flag(&rec, "contact")?,
+                };
+                if let Some(last) = buffer.last() {
+                    if row.tick <= last.tick {
+                        return Err(ReportError::Field {
+                            path: path.clone(),
+                            line,
+                            column: "tick".into(),
+                            message: format!(
+                                "tick {} follows tick {} of the same trial",
+                                row.tick, last.tick
+                            ),
+                        });
+                    }
+                }
+                buffer.push(row);
+            }
+        }
+        if let Some(missing) = done.iter().position(|d| !d) {
+            return Err(ReportError::Field {
+                path,
+                line: 0,
+                column: "trial_id".into(),
+                message: format!("trial {} has no ticks", self.trials[missing].trial_id),
+            });
+        }
+        Ok(())
+    }
+}
