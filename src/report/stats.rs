@@ -168,6 +168,17 @@ impl MeanInterval {
     }
 }
 
+/// How a Wilcoxon p-value was computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WilcoxonMethod {
+    /// The exact null distribution of the rank sum (no ties, no zeros, at most 50 pairs).
+    Exact,
+    /// Every sign assignment of the ranks enumerated (ties or zeros, at most 13 pairs).
+    Permutation,
+    /// The normal approximation with the tie correction, no continuity correction.
+    Normal,
+}
+
 /// The outcome of a two-sided Wilcoxon signed-rank test.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Wilcoxon {
@@ -177,24 +188,25 @@ pub struct Wilcoxon {
     pub statistic: f64,
     /// Two-sided p-value (NaN when every difference is zero).
     pub p_value: f64,
-    /// Whether the exact null distribution was used (no ties, at most 50 pairs).
-    pub exact: bool,
+    /// How the p-value was computed.
+    pub method: WilcoxonMethod,
 }
 
-/// Two-sided Wilcoxon signed-rank test of paired differences `d` against a median of zero.
+/// Two-sided Wilcoxon signed-rank test of paired differences `d` against a median of zero,
+/// choosing the method as `scipy.stats.wilcoxon(d, method="auto")` does (scipy 1.17): exact
+/// without ties or zeros up to 50 pairs, an enumeration of sign flips with ties or zeros up to
+/// 13 pairs, the normal approximation otherwise. NaN differences are left out.
 pub fn wilcoxon_signed_rank(d: &[f64]) -> Wilcoxon {
-    let mut nz: Vec<f64> = d
-        .iter()
-        .copied()
-        .filter(|v| *v != 0.0 && !v.is_nan())
-        .collect();
+    let all: Vec<f64> = d.iter().copied().filter(|v| !v.is_nan()).collect();
+    let mut nz: Vec<f64> = all.iter().copied().filter(|v| *v != 0.0).collect();
     let n = nz.len();
+    let n_zero = all.len() - n;
     if n == 0 {
         return Wilcoxon {
             n,
             statistic: 0.0,
             p_value: f64::NAN,
-            exact: false,
+            method: WilcoxonMethod::Normal,
         };
     }
     nz.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
@@ -223,31 +235,55 @@ pub fn wilcoxon_signed_rank(d: &[f64]) -> Wilcoxon {
         .sum();
     let total = (n * (n + 1)) as f64 / 2.0;
     let statistic = w_plus.min(total - w_plus);
-    let exact = tie_term == 0.0 && n <= 50;
-    let p_value = if exact {
-        // Number of subsets of {1..n} with each rank sum.
-        let max = n * (n + 1) / 2;
-        let mut counts = vec![0.0f64; max + 1];
-        counts[0] = 1.0;
-        for k in 1..=n {
-            for s in (k..=max).rev() {
-                counts[s] += counts[s - k];
-            }
-        }
-        let all = 2f64.powi(n as i32);
-        let lower: f64 = counts[..=(statistic as usize)].iter().sum::<f64>() / all;
-        (2.0 * lower).min(1.0)
+    let method = if tie_term == 0.0 && n_zero == 0 && all.len() <= 50 {
+        WilcoxonMethod::Exact
+    } else if all.len() <= 13 {
+        WilcoxonMethod::Permutation
     } else {
-        let mean_w = total / 2.0;
-        let var = n as f64 * (n as f64 + 1.0) * (2.0 * n as f64 + 1.0) / 24.0 - tie_term / 48.0;
-        let z = (statistic - mean_w) / var.sqrt();
-        (2.0 * normal_cdf(z)).min(1.0)
+        WilcoxonMethod::Normal
+    };
+    let p_value = match method {
+        WilcoxonMethod::Exact => {
+            // Number of subsets of {1..n} with each rank sum.
+            let max = n * (n + 1) / 2;
+            let mut counts = vec![0.0f64; max + 1];
+            counts[0] = 1.0;
+            for k in 1..=n {
+                for s in (k..=max).rev() {
+                    counts[s] += counts[s - k];
+                }
+            }
+            let lower: f64 = counts[..=(statistic as usize)].iter().sum::<f64>();
+            (2.0 * lower / 2f64.powi(n as i32)).min(1.0)
+        }
+        WilcoxonMethod::Permutation => {
+            // Every assignment of signs to the (averaged) ranks; the sums are multiples of 0.5,
+            // so comparing doubled sums as integers is exact.
+            let doubled: Vec<i64> = ranks.iter().map(|r| (2.0 * r).round() as i64).collect();
+            let observed = (2.0 * w_plus).round() as i64;
+            let (mut below, mut above) = (0u64, 0u64);
+            for mask in 0u32..(1 << n) {
+                let s: i64 = (0..n)
+                    .filter(|k| mask & (1 << k) != 0)
+                    .map(|k| doubled[k])
+                    .sum();
+                below += (s <= observed) as u64;
+                above += (s >= observed) as u64;
+            }
+            (2.0 * below.min(above) as f64 / (1u64 << n) as f64).min(1.0)
+        }
+        WilcoxonMethod::Normal => {
+            let nf = n as f64;
+            let var = nf * (nf + 1.0) * (2.0 * nf + 1.0) / 24.0 - tie_term / 48.0;
+            let z = (statistic - total / 2.0) / var.sqrt();
+            (2.0 * normal_cdf(z)).min(1.0)
+        }
     };
     Wilcoxon {
         n,
         statistic,
         p_value,
-        exact,
+        method,
     }
 }
 
@@ -278,6 +314,6 @@ mod tests {
         let w = wilcoxon_signed_rank(&[1.0, 2.0, 3.0]);
         assert_eq!(w.statistic, 0.0);
         assert!((w.p_value - 0.25).abs() < 1e-15);
-        assert!(w.exact);
+        assert_eq!(w.method, WilcoxonMethod::Exact);
     }
 }
