@@ -5,6 +5,7 @@ mod demo;
 mod hmm;
 mod kin;
 mod output;
+mod report;
 pub mod scene;
 mod stream;
 mod study;
@@ -68,6 +69,10 @@ enum Command {
         after_help = "Example:\n  intent-teleop bench\n  intent-teleop bench --json --seconds 2"
     )]
     Bench(bench::BenchArgs),
+    /// Write report.md for a results folder: design, tables, paired comparisons, findings.
+    Report(report::ReportArgs),
+    /// Hold a results folder to a baseline's floors and ceilings; exit 1 on any miss.
+    Check(report::CheckArgs),
 }
 
 /// Runs the parsed command.
@@ -86,5 +91,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Scene(cmd) => scene::run(cmd),
         Command::Subject(args) => subject::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Report(args) => report::report(args),
+        Command::Check(args) => report::check(args),
     }
 }

@@ -1,6 +1,8 @@
 //! Figures, statistics, the markdown report and the regression check, from a results folder
 //! alone (`manifest.json`, `trials.csv`, `ticks.csv`): nothing here runs a simulation.
 
+pub mod check;
+pub mod markdown;
 pub mod results;
 pub mod stats;
 

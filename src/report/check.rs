@@ -1,0 +1,378 @@
+//! The regression guard: a baseline file (TOML) names floors, ceilings and tolerances on a
+//! study's results; [`check`] measures each and says which hold.
+//!
+//! ```toml
+//! study = "guard"        # the manifest's study name must match
+//! trials = 24            # and its number of trials
+//!
+//! [[check]]
+//! metric = "hmm_accuracy"        # a trials.csv column, `success_rate` or `successful_time_s`
+//! mode = "hmm"                   # optional: only this mode's trials (default: every trial)
+//! skill = "skilled"              # optional: only this skill's trials
+//! at_least = 0.40                # or at_most, or near + tolerance, or below = "other metric"
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::study::Mode;
+
+use super::results::{Results, TrialRow};
+use super::stats::mean;
+use super::ReportError;
+
+/// The metrics a check can name, with what each means.
+pub const METRICS: [(&str, &str); 16] = [
+    (
+        "success_rate",
+        "fraction of trials meeting the task criterion",
+    ),
+    (
+        "successful_time_s",
+        "mean completion time of the successful trials, s",
+    ),
+    (
+        "completion_time_s",
+        "mean completion time, timeouts counted at the timeout, s",
+    ),
+    ("hmm_accuracy", "HMM fraction of ticks on the true target"),
+    (
+        "hmm_object_accuracy",
+        "HMM fraction of ticks on the true object",
+    ),
+    (
+        "max_projection_accuracy",
+        "maximum-projection fraction of ticks on the true target",
+    ),
+    (
+        "max_projection_object_accuracy",
+        "maximum-projection fraction of ticks on the true object",
+    ),
+    ("hmm_fluctuations", "HMM changes of answer per trial"),
+    (
+        "max_projection_fluctuations",
+        "maximum-projection changes of answer per trial",
+    ),
+    (
+        "hmm_time_to_stable_s",
+        "HMM time to its final stable correct answer (trials that have one), s",
+    ),
+    (
+        "max_projection_time_to_stable_s",
+        "the same for maximum projection, s",
+    ),
+    ("clutches", "clutch openings per trial"),
+    ("slave_path_m", "tool path length per trial, m"),
+    ("master_path_m", "stylus path length per trial, m"),
+    ("final_position_error_m", "final distance to the target, m"),
+    ("objects_knocked", "objects moved more than 5 mm per trial"),
+];
+
+fn value(metric: &str, t: &TrialRow) -> Option<f64> {
+    Some(match metric {
+        "success_rate" => t.success as u8 as f64,
+        "successful_time_s" => {
+            if t.success {
+                t.completion_time_s
+            } else {
+                f64::NAN
+            }
+        }
+        "completion_time_s" => t.completion_time_s,
+        "hmm_accuracy" => t.hmm_accuracy,
+        "hmm_object_accuracy" => t.hmm_object_accuracy,
+        "max_projection_accuracy" => t.max_projection_accuracy,
+        "max_projection_object_accuracy" => t.max_projection_object_accuracy,
+        "hmm_fluctuations" => t.hmm_fluctuations as f64,
+        "max_projection_fluctuations" => t.max_projection_fluctuations as f64,
+        "hmm_time_to_stable_s" => t.hmm_time_to_stable_s,
+        "max_projection_time_to_stable_s" => t.max_projection_time_to_stable_s,
+        "clutches" => t.clutches as f64,
+        "slave_path_m" => t.slave_path_m,
+        "master_path_m" => t.master_path_m,
+        "final_position_error_m" => t.final_position_error_m,
+        "objects_knocked" => t.objects_knocked as f64,
+        _ => return None,
+    })
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBaseline {
+    study: Spanned<String>,
+    trials: Option<Spanned<u64>>,
+    #[serde(default)]
+    note: Option<String>,
+    #[serde(default)]
+    check: Vec<Spanned<RawCheck>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCheck {
+    name: Option<String>,
+    metric: String,
+    mode: Option<String>,
+    skill: Option<String>,
+    at_least: Option<f64>,
+    at_most: Option<f64>,
+    near: Option<f64>,
+    tolerance: Option<f64>,
+    below: Option<String>,
+}
+
+/// What a check requires of the measured value.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Bound {
+    /// At least this.
+    AtLeast(f64),
+    /// At most this.
+    AtMost(f64),
+    /// Within `tolerance` of `value`.
+    Near {
+        /// The expected value.
+        value: f64,
+        /// The allowed distance.
+        tolerance: f64,
+    },
+    /// Less than another metric's mean over the same trials.
+    Below(String),
+}
+
+/// One check of a baseline.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Check {
+    /// What it is called in the output.
+    pub name: String,
+    /// The metric.
+    pub metric: String,
+    /// Only trials of this mode (None: every mode).
+    pub mode: Option<Mode>,
+    /// Only trials of this skill.
+    pub skill: Option<String>,
+    /// The requirement.
+    pub bound: Bound,
+    /// Line of the check in the baseline file.
+    pub line: usize,
+}
+
+/// A baseline file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Baseline {
+    /// The file.
+    pub path: PathBuf,
+    /// The study it is for.
+    pub study: String,
+    /// Its number of trials, if stated.
+    pub trials: Option<u64>,
+    /// What the thresholds rest on.
+    pub note: Option<String>,
+    /// The checks, in file order.
+    pub checks: Vec<Check>,
+}
+
+fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())].matches('\n').count() + 1
+}
+
+impl Baseline {
+    /// Reads a baseline file; errors name the file and line.
+    pub fn load(path: &Path) -> Result<Self, ReportError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ReportError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(path, &text)
+    }
+
+    /// Parses baseline text (`path` is for messages).
+    pub fn parse(path: &Path, text: &str) -> Result<Self, ReportError> {
+        let err = |line: usize, message: String| ReportError::Baseline {
+            path: path.to_path_buf(),
+            line,
+            message,
+        };
+        let raw: RawBaseline = toml::from_str(text).map_err(|e| {
+            let line = e.span().map_or(0, |s| line_of(text, s.start));
+            err(line, e.message().to_string())
+        })?;
+        let mut checks = Vec::new();
+        for c in raw.check {
+            let line = line_of(text, c.span().start);
+            let c = c.into_inner();
+            let known = |m: &str| METRICS.iter().any(|(n, _)| *n == m);
+            if !known(&c.metric) {
+                return Err(err(
+                    line,
+                    format!(
+                        "unknown metric `{}` (metrics: {})",
+                        c.metric,
+                        METRICS.map(|(n, _)| n).join(", ")
+                    ),
+                ));
+            }
+            let mode = match &c.mode {
+                None => None,
+                Some(m) => Some(m.parse::<Mode>().map_err(|e| err(line, e))?),
+            };
+            if let Some(s) = &c.skill {
+                if s != "skilled" && s != "unskilled" {
+                    return Err(err(
+                        line,
+                        format!("skill `{s}` is neither `skilled` nor `unskilled`"),
+                    ));
+                }
+            }
+            let bound = match (c.at_least, c.at_most, c.near, c.tolerance, &c.below) {
+                (Some(v), None, None, None, None) => Bound::AtLeast(v),
+                (None, Some(v), None, None, None) => Bound::AtMost(v),
+                (None, None, Some(v), Some(t), None) if t >= 0.0 => Bound::Near {
+                    value: v,
+                    tolerance: t,
+                },
+                (None, None, None, None, Some(other)) if known(other) => {
+                    Bound::Below(other.clone())
+                }
+                (None, None, None, None, Some(other)) => {
+                    return Err(err(line, format!("unknown metric `{other}` in `below`")))
+                }
+                _ => {
+                    return Err(err(
+                        line,
+                        "a check needs exactly one of `at_least`, `at_most`, `near` with a \
+                         non-negative `tolerance`, or `below`"
+                            .into(),
+                    ))
+                }
+            };
+            let name = c.name.clone().unwrap_or_else(|| {
+                let mut n = c.metric.clone();
+                if let Some(m) = &mode {
+                    n.push_str(&format!(" [{}]", m.name()));
+                }
+                if let Some(s) = &c.skill {
+                    n.push_str(&format!(" [{s}]"));
+                }
+                n
+            });
+            checks.push(Check {
+                name,
+                metric: c.metric,
+                mode,
+                skill: c.skill,
+                bound,
+                line,
+            });
+        }
+        if checks.is_empty() {
+            return Err(err(1, "the baseline has no [[check]]".into()));
+        }
+        Ok(Baseline {
+            path: path.to_path_buf(),
+            study: raw.study.into_inner(),
+            trials: raw.trials.map(Spanned::into_inner),
+            note: raw.note,
+            checks,
+        })
+    }
+}
+
+/// One check's outcome.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// The check.
+    pub check: Check,
+    /// The measured mean (NaN: no trial has a value).
+    pub measured: f64,
+    /// For `below`: the other metric's mean.
+    pub other: Option<f64>,
+    /// Trials it was measured over.
+    pub trials: usize,
+    /// Whether it holds.
+    pub passed: bool,
+}
+
+impl Outcome {
+    /// The requirement as text (`>= 0.400`).
+    pub fn requirement(&self) -> String {
+        match &self.check.bound {
+            Bound::AtLeast(v) => format!(">= {v}"),
+            Bound::AtMost(v) => format!("<= {v}"),
+            Bound::Near { value, tolerance } => format!("{value} +- {tolerance}"),
+            Bound::Below(o) => format!(
+                "< {o} ({})",
+                self.other.map_or("–".into(), |v| format!("{v:.4}"))
+            ),
+        }
+    }
+}
+
+/// Measures every check of `baseline` on `results`. Errors when the results are for another
+/// study or a check selects no trials.
+pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, ReportError> {
+    let name = results.manifest.name();
+    if name != baseline.study {
+        return Err(ReportError::Insufficient(format!(
+            "{} is for study `{}`, but {} holds study `{name}`",
+            baseline.path.display(),
+            baseline.study,
+            results.dir.display()
+        )));
+    }
+    if let Some(n) = baseline.trials {
+        if n != results.trials.len() as u64 {
+            return Err(ReportError::Insufficient(format!(
+                "{} expects {n} trials, {} has {}",
+                baseline.path.display(),
+                results.dir.display(),
+                results.trials.len()
+            )));
+        }
+    }
+    let mut out = Vec::new();
+    for c in &baseline.checks {
+        let sel: Vec<&TrialRow> = results
+            .trials
+            .iter()
+            .filter(|t| c.mode.is_none_or(|m| t.mode == m))
+            .filter(|t| c.skill.as_ref().is_none_or(|s| &t.skill == s))
+            .collect();
+        if sel.is_empty() {
+            return Err(ReportError::Insufficient(format!(
+                "{}:{}: check `{}` selects no trials of {}",
+                baseline.path.display(),
+                c.line,
+                c.name,
+                results.dir.display()
+            )));
+        }
+        let mean_of = |metric: &str| {
+            let v: Vec<f64> = sel
+                .iter()
+                .filter_map(|t| value(metric, t))
+                .filter(|v| !v.is_nan())
+                .collect();
+            mean(&v)
+        };
+        let measured = mean_of(&c.metric);
+        let (passed, other) = match &c.bound {
+            Bound::AtLeast(v) => (measured >= *v, None),
+            Bound::AtMost(v) => (measured <= *v, None),
+            Bound::Near { value, tolerance } => ((measured - value).abs() <= *tolerance, None),
+            Bound::Below(o) => {
+                let other = mean_of(o);
+                (measured < other, Some(other))
+            }
+        };
+        out.push(Outcome {
+            check: c.clone(),
+            measured,
+            other,
+            trials: sel.len(),
+            passed,
+        });
+    }
+    Ok(out)
+}

@@ -1,0 +1,434 @@
+//! The report and the regression check on results folders built here from known rows (written
+//! by the same record writers a study uses), and their errors on broken folders.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use intent_teleop::report::check::{check, Baseline};
+use intent_teleop::report::markdown::{
+    assess_findings, pairs, phase_counts, render, ReportInputs, Verdict,
+};
+use intent_teleop::report::stats::wilcoxon_signed_rank;
+use intent_teleop::report::{ReportError, Results, TickRow};
+use intent_teleop::study::{tick_header, Mode, TickRecord, TrialRecord, TRIAL_HEADER};
+
+const TARGETS: [&str; 3] = ["C1/top", "B2/top", "P1/right"];
+const SUBJECTS: [(&str, &str); 2] = [("s1-skilled", "skilled"), ("s4-unskilled", "unskilled")];
+
+/// One trial's outcome, with `time_s` and the two recognisers' fluctuation counts chosen.
+fn trial(
+    id: u64,
+    subject: usize,
+    target: usize,
+    mode: Mode,
+    time_s: f64,
+    hmm_fl: u32,
+    mp_fl: u32,
+) -> TrialRecord {
+    TrialRecord {
+        trial_id: id,
+        scene: "default".into(),
+        subject: SUBJECTS[subject].0.into(),
+        skill: SUBJECTS[subject].1.into(),
+        target: TARGETS[target].into(),
+        mode: mode.name().into(),
+        repetition: 0,
+        seed: 1000 + id,
+        success: time_s < 30.0,
+        completion_time_s: time_s,
+        master_path_m: 0.5,
+        master_rotation_rad: 1.0,
+        slave_path_m: 0.6 + 0.01 * id as f64,
+        slave_rotation_rad: 1.0,
+        clutches: 3 + id as u32 % 4,
+        hmm_fluctuations: hmm_fl,
+        max_projection_fluctuations: mp_fl,
+        hmm_accuracy: 0.8,
+        hmm_object_accuracy: 0.9,
+        max_projection_accuracy: 0.4,
+        max_projection_object_accuracy: 0.5,
+        hmm_time_to_stable_s: 2.0,
+        max_projection_time_to_stable_s: f64::NAN,
+        final_position_error_m: 0.005,
+        final_orientation_error_rad: 0.02,
+        contact_ticks: 0,
+        max_object_displacement_m: 0.0,
+        objects_knocked: 0,
+    }
+}
+
+/// Ticks: ten per trial; the HMM answers the true target throughout, maximum projection
+/// alternates between it and another; the last four ticks are within the fine phase.
+fn ticks(t: &TrialRecord) -> Vec<TickRecord> {
+    (0..10)
+        .map(|k| TickRecord {
+            trial_id: t.trial_id,
+            tick: k,
+            t_s: 0.01 * (k + 1) as f64,
+            clutch: k == 0,
+            tool_xyz_m: [0.5, 0.3 + 0.001 * k as f64, -0.2],
+            tool_quat: [0.0, 0.0, 0.0, 1.0],
+            q_rad: vec![0.0; 7],
+            position_error_m: if k >= 6 { 0.01 } else { 0.2 },
+            orientation_error_rad: 0.1,
+            hmm_target: t.target.clone(),
+            hmm_probability: 0.9,
+            hmm_confident: true,
+            max_projection_target: if k % 2 == 0 {
+                t.target.clone()
+            } else {
+                "C2/top".into()
+            },
+            assist_target: String::new(),
+            contact: false,
+            hmm_posterior: vec![0.5, 0.5],
+            max_projection_score: 1.5,
+        })
+        .collect()
+}
+
+fn manifest(name: &str, trials: usize) -> serde_json::Value {
+    serde_json::json!({
+        "format": 1,
+        "program": "intent-teleop",
+        "version": "0.1.0",
+        "git_commit": "unknown",
+        "study_file": "studies/x.toml",
+        "study_hash": "0123456789abcdef",
+        "study": {
+            "name": name, "seed": 5, "scenes": ["../scenes/default.toml"],
+            "targets": TARGETS, "modes": ["max-projection", "hmm"], "repetitions": 1,
+            "model": "../results/models/default.json",
+            "task": {"position_tolerance_mm": 10.0, "orientation_tolerance_deg": 5.0,
+                     "hold_s": 0.5, "timeout_s": 30.0},
+            "teleop": {"gains": {"s_u": 2.0, "s_d": 0.5}},
+            "physics": {"physics_rate_hz": 1000.0}
+        },
+        "trials": trials,
+        "first_trial_id": 0,
+        "targets": [["C1/top", "B2/top", "P1/right", "C2/top"]],
+        "subjects": [{"id": "s1-skilled", "skill": "skilled"},
+                     {"id": "s4-unskilled", "skill": "unskilled"}],
+        "complete": true
+    })
+}
+
+/// Writes a results folder: every (subject, target) in max-projection then hmm mode.
+/// `mp_time(target)` and `hmm_time(target)` give the completion times.
+fn write_folder(
+    name: &str,
+    mp_time: impl Fn(usize, usize) -> f64,
+    hmm_time: impl Fn(usize, usize) -> f64,
+    mp_more_fluctuations: bool,
+) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("report-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("folder");
+    let mut rows = Vec::new();
+    let mut id = 0;
+    for s in 0..2 {
+        for t in 0..3 {
+            let (few, many) = (10 + 5 * s as u32 + t as u32, 60 + 10 * s as u32 + t as u32);
+            let (h, m) = if mp_more_fluctuations {
+                (few, many)
+            } else {
+                (many, few)
+            };
+            rows.push(trial(id, s, t, Mode::MaxProjection, mp_time(s, t), h, m));
+            rows.push(trial(id + 1, s, t, Mode::Hmm, hmm_time(s, t), h, m));
+            id += 2;
+        }
+    }
+    let mut trials_csv = format!("{TRIAL_HEADER}\n").into_bytes();
+    let mut ticks_csv = format!("{}\n", tick_header(7)).into_bytes();
+    for r in &rows {
+        r.write_csv(&mut trials_csv).expect("row");
+        for k in ticks(r) {
+            k.write_csv(&mut ticks_csv).expect("row");
+        }
+    }
+    std::fs::write(dir.join("trials.csv"), trials_csv).expect("trials");
+    std::fs::write(dir.join("ticks.csv"), ticks_csv).expect("ticks");
+    std::fs::write(
+        dir.join("manifest.json"),
+        serde_json::to_string_pretty(&manifest(name, rows.len())).expect("json"),
+    )
+    .expect("manifest");
+    dir
+}
+
+fn agreeing_folder(name: &str) -> PathBuf {
+    // Max projection takes twice as long as the HMM for every target.
+    write_folder(
+        name,
+        |s, t| 2.0 * (10.0 + s as f64 + 2.0 * t as f64),
+        |s, t| 10.0 + s as f64 + 2.0 * t as f64,
+        true,
+    )
+}
+
+#[test]
+fn phases_and_changes_are_counted_as_the_spec_defines() {
+    let row = |k: u64, e: f64, h: &str| TickRow {
+        tick: k,
+        t_s: 0.01 * (k + 1) as f64,
+        clutch: false,
+        xyz_m: [0.0; 3],
+        position_error_m: e,
+        hmm_target: h.into(),
+        hmm_probability: 0.5,
+        max_projection_target: String::new(),
+        assist_target: String::new(),
+        contact: false,
+    };
+    // A, (none), A, B, B, A: the empty answer neither counts nor breaks the run, so the changes
+    // are at ticks 3 (fine) and 5 (fine).
+    let ticks = [
+        row(0, 0.2, "A"),
+        row(1, 0.2, ""),
+        row(2, 0.04, "A"),
+        row(3, 0.04, "B"),
+        row(4, 0.2, "B"),
+        row(5, 0.03, "A"),
+    ];
+    let c = phase_counts(&ticks);
+    assert_eq!((c.hmm_coarse, c.hmm_fine), (0, 2));
+    assert_eq!((c.mp_coarse, c.mp_fine), (0, 0));
+    assert!((c.coarse_s - 0.03).abs() < 1e-12, "{}", c.coarse_s);
+    assert!((c.fine_s - 0.03).abs() < 1e-12, "{}", c.fine_s);
+}
+
+#[test]
+fn report_tables_and_comparisons_hold_the_numbers_put_in() {
+    let dir = agreeing_folder("agree");
+    let results = Results::load(&dir).expect("results");
+    assert_eq!(results.trials.len(), 12);
+    let p = pairs(&results.trials, Mode::MaxProjection, Mode::Hmm);
+    assert_eq!(p.len(), 6);
+    for (a, b) in &p {
+        assert_eq!((&a.subject, &a.target), (&b.subject, &b.target));
+        assert_eq!(a.mode, Mode::MaxProjection);
+    }
+    let inputs = ReportInputs::new(&results, Vec::new()).expect("ticks");
+    // Each fixture trial: maximum projection alternates over ten ticks (nine changes: five in
+    // the coarse six ticks, four in the fine four); the HMM never changes.
+    for ph in &inputs.phases {
+        assert_eq!(
+            (ph.mp_coarse, ph.mp_fine, ph.hmm_coarse, ph.hmm_fine),
+            (5, 4, 0, 0)
+        );
+    }
+    let text = render(&inputs).expect("report");
+    // HMM times over its six trials are 10,12,14,11,13,15 s: mean 12.5 s.
+    assert!(text.contains("| hmm | 6 | 6/6 | 12.5 ["), "{text}");
+    // Max projection is 2x: the paired difference is +12.5 s on average, and all six
+    // differences are positive: the exact two-sided p is 2/64.
+    let exact = wilcoxon_signed_rank(&[10.0, 12.0, 14.0, 11.0, 13.0, 15.0]).p_value;
+    assert!((exact - 2.0 / 64.0).abs() < 1e-15);
+    assert!(
+        text.contains("| max-projection − hmm | time (s) | 6 | 25.00 | 12.50 | 12.50 [")
+            && text.contains("| 0.0312 |"),
+        "{text}"
+    );
+    assert!(text.contains("## Against the excerpt's findings"));
+    let f = assess_findings(&inputs, &TARGETS);
+    assert_eq!(f.len(), 4);
+    assert_eq!(f[0].verdict, Verdict::Agrees, "{:?}", f[0]);
+    assert_eq!(f[2].verdict, Verdict::Agrees, "{:?}", f[2]);
+    assert!(f[2].evidence.contains("2.00x"), "{}", f[2].evidence);
+    // Unskilled subjects were given more fluctuations.
+    assert_eq!(f[3].verdict, Verdict::Agrees, "{:?}", f[3]);
+}
+
+#[test]
+fn findings_that_the_results_contradict_are_reported_as_disagreeing() {
+    // The HMM fluctuates more, and max projection is faster for every target.
+    let dir = write_folder(
+        "disagree",
+        |_, t| 10.0 + t as f64,
+        |_, t| 20.0 + t as f64,
+        false,
+    );
+    let results = Results::load(&dir).expect("results");
+    let inputs = ReportInputs::new(&results, Vec::new()).expect("ticks");
+    let f = assess_findings(&inputs, &TARGETS);
+    assert_eq!(f[0].verdict, Verdict::Disagrees, "{:?}", f[0]);
+    assert_eq!(f[2].verdict, Verdict::Disagrees, "{:?}", f[2]);
+    let text = render(&inputs).expect("report");
+    assert!(text.contains("**disagrees**"));
+}
+
+fn err_text(dir: &Path) -> String {
+    match Results::load(dir) {
+        Ok(_) => panic!("{} should not load", dir.display()),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn broken_results_folders_are_refused_with_the_file_line_and_column() {
+    // Missing file.
+    let dir = agreeing_folder("missing-ticks");
+    std::fs::remove_file(dir.join("ticks.csv")).expect("remove");
+    let e = err_text(&dir);
+    assert!(e.contains("ticks.csv"), "{e}");
+
+    // A column missing from trials.csv.
+    let dir = agreeing_folder("missing-column");
+    let text = std::fs::read_to_string(dir.join("trials.csv")).expect("read");
+    let cut: String = text
+        .lines()
+        .map(|l| l.split_once(',').map_or("", |x| x.1).to_string() + "\n")
+        .collect();
+    std::fs::write(dir.join("trials.csv"), cut).expect("write");
+    let e = err_text(&dir);
+    assert!(e.contains("trials.csv") && e.contains("trial_id"), "{e}");
+
+    // A malformed field: line 4, column hmm_accuracy.
+    let dir = agreeing_folder("bad-field");
+    let text = std::fs::read_to_string(dir.join("trials.csv")).expect("read");
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    lines[3] = lines[3].replacen(",0.8000,", ",zero point eight,", 1);
+    std::fs::write(dir.join("trials.csv"), lines.join("\n") + "\n").expect("write");
+    let e = err_text(&dir);
+    assert!(
+        e.contains("trials.csv:4") && e.contains("hmm_accuracy") && e.contains("zero point eight"),
+        "{e}"
+    );
+
+    // An unfinished study.
+    let dir = agreeing_folder("incomplete");
+    let mut m = manifest("incomplete", 12);
+    m["complete"] = serde_json::json!(false);
+    std::fs::write(dir.join("manifest.json"), m.to_string()).expect("write");
+    let e = err_text(&dir);
+    assert!(
+        e.contains("manifest.json") && e.contains("did not finish"),
+        "{e}"
+    );
+
+    // No trials at all.
+    let dir = agreeing_folder("empty");
+    std::fs::write(dir.join("trials.csv"), format!("{TRIAL_HEADER}\n")).expect("write");
+    let e = err_text(&dir);
+    assert!(e.contains("trials.csv") && e.contains("no trials"), "{e}");
+
+    // Ticks of a trial trials.csv does not have, found while streaming.
+    let dir = agreeing_folder("stray-ticks");
+    let mut ticks = std::fs::read_to_string(dir.join("ticks.csv")).expect("read");
+    let last = ticks.lines().last().expect("a row").to_string();
+    ticks.push_str(&last.replacen("11,", "99,", 1));
+    ticks.push('\n');
+    std::fs::write(dir.join("ticks.csv"), ticks).expect("write");
+    let results = Results::load(&dir).expect("the header is fine");
+    let e = match ReportInputs::new(&results, Vec::new()) {
+        Err(e @ ReportError::Field { .. }) => e.to_string(),
+        other => panic!("{:?}", other.err()),
+    };
+    assert!(e.contains("ticks.csv:122") && e.contains("trial 99"), "{e}");
+}
+
+const BASELINE: &str = r#"
+study = "agree-check"
+trials = 12
+
+[[check]]
+metric = "hmm_accuracy"
+at_least = 0.75
+
+[[check]]
+metric = "hmm_fluctuations"
+below = "max_projection_fluctuations"
+
+[[check]]
+metric = "successful_time_s"
+mode = "hmm"
+near = 12.5
+tolerance = 0.01
+
+[[check]]
+metric = "success_rate"
+skill = "unskilled"
+at_most = 0.5
+"#;
+
+#[test]
+fn check_measures_each_bound_and_names_the_miss() {
+    let dir = agreeing_folder("agree-check");
+    let results = Results::load(&dir).expect("results");
+    let baseline = Baseline::parse(Path::new("b.toml"), BASELINE).expect("baseline");
+    let out = check(&results, &baseline).expect("checks");
+    assert_eq!(out.len(), 4);
+    assert!((out[0].measured - 0.8).abs() < 1e-12 && out[0].passed);
+    assert!(out[1].passed && out[1].other.is_some_and(|o| o > out[1].measured));
+    assert!((out[2].measured - 12.5).abs() < 1e-12 && out[2].passed);
+    assert_eq!(out[2].trials, 6);
+    // Five of the six unskilled trials succeeded (one max-projection trial took the whole
+    // 30 s), so the success rate 5/6 breaks its ceiling of 0.5.
+    assert!(
+        (out[3].measured - 5.0 / 6.0).abs() < 1e-12,
+        "{}",
+        out[3].measured
+    );
+    assert!(!out[3].passed);
+    assert_eq!(out[3].check.line, 19, "the line of its [[check]]");
+
+    // Through the program: exit status 1 and the failing check named.
+    let path = common::scratch_file("baseline-agree.toml", BASELINE);
+    let (code, stdout, stderr) = common::run_cli(&[
+        "check",
+        dir.to_str().expect("utf-8"),
+        "--baseline",
+        path.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    assert!(stdout.contains("success_rate [unskilled]") && stdout.contains("FAILED"));
+    assert!(stderr.contains("1 of 4 checks failed"), "{stderr}");
+    let passing = BASELINE.replace("at_most = 0.5", "at_most = 1.0");
+    let path = common::scratch_file("baseline-agree-ok.toml", &passing);
+    let (code, stdout, _) = common::run_cli(&[
+        "check",
+        dir.to_str().expect("utf-8"),
+        "--baseline",
+        path.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(code, 0, "{stdout}");
+    assert!(stdout.contains("all 4 checks hold"));
+}
+
+#[test]
+fn malformed_baselines_are_refused_with_the_line() {
+    let bad = |text: &str| match Baseline::parse(Path::new("b.toml"), text) {
+        Ok(_) => panic!("accepted: {text}"),
+        Err(e) => e.to_string(),
+    };
+    let e = bad("study = \"x\"\n\n[[check]]\nmetric = \"hmm_acuracy\"\nat_least = 0.4\n");
+    assert!(
+        e.contains("b.toml:3") && e.contains("unknown metric `hmm_acuracy`"),
+        "{e}"
+    );
+    let e =
+        bad("study = \"x\"\n[[check]]\nmetric = \"hmm_accuracy\"\nat_least = 0.4\nat_most = 0.9\n");
+    assert!(e.contains("b.toml:2") && e.contains("exactly one"), "{e}");
+    let e = bad(
+        "study = \"x\"\n[[check]]\nmetric = \"hmm_accuracy\"\nmode = \"fast\"\nat_least = 0.4\n",
+    );
+    assert!(e.contains("unknown mode `fast`"), "{e}");
+    let e = bad("study = \"x\"\n[[check]]\nmetric = \"hmm_accuracy\"\nat_lest = 0.4\n");
+    assert!(e.contains("b.toml:4") && e.contains("at_lest"), "{e}");
+    let e = bad("study = \"x\"\n");
+    assert!(e.contains("no [[check]]"), "{e}");
+    // A baseline for another study.
+    let dir = agreeing_folder("agree-other");
+    let results = Results::load(&dir).expect("results");
+    let baseline = Baseline::parse(
+        Path::new("b.toml"),
+        "study = \"guard\"\n[[check]]\nmetric = \"hmm_accuracy\"\nat_least = 0.1\n",
+    )
+    .expect("baseline");
+    let e = check(&results, &baseline)
+        .expect_err("another study")
+        .to_string();
+    assert!(e.contains("`guard`") && e.contains("`agree-other`"), "{e}");
+}
