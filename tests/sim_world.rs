@@ -195,6 +195,34 @@ fn a_gripper_driven_through_an_object_pushes_it() {
 }
 
 #[test]
+fn a_gripper_held_near_an_object_does_not_touch_it() {
+    // At the C1/side0 preshape the jaws stand off C1 by the grasp standoff: close enough for
+    // the physics to keep speculative contact points, but not touching.
+    let (scene, urdf, chain) = default_scene();
+    let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
+    let c1 = scene.target("C1/side0").unwrap();
+    let (q_pre, pe, _) = approach(
+        &chain,
+        &scene.arm.home_q,
+        &c1.pose_arm,
+        &ReachSettings::default(),
+    );
+    assert!(pe < 1e-3);
+    world.set_joint_positions(&q_pre).unwrap();
+    let zero = vec![0.0; 7];
+    let mut touching = 0;
+    for _ in 0..500 {
+        world.set_joint_targets(&q_pre, &zero).unwrap();
+        world.step();
+        touching += world.contacts().arm_object as u32;
+    }
+    assert_eq!(
+        touching, 0,
+        "steps reported as touching C1 while held off it"
+    );
+}
+
+#[test]
 fn collision_query_finds_a_hand_in_the_table() {
     let (scene, urdf, chain) = default_scene();
     let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();

@@ -146,6 +146,9 @@ pub struct ContactReport {
     pub objects_touched: Vec<usize>,
 }
 
+/// Two shapes closer than this count as touching, m (contact reports, contact ticks).
+pub const TOUCH_DISTANCE_M: f32 = 1e-3;
+
 #[derive(Debug, Clone, Copy)]
 struct ArmJoint {
     handle: MultibodyJointHandle,
@@ -463,7 +466,14 @@ impl SimWorld {
     fn update_contacts(&mut self) {
         let mut report = ContactReport::default();
         for pair in self.world.narrow_phase.contact_pairs() {
-            if !pair.has_any_active_contact() {
+            // Rapier keeps speculative contact points a little apart (within its prediction
+            // distance, which grows with speed); only points within TOUCH_DISTANCE_M count.
+            let touching = pair.has_any_active_contact()
+                && pair
+                    .manifolds()
+                    .iter()
+                    .any(|m| m.points.iter().any(|p| p.dist <= TOUCH_DISTANCE_M));
+            if !touching {
                 continue;
             }
             let (a, b) = (pair.collider1, pair.collider2);
