@@ -19,6 +19,15 @@ pub enum SceneCommand {
         /// The scene file (TOML).
         file: PathBuf,
     },
+    /// Print every target's preshape in the arm's base frame as CSV: label, position (m),
+    /// orientation quaternion (x, y, z, w), and the home pose's tool frame first.
+    #[command(
+        after_help = "Example:\n  intent-teleop scene targets scenes/default.toml > targets.csv"
+    )]
+    Targets {
+        /// The scene file (TOML).
+        file: PathBuf,
+    },
 }
 
 /// A scene with its arm: the parsed file, the URDF text and the chain from base to tip.
@@ -63,6 +72,32 @@ pub fn load(path: &Path) -> anyhow::Result<LoadedScene> {
 
 pub fn run(cmd: SceneCommand) -> anyhow::Result<ExitCode> {
     match cmd {
+        SceneCommand::Targets { file } => {
+            let loaded = load(&file)?;
+            let home = loaded
+                .chain
+                .fk(&loaded.scene.arm.home_q)
+                .with_context(|| format!("the home pose of {}", file.display()))?;
+            let mut out = std::io::stdout().lock();
+            writeln!(out, "label,x_m,y_m,z_m,qx,qy,qz,qw")?;
+            let rows = std::iter::once(("home".to_string(), home)).chain(
+                loaded
+                    .scene
+                    .targets()
+                    .into_iter()
+                    .map(|t| (t.label, t.pose_arm)),
+            );
+            for (label, pose) in rows {
+                let q = pose.quaternion();
+                let p = pose.translation;
+                writeln!(
+                    out,
+                    "{label},{},{},{},{},{},{},{}",
+                    p.x, p.y, p.z, q.i, q.j, q.k, q.w
+                )?;
+            }
+            Ok(ExitCode::SUCCESS)
+        }
         SceneCommand::Check { file } => {
             let loaded = load(&file)?;
             let checks = check_scene(
