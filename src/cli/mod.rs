@@ -5,6 +5,7 @@ mod demo;
 mod hmm;
 mod kin;
 mod output;
+mod plot;
 mod report;
 pub mod scene;
 mod stream;
@@ -46,6 +47,8 @@ enum Command {
     Plan(study::PlanArgs),
     /// Join the results of every shard of a study into one result.
     Merge(study::MergeArgs),
+    /// Draw the study's figures (SVG and PNG) from a results folder.
+    Plot(plot::PlotArgs),
     /// Kinematics of a serial arm: forward kinematics, Jacobians, the arm's URDF.
     #[command(subcommand)]
     Kin(kin::KinCommand),
@@ -85,6 +88,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Plan(args) => study::plan(args),
         Command::Replay(args) => study::replay(args),
         Command::Merge(args) => study::merge(args),
+        Command::Plot(args) => plot::run(args),
         Command::Kin(cmd) => kin::run(cmd),
         Command::Hmm(cmd) => hmm::run(cmd),
         Command::Stream(cmd) => stream::run(cmd),

@@ -3,6 +3,7 @@
 
 pub mod check;
 pub mod markdown;
+pub mod plot;
 pub mod results;
 pub mod stats;
 

@@ -1,0 +1,86 @@
+//! `intent-teleop plot RESULTS`: the study's figures, SVG and PNG, from a results folder.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::Args;
+use intent_teleop::report::plot::{plot_all_with, PlotEvent, PlotOptions};
+use intent_teleop::report::Results;
+
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Draws the study's figures from a results folder (manifest.json, trials.csv, \
+    ticks.csv), each as SVG and PNG:\n\
+    \n  recognition-trial-<id>  recognised target over time, HMM and maximum projection side by side\
+    \n  completion-time         completion time per subject and mode, mean and 95% interval, every trial\
+    \n  fluctuations            changes of the recognised target per mode, both recognisers, per skill\
+    \n  accuracy                recognition accuracy against normalised trial time, with a 95% band\
+    \n  tool-path               the tool path from above and from the side, every mode, objects to scale\
+    \n\nWithout --trial, the recognition figures show the first skilled subject's `hmm`-mode \
+    trials, one per true target (first repetition), and the tool-path figure shows that subject's \
+    trials towards its first target, in every mode. With --trial ID, both show that trial \
+    (the tool path: every mode's trials of the same subject and target).",
+    after_help = "Example:\n  intent-teleop plot results/demo\n  \
+    intent-teleop plot results/demo --trial 13 --out /tmp/figures"
+)]
+pub struct PlotArgs {
+    /// The results folder.
+    results: PathBuf,
+    /// Where to write the figures (default: RESULTS/figures).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// The trial whose recognition timeline (and subject and target's tool paths) to draw.
+    #[arg(long, value_name = "ID")]
+    trial: Option<u64>,
+    /// Bins of normalised time in the accuracy figure.
+    #[arg(long, default_value_t = 20, value_name = "N")]
+    bins: usize,
+}
+
+pub fn run(args: PlotArgs) -> anyhow::Result<ExitCode> {
+    if args.bins == 0 {
+        anyhow::bail!("--bins must be at least 1");
+    }
+    let results = Results::load(&args.results)
+        .with_context(|| format!("reading the results in {}", args.results.display()))?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| args.results.join("figures"));
+    let options = PlotOptions {
+        trial: args.trial,
+        accuracy_bins: args.bins,
+    };
+    let mut stdout = std::io::stdout().lock();
+    let mut failed_write: Option<std::io::Error> = None;
+    let summary = plot_all_with(&results, &out, &options, &mut |event| {
+        let line = match event {
+            PlotEvent::Written(path) => writeln!(stdout, "{}", path.display()),
+            PlotEvent::Skipped { figure, reason } => {
+                writeln!(stdout, "skipped {figure}: {reason}")
+            }
+        };
+        if let Err(e) = line {
+            failed_write.get_or_insert(e);
+        }
+    })
+    .with_context(|| format!("drawing the figures of {}", args.results.display()))?;
+    if let Some(e) = failed_write {
+        return Err(e).context("writing to standard output");
+    }
+    for f in &summary.figures {
+        for note in &f.notes {
+            writeln!(stdout, "note on {}: {note}", f.name)?;
+        }
+    }
+    writeln!(
+        stdout,
+        "{} figures ({} files) in {}",
+        summary.figures.len(),
+        summary.paths().len(),
+        out.display()
+    )?;
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,778 @@
+//! The numbers each figure draws, computed apart from the drawing so that tests can check them.
+//!
+//! Figures that need ticks (the recognition timeline, the accuracy curve, the tool paths) are
+//! fed by accumulators that each see one trial's ticks at a time, so `plot_all` reads
+//! `ticks.csv` once for all of them; the public functions here run a pass of their own.
+
+use std::collections::{BTreeSet, HashMap, HashSet};
+
+use crate::report::stats::MeanInterval;
+use crate::report::{ReportError, Results, TickRow, TrialRow};
+use crate::study::{Mode, SceneLayout};
+
+/// The targets of `scene` in the manifest's (posterior) order.
+///
+/// The manifest lists targets per scene in the order of its `layout`; a study with one scene
+/// needs no layout to find them.
+pub fn scene_targets<'r>(results: &'r Results, scene: &str) -> Result<&'r [String], ReportError> {
+    let index = match &results.manifest.layout {
+        Some(layout) => layout.iter().position(|l| l.scene == scene),
+        None if results.manifest.targets.len() == 1 => Some(0),
+        None => None,
+    };
+    index
+        .and_then(|i| results.manifest.targets.get(i))
+        .map(Vec::as_slice)
+        .ok_or_else(|| {
+            ReportError::Insufficient(format!(
+                "{}: no target list for scene `{scene}`",
+                results.dir.join("manifest.json").display()
+            ))
+        })
+}
+
+/// The object part of a target label (`C2` of `C2/top`).
+pub fn object_of(label: &str) -> &str {
+    label.split('/').next().unwrap_or(label)
+}
+
+/// The subjects in the manifest's order, then any others in `trials.csv` order.
+pub fn subject_order(results: &Results) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = results
+        .manifest
+        .subjects
+        .iter()
+        .filter(|s| results.trials.iter().any(|t| t.subject == s.id))
+        .map(|s| (s.id.clone(), s.skill.clone()))
+        .collect();
+    for t in &results.trials {
+        if !out.iter().any(|(id, _)| *id == t.subject) {
+            out.push((t.subject.clone(), t.skill.clone()));
+        }
+    }
+    out
+}
+
+/// The skill levels present: `skilled`, `unskilled`, then any others in `trials.csv` order.
+pub fn skill_order(results: &Results) -> Vec<String> {
+    let mut out: Vec<String> = ["skilled", "unskilled"]
+        .into_iter()
+        .filter(|s| results.trials.iter().any(|t| t.skill == *s))
+        .map(String::from)
+        .collect();
+    for t in &results.trials {
+        if !out.contains(&t.skill) {
+            out.push(t.skill.clone());
+        }
+    }
+    out
+}
+
+/// The modes present, in `Mode::ALL` order.
+pub fn mode_order(results: &Results) -> Vec<Mode> {
+    Mode::ALL
+        .into_iter()
+        .filter(|m| results.trials.iter().any(|t| t.mode == *m))
+        .collect()
+}
+
+// ---------------------------------------------------------------------------------------------
+// Figure 1: recognised target over time.
+
+/// A stretch of ticks over which a recogniser gave one answer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnswerRun {
+    /// Time of the run's first tick, s.
+    pub start_s: f64,
+    /// Time of the tick after its last (or of its last tick, at the end of the trial), s.
+    pub end_s: f64,
+    /// The answer: an index into [`Timeline::targets`].
+    pub target: usize,
+}
+
+/// One trial's recognised targets over time, both recognisers (the excerpt's Figure 44).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Timeline {
+    /// The trial.
+    pub trial: TrialRow,
+    /// Its scene's targets in the manifest's order (the y axis).
+    pub targets: Vec<String>,
+    /// The true target's index in `targets`.
+    pub true_target: usize,
+    /// The HMM's answers, run by run (ticks without an answer leave gaps).
+    pub hmm: Vec<AnswerRun>,
+    /// Maximum projection's answers.
+    pub max_projection: Vec<AnswerRun>,
+    /// Time of the last tick, s.
+    pub end_s: f64,
+}
+
+fn target_index(targets: &[String], label: &str, trial: &TrialRow) -> Result<usize, ReportError> {
+    targets.iter().position(|t| t == label).ok_or_else(|| {
+        ReportError::Insufficient(format!(
+            "trial {}: target `{label}` is not among the manifest's targets of scene `{}`",
+            trial.trial_id, trial.scene
+        ))
+    })
+}
+
+/// The runs of equal answers in `answers` (time, answer) in order.
+fn runs(answers: impl Iterator<Item = (f64, Option<usize>)>) -> Vec<AnswerRun> {
+    let mut out: Vec<AnswerRun> = Vec::new();
+    let mut open = false;
+    for (t, a) in answers {
+        if open {
+            if let Some(last) = out.last_mut() {
+                last.end_s = t;
+            }
+        }
+        match a {
+            Some(x) if open && out.last().is_some_and(|r| r.target == x) => {}
+            Some(x) => {
+                out.push(AnswerRun {
+                    start_s: t,
+                    end_s: t,
+                    target: x,
+                });
+                open = true;
+            }
+            None => open = false,
+        }
+    }
+    out
+}
+
+/// The timeline of `trial` from its ticks.
+pub fn timeline_of(
+    results: &Results,
+    trial: &TrialRow,
+    ticks: &[TickRow],
+) -> Result<Timeline, ReportError> {
+    let targets = scene_targets(results, &trial.scene)?.to_vec();
+    let true_target = target_index(&targets, &trial.target, trial)?;
+    let answers = |pick: fn(&TickRow) -> &str| -> Result<Vec<AnswerRun>, ReportError> {
+        let mut list = Vec::with_capacity(ticks.len());
+        for tick in ticks {
+            let label = pick(tick);
+            let a = if label.is_empty() {
+                None
+            } else {
+                Some(target_index(&targets, label, trial)?)
+            };
+            list.push((tick.t_s, a));
+        }
+        Ok(runs(list.into_iter()))
+    };
+    let hmm = answers(|t| &t.hmm_target)?;
+    let max_projection = answers(|t| &t.max_projection_target)?;
+    Ok(Timeline {
+        trial: trial.clone(),
+        targets,
+        true_target,
+        hmm,
+        max_projection,
+        end_s: ticks.last().map_or(0.0, |t| t.t_s),
+    })
+}
+
+/// The trials the timeline figure shows by default: from the first skilled subject (the first
+/// subject if none is skilled), in `hmm` mode (the first mode present if there is none), the
+/// first repetition of each true target, in `trials.csv` order.
+pub fn default_timeline_trials(results: &Results) -> Vec<u64> {
+    let subjects = subject_order(results);
+    let Some((subject, _)) = subjects
+        .iter()
+        .find(|(_, skill)| skill == "skilled")
+        .or(subjects.first())
+    else {
+        return Vec::new();
+    };
+    let modes = mode_order(results);
+    let mode = if modes.contains(&Mode::Hmm) {
+        Mode::Hmm
+    } else {
+        match modes.first() {
+            Some(m) => *m,
+            None => return Vec::new(),
+        }
+    };
+    let mut seen = BTreeSet::new();
+    let mut out = Vec::new();
+    for t in &results.trials {
+        if t.subject == *subject && t.mode == mode && seen.insert((t.scene.clone(), &t.target)) {
+            out.push(t.trial_id);
+        }
+    }
+    out
+}
+
+/// The timelines of the trials `ids` (one pass over `ticks.csv`), in the order of `ids`.
+pub fn timelines(results: &Results, ids: &[u64]) -> Result<Vec<Timeline>, ReportError> {
+    let mut acc = TimelineAccumulator::new(results, ids)?;
+    results.for_each_trial_ticks(
+        |t| ids.contains(&t.trial_id),
+        |t, ticks| acc.visit(results, t, ticks),
+    )?;
+    acc.finish(results)
+}
+
+/// Collects timelines during a pass over the ticks.
+#[derive(Debug)]
+pub(crate) struct TimelineAccumulator {
+    ids: Vec<u64>,
+    found: Vec<Option<Timeline>>,
+}
+
+impl TimelineAccumulator {
+    pub(crate) fn new(results: &Results, ids: &[u64]) -> Result<Self, ReportError> {
+        for id in ids {
+            if results.trial(*id).is_none() {
+                return Err(unknown_trial(results, *id));
+            }
+        }
+        Ok(Self {
+            ids: ids.to_vec(),
+            found: vec![None; ids.len()],
+        })
+    }
+    pub(crate) fn visit(
+        &mut self,
+        results: &Results,
+        t: &TrialRow,
+        ticks: &[TickRow],
+    ) -> Result<(), ReportError> {
+        if let Some(i) = self.ids.iter().position(|id| *id == t.trial_id) {
+            self.found[i] = Some(timeline_of(results, t, ticks)?);
+        }
+        Ok(())
+    }
+    pub(crate) fn finish(self, results: &Results) -> Result<Vec<Timeline>, ReportError> {
+        self.found
+            .into_iter()
+            .zip(&self.ids)
+            .map(|(f, id)| {
+                f.ok_or_else(|| {
+                    ReportError::Insufficient(format!(
+                        "{}: trial {id} has no ticks",
+                        results.ticks_path().display()
+                    ))
+                })
+            })
+            .collect()
+    }
+}
+
+/// The error for a `--trial` id that `trials.csv` lacks.
+pub fn unknown_trial(results: &Results, id: u64) -> ReportError {
+    let first = results.trials.first().map_or(0, |t| t.trial_id);
+    let last = results.trials.last().map_or(0, |t| t.trial_id);
+    ReportError::Insufficient(format!(
+        "trial {id} is not in {} (its trial ids run from {first} to {last})",
+        results.dir.join("trials.csv").display()
+    ))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Figure 2: completion time.
+
+/// One trial's completion time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CompletionPoint {
+    /// The trial.
+    pub trial_id: u64,
+    /// Time to success, or the timeout, s.
+    pub time_s: f64,
+    /// Whether the task criterion was met.
+    pub success: bool,
+}
+
+/// Completion times of one subject in one mode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CompletionGroup {
+    /// Subject id.
+    pub subject: String,
+    /// Subject's skill.
+    pub skill: String,
+    /// The mode.
+    pub mode: Mode,
+    /// Mean and 95% interval over every trial, a timed-out trial counting at the timeout (so
+    /// the mean is a lower bound when any timed out). This is what the figure draws.
+    pub all: MeanInterval,
+    /// Mean and 95% interval over the successful trials alone.
+    pub successful: MeanInterval,
+    /// Every trial, in `trials.csv` order.
+    pub trials: Vec<CompletionPoint>,
+}
+
+/// Completion time per subject (manifest order) and mode (`Mode::ALL` order); groups without
+/// trials are left out.
+pub fn completion_summary(results: &Results) -> Vec<CompletionGroup> {
+    let mut out = Vec::new();
+    for (subject, skill) in subject_order(results) {
+        for mode in Mode::ALL {
+            let trials: Vec<CompletionPoint> = results
+                .trials
+                .iter()
+                .filter(|t| t.subject == subject && t.mode == mode)
+                .map(|t| CompletionPoint {
+                    trial_id: t.trial_id,
+                    time_s: t.completion_time_s,
+                    success: t.success,
+                })
+                .collect();
+            if trials.is_empty() {
+                continue;
+            }
+            let all: Vec<f64> = trials.iter().map(|p| p.time_s).collect();
+            let ok: Vec<f64> = trials
+                .iter()
+                .filter(|p| p.success)
+                .map(|p| p.time_s)
+                .collect();
+            out.push(CompletionGroup {
+                subject: subject.clone(),
+                skill: skill.clone(),
+                mode,
+                all: MeanInterval::of(&all),
+                successful: MeanInterval::of(&ok),
+                trials,
+            });
+        }
+    }
+    out
+}
+
+// ---------------------------------------------------------------------------------------------
+// Figure 3: recognition fluctuations.
+
+/// Recognition fluctuations of both recognisers in one mode at one skill level.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FluctuationGroup {
+    /// Skill level.
+    pub skill: String,
+    /// The mode.
+    pub mode: Mode,
+    /// HMM changes of answer per trial: mean and 95% interval.
+    pub hmm: MeanInterval,
+    /// Maximum projection's.
+    pub max_projection: MeanInterval,
+    /// HMM changes of answer of each trial, in `trials.csv` order.
+    pub hmm_values: Vec<f64>,
+    /// Maximum projection's.
+    pub max_projection_values: Vec<f64>,
+}
+
+/// Fluctuations (changes of the recognised target per trial) per skill level and mode.
+pub fn fluctuation_summary(results: &Results) -> Vec<FluctuationGroup> {
+    let mut out = Vec::new();
+    for skill in skill_order(results) {
+        for mode in Mode::ALL {
+            let rows: Vec<&TrialRow> = results
+                .trials
+                .iter()
+                .filter(|t| t.skill == skill && t.mode == mode)
+                .collect();
+            if rows.is_empty() {
+                continue;
+            }
+            let hmm_values: Vec<f64> = rows.iter().map(|t| t.hmm_fluctuations as f64).collect();
+            let max_projection_values: Vec<f64> = rows
+                .iter()
+                .map(|t| t.max_projection_fluctuations as f64)
+                .collect();
+            out.push(FluctuationGroup {
+                skill: skill.clone(),
+                mode,
+                hmm: MeanInterval::of(&hmm_values),
+                max_projection: MeanInterval::of(&max_projection_values),
+                hmm_values,
+                max_projection_values,
+            });
+        }
+    }
+    out
+}
+
+// ---------------------------------------------------------------------------------------------
+// Figure 4: accuracy against normalised time.
+
+/// One trial's accuracy per normalised-time bin: the fraction of the bin's ticks whose answer
+/// is the true target (`target`) or on the true object (`object`); `None` for a bin without
+/// ticks. A tick without an answer counts as wrong, as in `trials.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialAccuracyBins {
+    /// HMM, true target.
+    pub hmm: Vec<Option<f64>>,
+    /// HMM, true object.
+    pub hmm_object: Vec<Option<f64>>,
+    /// Maximum projection, true target.
+    pub max_projection: Vec<Option<f64>>,
+    /// Maximum projection, true object.
+    pub max_projection_object: Vec<Option<f64>>,
+}
+
+/// The bin of a tick at `t_s` in a trial lasting `duration_s`: `floor(bins t / duration)`,
+/// the end of the trial falling in the last bin.
+pub fn time_bin(t_s: f64, duration_s: f64, bins: usize) -> usize {
+    if duration_s.is_nan() || duration_s <= 0.0 || !t_s.is_finite() || bins == 0 {
+        return 0;
+    }
+    let b = (t_s / duration_s * bins as f64).floor();
+    if b < 0.0 {
+        0
+    } else {
+        (b as usize).min(bins - 1)
+    }
+}
+
+/// `trial`'s accuracy in `bins` bins of normalised time `t / completion_time_s`.
+pub fn trial_accuracy_bins(trial: &TrialRow, ticks: &[TickRow], bins: usize) -> TrialAccuracyBins {
+    let duration = if trial.completion_time_s > 0.0 {
+        trial.completion_time_s
+    } else {
+        ticks.last().map_or(0.0, |t| t.t_s)
+    };
+    let truth_object = object_of(&trial.target);
+    let mut n = vec![0u64; bins];
+    let mut hits = vec![[0u64; 4]; bins];
+    for tick in ticks {
+        let b = time_bin(tick.t_s, duration, bins);
+        n[b] += 1;
+        let h = &mut hits[b];
+        h[0] += u64::from(tick.hmm_target == trial.target);
+        h[1] +=
+            u64::from(!tick.hmm_target.is_empty() && object_of(&tick.hmm_target) == truth_object);
+        h[2] += u64::from(tick.max_projection_target == trial.target);
+        h[3] += u64::from(
+            !tick.max_projection_target.is_empty()
+                && object_of(&tick.max_projection_target) == truth_object,
+        );
+    }
+    let column = |k: usize| -> Vec<Option<f64>> {
+        n.iter()
+            .zip(&hits)
+            .map(|(&n, h)| (n > 0).then(|| h[k] as f64 / n as f64))
+            .collect()
+    };
+    TrialAccuracyBins {
+        hmm: column(0),
+        hmm_object: column(1),
+        max_projection: column(2),
+        max_projection_object: column(3),
+    }
+}
+
+/// Accuracy against normalised trial time: per bin, the mean over trials of each trial's
+/// accuracy in that bin, with its 95% interval (trials without ticks in a bin leave it out).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AccuracyCurve {
+    /// Number of bins of `t / trial duration` over [0, 1].
+    pub bins: usize,
+    /// Trials averaged.
+    pub trials: usize,
+    /// HMM, true target, per bin.
+    pub hmm: Vec<MeanInterval>,
+    /// HMM, true object.
+    pub hmm_object: Vec<MeanInterval>,
+    /// Maximum projection, true target.
+    pub max_projection: Vec<MeanInterval>,
+    /// Maximum projection, true object.
+    pub max_projection_object: Vec<MeanInterval>,
+}
+
+impl AccuracyCurve {
+    /// The centre of bin `b` in normalised time.
+    pub fn bin_centre(&self, b: usize) -> f64 {
+        (b as f64 + 0.5) / self.bins as f64
+    }
+}
+
+/// The accuracy curve of every trial (one pass over `ticks.csv`).
+pub fn accuracy_curve(results: &Results, bins: usize) -> Result<AccuracyCurve, ReportError> {
+    let mut acc = AccuracyAccumulator::new(bins)?;
+    results.for_each_trial_ticks(|_| true, |t, ticks| acc.visit(results, t, ticks))?;
+    acc.finish()
+}
+
+/// Collects per-trial bins during a pass over the ticks, checking that every answer is one
+/// of the manifest's targets.
+#[derive(Debug)]
+pub(crate) struct AccuracyAccumulator {
+    bins: usize,
+    trials: Vec<TrialAccuracyBins>,
+    known: HashMap<String, HashSet<String>>,
+}
+
+impl AccuracyAccumulator {
+    pub(crate) fn new(bins: usize) -> Result<Self, ReportError> {
+        if bins == 0 {
+            return Err(ReportError::Insufficient(
+                "the accuracy curve needs at least one time bin".into(),
+            ));
+        }
+        Ok(Self {
+            bins,
+            trials: Vec::new(),
+            known: HashMap::new(),
+        })
+    }
+    pub(crate) fn visit(
+        &mut self,
+        results: &Results,
+        t: &TrialRow,
+        ticks: &[TickRow],
+    ) -> Result<(), ReportError> {
+        if !self.known.contains_key(&t.scene) {
+            let labels = scene_targets(results, &t.scene)?.iter().cloned().collect();
+            self.known.insert(t.scene.clone(), labels);
+        }
+        if let Some(known) = self.known.get(&t.scene) {
+            for tick in ticks {
+                for label in [&tick.hmm_target, &tick.max_projection_target] {
+                    if !label.is_empty() && !known.contains(label) {
+                        return Err(ReportError::Insufficient(format!(
+                            "{}: trial {} tick {}: answer `{label}` is not among the manifest's targets of scene `{}`",
+                            results.ticks_path().display(),
+                            t.trial_id,
+                            tick.tick,
+                            t.scene
+                        )));
+                    }
+                }
+            }
+        }
+        if !ticks.is_empty() {
+            self.trials.push(trial_accuracy_bins(t, ticks, self.bins));
+        }
+        Ok(())
+    }
+    pub(crate) fn finish(self) -> Result<AccuracyCurve, ReportError> {
+        if self.trials.is_empty() {
+            return Err(ReportError::Insufficient(
+                "no trial has ticks: no accuracy curve".into(),
+            ));
+        }
+        let per_bin = |pick: fn(&TrialAccuracyBins) -> &Vec<Option<f64>>| -> Vec<MeanInterval> {
+            (0..self.bins)
+                .map(|b| {
+                    let v: Vec<f64> = self.trials.iter().filter_map(|t| pick(t)[b]).collect();
+                    MeanInterval::of(&v)
+                })
+                .collect()
+        };
+        Ok(AccuracyCurve {
+            bins: self.bins,
+            trials: self.trials.len(),
+            hmm: per_bin(|t| &t.hmm),
+            hmm_object: per_bin(|t| &t.hmm_object),
+            max_projection: per_bin(|t| &t.max_projection),
+            max_projection_object: per_bin(|t| &t.max_projection_object),
+        })
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Figure 5: tool paths.
+
+/// Which trials the tool-path figure shows: every trial (every mode and repetition) of one
+/// subject towards one target in one scene.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PathSelection {
+    /// Scene name.
+    pub scene: String,
+    /// Subject id.
+    pub subject: String,
+    /// True target label.
+    pub target: String,
+}
+
+impl PathSelection {
+    /// The trials of the same scene, subject and target as trial `id`.
+    pub fn like_trial(results: &Results, id: u64) -> Result<Self, ReportError> {
+        let t = results
+            .trial(id)
+            .ok_or_else(|| unknown_trial(results, id))?;
+        Ok(Self {
+            scene: t.scene.clone(),
+            subject: t.subject.clone(),
+            target: t.target.clone(),
+        })
+    }
+
+    /// The default: the first skilled subject (the first subject if none is skilled) and the
+    /// first target that subject has in `trials.csv`.
+    pub fn default_for(results: &Results) -> Result<Self, ReportError> {
+        let subjects = subject_order(results);
+        let (subject, _) = subjects
+            .iter()
+            .find(|(_, s)| s == "skilled")
+            .or(subjects.first())
+            .ok_or_else(|| ReportError::Insufficient("no trials: no tool paths".into()))?;
+        let t = results
+            .trials
+            .iter()
+            .find(|t| t.subject == *subject)
+            .ok_or_else(|| ReportError::Insufficient("no trials: no tool paths".into()))?;
+        Ok(Self {
+            scene: t.scene.clone(),
+            subject: subject.clone(),
+            target: t.target.clone(),
+        })
+    }
+
+    /// Whether `t` is one of the selected trials.
+    pub fn matches(&self, t: &TrialRow) -> bool {
+        t.scene == self.scene && t.subject == self.subject && t.target == self.target
+    }
+}
+
+/// One trial's tool path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ToolPath {
+    /// The trial.
+    pub trial: TrialRow,
+    /// Tool positions in the arm's base frame, m, thinned to points at least
+    /// [`PATH_STEP_M`] apart (the first and last tick always kept).
+    pub points: Vec<[f64; 3]>,
+}
+
+/// The spacing the tool paths are thinned to, m.
+pub const PATH_STEP_M: f64 = 0.001;
+
+/// The tool paths of the selected trials, with their scene's layout.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathSet {
+    /// What was selected.
+    pub selection: PathSelection,
+    /// The scene's table, objects and targets (None: the manifest has no layout).
+    pub layout: Option<SceneLayout>,
+    /// One path per trial, in `trials.csv` order.
+    pub paths: Vec<ToolPath>,
+}
+
+/// `ticks`' tool positions thinned to points at least `step_m` apart.
+pub fn thin_path(ticks: &[TickRow], step_m: f64) -> Vec<[f64; 3]> {
+    let mut out: Vec<[f64; 3]> = Vec::new();
+    for (i, tick) in ticks.iter().enumerate() {
+        let p = tick.xyz_m;
+        if !p.iter().all(|v| v.is_finite()) {
+            continue;
+        }
+        let far = out.last().is_none_or(|q| {
+            let d2: f64 = (0..3).map(|k| (p[k] - q[k]).powi(2)).sum();
+            d2 >= step_m * step_m
+        });
+        if far || i + 1 == ticks.len() {
+            out.push(p);
+        }
+    }
+    out
+}
+
+/// The tool paths of `selection` (one pass over `ticks.csv`).
+pub fn tool_paths(results: &Results, selection: &PathSelection) -> Result<PathSet, ReportError> {
+    let mut acc = PathAccumulator::new(results, selection.clone())?;
+    results.for_each_trial_ticks(
+        |t| selection.matches(t),
+        |t, ticks| {
+            acc.visit(t, ticks);
+            Ok(())
+        },
+    )?;
+    acc.finish()
+}
+
+/// Collects tool paths during a pass over the ticks.
+#[derive(Debug)]
+pub(crate) struct PathAccumulator {
+    set: PathSet,
+}
+
+impl PathAccumulator {
+    pub(crate) fn new(results: &Results, selection: PathSelection) -> Result<Self, ReportError> {
+        if !results.trials.iter().any(|t| selection.matches(t)) {
+            return Err(ReportError::Insufficient(format!(
+                "no trials of subject `{}` towards `{}` in scene `{}`",
+                selection.subject, selection.target, selection.scene
+            )));
+        }
+        Ok(Self {
+            set: PathSet {
+                layout: results.layout(&selection.scene).cloned(),
+                selection,
+                paths: Vec::new(),
+            },
+        })
+    }
+    pub(crate) fn wants(&self, t: &TrialRow) -> bool {
+        self.set.selection.matches(t)
+    }
+    pub(crate) fn visit(&mut self, t: &TrialRow, ticks: &[TickRow]) {
+        if self.wants(t) {
+            self.set.paths.push(ToolPath {
+                trial: t.clone(),
+                points: thin_path(ticks, PATH_STEP_M),
+            });
+        }
+    }
+    pub(crate) fn finish(mut self) -> Result<PathSet, ReportError> {
+        self.set.paths.retain(|p| !p.points.is_empty());
+        if self.set.paths.is_empty() {
+            return Err(ReportError::Insufficient(format!(
+                "the trials of subject `{}` towards `{}` have no tool positions",
+                self.set.selection.subject, self.set.selection.target
+            )));
+        }
+        Ok(self.set)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runs_break_at_changes_and_gaps() {
+        let r = runs(
+            [
+                (0.1, Some(1)),
+                (0.2, Some(1)),
+                (0.3, Some(2)),
+                (0.4, None),
+                (0.5, Some(2)),
+                (0.6, Some(2)),
+            ]
+            .into_iter(),
+        );
+        assert_eq!(
+            r,
+            vec![
+                AnswerRun {
+                    start_s: 0.1,
+                    end_s: 0.3,
+                    target: 1
+                },
+                AnswerRun {
+                    start_s: 0.3,
+                    end_s: 0.4,
+                    target: 2
+                },
+                AnswerRun {
+                    start_s: 0.5,
+                    end_s: 0.6,
+                    target: 2
+                },
+            ]
+        );
+    }
+
+    #[test]
+    fn time_bins_put_the_end_in_the_last_bin() {
+        assert_eq!(time_bin(0.01, 1.0, 20), 0);
+        assert_eq!(time_bin(0.05, 1.0, 20), 1);
+        assert_eq!(time_bin(0.5, 1.0, 20), 10);
+        assert_eq!(time_bin(1.0, 1.0, 20), 19);
+        assert_eq!(time_bin(1.2, 1.0, 20), 19);
+        assert_eq!(time_bin(0.3, 0.0, 20), 0);
+    }
+}
