@@ -170,7 +170,7 @@ fn frame<DB: DrawingBackend>(
     // Legend rows.
     let style = aligned(LEGEND, HPos::Left, VPos::Center);
     let gap = 10;
-    let spacing = 34;
+    let spacing = 30;
     let mut rows: Vec<Vec<(i32, &(String, Glyph))>> = vec![Vec::new()];
     let mut row_w = 0;
     let max_w = w as i32 - 80;
@@ -228,7 +228,7 @@ fn frame<DB: DrawingBackend>(
         ))
         .s()?;
     }
-    let top = title_h as i32 + legend_h;
+    let top = title_h as i32 + legend_h + if legend.is_empty() { 0 } else { 10 };
     Ok(root.margin(top, notes_h, 0, 0))
 }
 
@@ -268,10 +268,10 @@ fn category_labels<DB: DrawingBackend>(
 }
 
 /// The mean square and 95% error bar of `m` at `x` (the bar left out when there is no
-/// interval).
+/// interval; an end beyond the axis is cut there and drawn without its cap).
 fn mean_with_bar<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
-    chart: &mut Chart<'_, DB>,
+    chart: &Chart<'_, DB>,
     x: f64,
     m: &MeanInterval,
     col: RGBColor,
@@ -280,16 +280,20 @@ fn mean_with_bar<DB: DrawingBackend>(
         return Ok(());
     }
     if m.low.is_finite() && m.high.is_finite() {
-        chart
-            .draw_series(std::iter::once(ErrorBar::new_vertical(
-                x,
-                m.low,
-                m.mean,
-                m.high,
-                col.stroke_width(3),
-                16,
-            )))
+        let range = chart.y_range();
+        let low = m.low.max(range.start);
+        let high = m.high.min(range.end);
+        let (px, bottom) = chart.backend_coord(&(x, low));
+        let (_, top) = chart.backend_coord(&(x, high));
+        let style = col.stroke_width(3);
+        root.draw(&PathElement::new(vec![(px, bottom), (px, top)], style))
             .s()?;
+        for (end, y) in [(m.low, bottom), (m.high, top)] {
+            if (range.start..=range.end).contains(&end) {
+                root.draw(&PathElement::new(vec![(px - 8, y), (px + 8, y)], style))
+                    .s()?;
+            }
+        }
     }
     mean_square(root, chart.backend_coord(&(x, m.mean)), col)
 }
@@ -349,6 +353,14 @@ fn nice_max(v: f64) -> f64 {
         return 1.0;
     }
     v * 1.08
+}
+
+fn changes(n: u32) -> String {
+    if n == 1 {
+        "1 change of answer".into()
+    } else {
+        format!("{n} changes of answer")
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -454,7 +466,7 @@ impl<'a> TimelineFigure<'a> {
                                 (w[1].start_s, row(w[0].target)),
                                 (w[1].start_s, row(w[1].target)),
                             ],
-                            colour.mix(0.3).stroke_width(1),
+                            colour.mix(0.22).stroke_width(1),
                         )
                     }),
             )
@@ -464,7 +476,7 @@ impl<'a> TimelineFigure<'a> {
                 PathElement::new(
                     vec![
                         (r.start_s, row(r.target)),
-                        (r.end_s.max(r.start_s + 0.01), row(r.target)),
+                        (r.end_s.max(r.start_s + 0.002 * end), row(r.target)),
                     ],
                     colour.stroke_width(5),
                 )
@@ -516,7 +528,7 @@ impl Figure for TimelineFigure<'_> {
         self.panel(
             root,
             &left,
-            &format!("HMM ({} changes of answer)", t.hmm_fluctuations),
+            &format!("HMM ({})", changes(t.hmm_fluctuations)),
             &self.data.hmm,
             HMM_COLOUR,
             true,
@@ -525,8 +537,8 @@ impl Figure for TimelineFigure<'_> {
             root,
             &right,
             &format!(
-                "Maximum projection ({} changes of answer)",
-                t.max_projection_fluctuations
+                "Maximum projection ({})",
+                changes(t.max_projection_fluctuations)
             ),
             &self.data.max_projection,
             MAX_PROJECTION_COLOUR,
@@ -590,7 +602,9 @@ impl<'a> CompletionFigure<'a> {
             ));
         }
         if self.groups.iter().any(|g| g.all.low < 0.0) {
-            notes.push("Intervals reaching below 0 s are cut at 0 s.".into());
+            notes.push(
+                "Intervals reaching below 0 s are cut at 0 s (drawn without a cap there).".into(),
+            );
         }
         notes
     }
@@ -683,7 +697,7 @@ impl Figure for CompletionFigure<'_> {
                     root.draw(&Circle::new(pos, 6, col.stroke_width(2))).s()?;
                 }
             }
-            mean_with_bar(root, &mut chart, centre + 0.2 * slot, &g.all, col)?;
+            mean_with_bar(root, &chart, centre + 0.2 * slot, &g.all, col)?;
             let ok = g.trials.iter().filter(|p| p.success).count();
             let (px, _) = chart.backend_coord(&(centre, y_max));
             let (_, py) = chart.backend_coord(&(centre, y_max));
@@ -803,7 +817,7 @@ impl<'a> FluctuationFigure<'a> {
                     root.draw(&Circle::new(pos, 5, col.mix(0.7).stroke_width(2)))
                         .s()?;
                 }
-                mean_with_bar(root, &mut chart, x0 + 0.05, m, col)?;
+                mean_with_bar(root, &chart, x0 + 0.05, m, col)?;
             }
         }
         Ok(())
@@ -1094,6 +1108,17 @@ pub(crate) fn convex_hull(mut pts: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     hull
 }
 
+/// Where a label beside the point `pos` goes: right of it, unless the point is in the right
+/// quarter of the plot, so that it stays inside the plot.
+fn beside<DB: DrawingBackend>(chart: &Chart<'_, DB>, pos: (i32, i32), gap: i32) -> (i32, HPos) {
+    let (xs, _) = chart.plotting_area().get_pixel_range();
+    if pos.0 > xs.start + 3 * (xs.end - xs.start) / 4 {
+        (pos.0 - gap, HPos::Right)
+    } else {
+        (pos.0 + gap, HPos::Left)
+    }
+}
+
 /// The table as a rectangle on axes `(a, b)`.
 fn table_outline(layout: &SceneLayout, (a, b): (usize, usize)) -> [(f64, f64); 2] {
     let c = layout.table.top_centre_m;
@@ -1317,10 +1342,11 @@ impl<'a> PathFigure<'a> {
             let pos = chart.backend_coord(&(first[axes.0], first[axes.1]));
             root.draw(&TriangleMarker::new(pos, 10, BLACK.filled()))
                 .s()?;
+            let (x, h) = beside(&chart, pos, 14);
             root.draw(&Text::new(
                 "start",
-                (pos.0 + 14, pos.1),
-                aligned(TICK, HPos::Left, VPos::Center),
+                (x, pos.1),
+                aligned(TICK, h, VPos::Center),
             ))
             .s()?;
         }
@@ -1339,10 +1365,11 @@ impl<'a> PathFigure<'a> {
             if let Some(t) = l.targets.iter().find(|t| t.label == *truth) {
                 let pos = chart.backend_coord(&(t.position_m[axes.0], t.position_m[axes.1]));
                 root.draw(&Cross::new(pos, 9, BLACK.stroke_width(3))).s()?;
+                let (x, h) = beside(&chart, pos, 14);
                 root.draw(&Text::new(
                     t.label.clone(),
-                    (pos.0 + 14, pos.1 - 14),
-                    aligned(TICK, HPos::Left, VPos::Bottom),
+                    (x, pos.1 - 14),
+                    aligned(TICK, h, VPos::Bottom),
                 ))
                 .s()?;
             }
@@ -1366,10 +1393,7 @@ impl Figure for PathFigure<'_> {
         legend.push(("start".into(), Glyph::Triangle(BLACK)));
         legend.push(("end".into(), Glyph::Dot(DARK)));
         if self.set.layout.is_some() {
-            legend.push((
-                format!("true target ({})", s.target),
-                Glyph::Cross(BLACK, 3),
-            ));
+            legend.push(("true target".into(), Glyph::Cross(BLACK, 3)));
             legend.push(("other targets".into(), Glyph::Cross(MID, 1)));
             legend.push(("objects".into(), Glyph::Object));
         }
@@ -1393,7 +1417,101 @@ impl Figure for PathFigure<'_> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::rgb;
     use super::*;
+    use crate::report::TrialRow;
+
+    fn trial() -> TrialRow {
+        TrialRow {
+            trial_id: 7,
+            scene: "default".into(),
+            subject: "s1".into(),
+            skill: "skilled".into(),
+            target: "B1/top".into(),
+            mode: Mode::Hmm,
+            repetition: 0,
+            success: true,
+            completion_time_s: 10.0,
+            master_path_m: 0.0,
+            slave_path_m: 0.0,
+            clutches: 0,
+            hmm_fluctuations: 1,
+            max_projection_fluctuations: 3,
+            hmm_accuracy: 0.5,
+            hmm_object_accuracy: 0.5,
+            max_projection_accuracy: 0.2,
+            max_projection_object_accuracy: 0.2,
+            hmm_time_to_stable_s: 5.0,
+            max_projection_time_to_stable_s: 8.0,
+            final_position_error_m: 0.0,
+            contact_ticks: 0,
+            objects_knocked: 0,
+        }
+    }
+
+    /// Distinct colours, the fraction of non-white pixels, and whether `colour` occurs.
+    fn inspect(buf: &[u8], colour: RGBColor) -> (usize, f64, bool) {
+        let mut seen = std::collections::HashSet::new();
+        let mut ink = 0usize;
+        let mut found = false;
+        for p in buf.chunks(3) {
+            seen.insert((p[0], p[1], p[2]));
+            ink += usize::from(p != [255, 255, 255]);
+            found |= p == [colour.0, colour.1, colour.2];
+        }
+        (seen.len(), ink as f64 / (buf.len() / 3) as f64, found)
+    }
+
+    #[test]
+    fn the_timeline_draws_both_recognisers_in_their_colours() {
+        let run = |a: f64, b: f64, t: usize| AnswerRun {
+            start_s: a,
+            end_s: b,
+            target: t,
+        };
+        let data = Timeline {
+            trial: trial(),
+            targets: vec!["C1/top".into(), "B1/top".into(), "B1/side".into()],
+            true_target: 1,
+            hmm: vec![run(0.0, 5.0, 0), run(5.0, 10.0, 1)],
+            max_projection: vec![run(0.0, 2.0, 2), run(2.0, 4.0, 0), run(4.0, 10.0, 1)],
+            end_s: 10.0,
+        };
+        let buf = rgb(&TimelineFigure::new(&data));
+        let (colours, ink, hmm) = inspect(&buf, HMM_COLOUR);
+        assert!(colours > 50, "{colours} colours");
+        assert!(ink > 0.03, "{ink} of the pixels drawn");
+        assert!(hmm, "no pixel in the HMM colour");
+        assert!(
+            inspect(&buf, MAX_PROJECTION_COLOUR).2,
+            "no maximum-projection pixel"
+        );
+    }
+
+    #[test]
+    fn the_accuracy_figure_is_not_blank() {
+        let m = |v: f64| MeanInterval {
+            n: 3,
+            mean: v,
+            low: v - 0.1,
+            high: v + 0.1,
+        };
+        let bins: Vec<MeanInterval> = (0..10).map(|b| m(0.05 * b as f64 + 0.2)).collect();
+        let curve = AccuracyCurve {
+            bins: 10,
+            trials: 3,
+            hmm: bins.clone(),
+            hmm_object: bins.clone(),
+            max_projection: bins.iter().map(|x| m(x.mean / 2.0)).collect(),
+            max_projection_object: bins,
+        };
+        let buf = rgb(&AccuracyFigure::new(&curve));
+        let (colours, ink, hmm) = inspect(&buf, HMM_COLOUR);
+        assert!(
+            colours > 50 && ink > 0.03 && hmm,
+            "{colours} colours, {ink} ink"
+        );
+    }
 
     #[test]
     fn a_rotated_box_seen_from_above_is_its_rotated_rectangle() {
