@@ -512,3 +512,30 @@ fn the_command_prints_each_figure_and_fails_clearly() {
         "{help}"
     );
 }
+
+#[test]
+fn without_a_layout_the_tool_path_says_the_objects_are_missing() {
+    let dir = fixture("no-layout");
+    let mut manifest: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    manifest.as_object_mut().unwrap().remove("layout");
+    fs::write(dir.join("manifest.json"), manifest.to_string()).unwrap();
+    let results = Results::load(&dir).unwrap();
+    let summary = plot_all(&results, &dir.join("figures"), &PlotOptions::default()).unwrap();
+    let path = summary
+        .figures
+        .iter()
+        .find(|f| f.name == "tool-path")
+        .unwrap();
+    assert!(
+        path.notes.iter().any(|n| n.contains("no scene layout")),
+        "{:?}",
+        path.notes
+    );
+    let svg = fs::read_to_string(&path.svg).unwrap();
+    assert!(svg.contains("no scene layout"));
+    assert!(
+        !svg.contains("other targets"),
+        "a legend entry for targets not drawn"
+    );
+}

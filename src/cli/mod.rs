@@ -48,6 +48,7 @@ enum Command {
     /// Join the results of every shard of a study into one result.
     Merge(study::MergeArgs),
     /// Draw the study's figures (SVG and PNG) from a results folder.
+    #[command(long_about = plot::LONG_ABOUT, after_help = plot::EXAMPLES)]
     Plot(plot::PlotArgs),
     /// Kinematics of a serial arm: forward kinematics, Jacobians, the arm's URDF.
     #[command(subcommand)]

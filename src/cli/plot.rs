@@ -9,22 +9,27 @@ use clap::Args;
 use intent_teleop::report::plot::{plot_all_with, PlotEvent, PlotOptions};
 use intent_teleop::report::Results;
 
+/// `plot --help`: what the figures are and which trials they show by default.
+pub const LONG_ABOUT: &str = "Draw the study's figures from a results folder (manifest.json, \
+trials.csv, ticks.csv), each as SVG and PNG, into RESULTS/figures (or --out):
+
+  recognition-trial-<id>  recognised target over time, HMM and maximum projection side by side
+  completion-time         completion time per subject and mode: mean, 95% interval, every trial
+  fluctuations            changes of the recognised target per mode, both recognisers, per skill
+  accuracy                recognition accuracy against normalised trial time, with a 95% band
+  tool-path               the tool path from above and from the side, every mode, objects to scale
+
+Without --trial, the recognition figures show the first skilled subject's `hmm`-mode trials, one \
+per true target (its first repetition), and the tool-path figure shows every trial of that \
+subject towards its first target, in every mode. With --trial ID, the recognition figure shows \
+that trial and the tool-path figure every trial of its subject towards its target.";
+
+/// `plot --help`: examples.
+pub const EXAMPLES: &str = "Example:
+  intent-teleop plot results/demo
+  intent-teleop plot results/demo --trial 13 --out /tmp/figures";
+
 #[derive(Debug, Args)]
-#[command(
-    long_about = "Draws the study's figures from a results folder (manifest.json, trials.csv, \
-    ticks.csv), each as SVG and PNG:\n\
-    \n  recognition-trial-<id>  recognised target over time, HMM and maximum projection side by side\
-    \n  completion-time         completion time per subject and mode, mean and 95% interval, every trial\
-    \n  fluctuations            changes of the recognised target per mode, both recognisers, per skill\
-    \n  accuracy                recognition accuracy against normalised trial time, with a 95% band\
-    \n  tool-path               the tool path from above and from the side, every mode, objects to scale\
-    \n\nWithout --trial, the recognition figures show the first skilled subject's `hmm`-mode \
-    trials, one per true target (first repetition), and the tool-path figure shows that subject's \
-    trials towards its first target, in every mode. With --trial ID, both show that trial \
-    (the tool path: every mode's trials of the same subject and target).",
-    after_help = "Example:\n  intent-teleop plot results/demo\n  \
-    intent-teleop plot results/demo --trial 13 --out /tmp/figures"
-)]
 pub struct PlotArgs {
     /// The results folder.
     results: PathBuf,

@@ -688,7 +688,7 @@ impl Figure for CompletionFigure<'_> {
             let col = mode_colour(g.mode);
             let n = g.trials.len();
             for (j, p) in g.trials.iter().enumerate() {
-                let x = centre - 0.18 * slot + spread(j, n, 0.16 * slot);
+                let x = centre - (0.18 * slot).min(0.045) + spread(j, n, (0.16 * slot).min(0.035));
                 let pos = chart.backend_coord(&(x, p.time_s));
                 if p.success {
                     root.draw(&Circle::new(pos, 6, col.mix(0.85).filled()))
@@ -697,7 +697,7 @@ impl Figure for CompletionFigure<'_> {
                     root.draw(&Circle::new(pos, 6, col.stroke_width(2))).s()?;
                 }
             }
-            mean_with_bar(root, &chart, centre + 0.2 * slot, &g.all, col)?;
+            mean_with_bar(root, &chart, centre + (0.2 * slot).min(0.05), &g.all, col)?;
             let ok = g.trials.iter().filter(|p| p.success).count();
             let (px, _) = chart.backend_coord(&(centre, y_max));
             let (_, py) = chart.backend_coord(&(centre, y_max));
