@@ -432,3 +432,35 @@ fn malformed_baselines_are_refused_with_the_line() {
         .to_string();
     assert!(e.contains("`guard`") && e.contains("`agree-other`"), "{e}");
 }
+
+#[test]
+fn the_report_command_draws_the_figures_and_embeds_each_one() {
+    let dir = agreeing_folder("cli-report");
+    let d = dir.to_str().expect("utf-8");
+    let (code, stdout, stderr) = common::run_cli(&["report", d]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let text = std::fs::read_to_string(dir.join("report.md")).expect("report.md written");
+    let links: Vec<&str> = text
+        .match_indices("](figures/")
+        .map(|(i, _)| {
+            let rest = &text[i + 2..];
+            &rest[..rest.find(')').expect("a closed link")]
+        })
+        .collect();
+    assert!(links.len() >= 5, "{} figures embedded", links.len());
+    for l in &links {
+        assert!(dir.join(l).is_file(), "{l} is embedded but not written");
+        assert!(l.ends_with(".png"));
+    }
+    assert!(stdout.contains("report.md"), "{stdout}");
+    // Without figures: the same report, nothing embedded.
+    let (code, _, stderr) = common::run_cli(&["report", d, "--no-figures"]);
+    assert_eq!(code, 0, "{stderr}");
+    let text = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
+    assert!(!text.contains("](figures/"));
+    assert!(text.contains("## Paired comparisons between modes"));
+    // A folder that is not a results folder: the error names the missing manifest.
+    let (code, _, stderr) = common::run_cli(&["report", "scenes"]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("manifest.json"), "{stderr}");
+}

@@ -1,10 +1,9 @@
 //! `intent-teleop demo`: a small study on the default scene, end to end.
 //!
 //! Trains the HMM bank if no model exists, runs `studies/demo.toml` (skilled and unskilled
-//! synthetic subjects, three targets, all four modes) in the physics world, and prints a summary
-//! per mode and where the results are.
+//! synthetic subjects, three targets, all four modes) in the physics world, draws the figures,
+//! writes the report, and prints a summary per mode and where everything is.
 
-use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -12,7 +11,11 @@ use std::time::Instant;
 
 use anyhow::Context;
 use clap::Args;
+use intent_teleop::report::stats::mean;
+use intent_teleop::report::{Results, TrialRow};
+use intent_teleop::study::Mode;
 
+use super::report::figures_and_report;
 use super::study::{run_study_into, train_model};
 
 #[derive(Debug, Args)]
@@ -29,17 +32,6 @@ pub struct DemoArgs {
 }
 
 const MODEL: &str = "results/models/default.json";
-
-#[derive(Default)]
-struct ModeSummary {
-    trials: usize,
-    successes: usize,
-    time_sum: f64,
-    hmm_fluct: f64,
-    mp_fluct: f64,
-    hmm_acc: f64,
-    mp_acc: f64,
-}
 
 pub fn run(args: DemoArgs) -> anyhow::Result<ExitCode> {
     let start = Instant::now();
@@ -65,69 +57,45 @@ pub fn run(args: DemoArgs) -> anyhow::Result<ExitCode> {
     )?;
     drop(stdout);
     let outcome = run_study_into(&args.study, &args.out, args.threads)?;
-    let trials_path = outcome.dir.join("trials.csv");
-    let mut reader = csv::Reader::from_path(&trials_path)
-        .with_context(|| format!("reading {}", trials_path.display()))?;
-    let headers = reader.headers()?.clone();
-    let col = |name: &str| {
-        headers
-            .iter()
-            .position(|h| h == name)
-            .with_context(|| format!("{} has no column {name}", trials_path.display()))
-    };
-    let (c_mode, c_succ, c_time) = (col("mode")?, col("success")?, col("completion_time_s")?);
-    let (c_hf, c_mf, c_ha, c_ma) = (
-        col("hmm_fluctuations")?,
-        col("max_projection_fluctuations")?,
-        col("hmm_accuracy")?,
-        col("max_projection_accuracy")?,
-    );
-    let mut modes: BTreeMap<String, ModeSummary> = BTreeMap::new();
-    for row in reader.records() {
-        let row = row.with_context(|| format!("reading {}", trials_path.display()))?;
-        let num = |i: usize| {
-            row.get(i)
-                .and_then(|v| v.parse::<f64>().ok())
-                .unwrap_or(f64::NAN)
-        };
-        let m = modes
-            .entry(row.get(c_mode).unwrap_or("?").to_string())
-            .or_default();
-        m.trials += 1;
-        if row.get(c_succ) == Some("1") {
-            m.successes += 1;
-            m.time_sum += num(c_time);
-        }
-        m.hmm_fluct += num(c_hf);
-        m.mp_fluct += num(c_mf);
-        m.hmm_acc += num(c_ha);
-        m.mp_acc += num(c_ma);
-    }
+    let results = Results::load(&outcome.dir)
+        .with_context(|| format!("reading the results in {}", outcome.dir.display()))?;
     let mut out = std::io::stdout().lock();
     writeln!(
         out,
         "\n{:<16} {:>8} {:>14} {:>12} {:>12} {:>10} {:>10}",
         "mode", "success", "mean time (s)", "HMM fluct.", "MP fluct.", "HMM acc.", "MP acc."
     )?;
-    for name in ["unassisted", "max-projection", "hmm", "oracle"] {
-        let Some(m) = modes.get(name) else { continue };
-        let n = m.trials.max(1) as f64;
-        let time = if m.successes > 0 {
-            format!("{:.1}", m.time_sum / m.successes as f64)
-        } else {
+    for mode in Mode::ALL {
+        let sel: Vec<_> = results.trials.iter().filter(|t| t.mode == mode).collect();
+        if sel.is_empty() {
+            continue;
+        }
+        let ok: Vec<f64> = sel
+            .iter()
+            .filter(|t| t.success)
+            .map(|t| t.completion_time_s)
+            .collect();
+        let avg = |f: fn(&TrialRow) -> f64| mean(&sel.iter().map(|t| f(t)).collect::<Vec<_>>());
+        let time = if ok.is_empty() {
             "-".into()
+        } else {
+            format!("{:.1}", mean(&ok))
         };
         writeln!(
             out,
-            "{name:<16} {:>8} {time:>14} {:>12.1} {:>12.1} {:>10.2} {:>10.2}",
-            format!("{}/{}", m.successes, m.trials),
-            m.hmm_fluct / n,
-            m.mp_fluct / n,
-            m.hmm_acc / n,
-            m.mp_acc / n
+            "{:<16} {:>8} {time:>14} {:>12.1} {:>12.1} {:>10.2} {:>10.2}",
+            mode.name(),
+            format!("{}/{}", ok.len(), sel.len()),
+            avg(|t| t.hmm_fluctuations as f64),
+            avg(|t| t.max_projection_fluctuations as f64),
+            avg(|t| t.hmm_accuracy),
+            avg(|t| t.max_projection_accuracy),
         )?;
     }
     writeln!(out, "\n(mean time over successful trials; fluctuations = changes of the recognised target per trial; accuracy = fraction of ticks on the true target)")?;
+    drop(out);
+    let (figures, report) = figures_and_report(&results, true)?;
+    let mut out = std::io::stdout().lock();
     writeln!(
         out,
         "\n{} trials in {:.0} s. Results: {}",
@@ -141,6 +109,15 @@ pub fn run(args: DemoArgs) -> anyhow::Result<ExitCode> {
     )?;
     writeln!(out, "  trials.csv     one row per trial: success, times, path lengths, clutches, recognition metrics")?;
     writeln!(out, "  ticks.csv      one row per 10 ms tick: tool pose, joints, both recognisers' answers, the HMM posterior")?;
-    writeln!(out, "Figures and a written report are not produced by this version yet; the CSVs hold everything they will be drawn from.")?;
+    writeln!(
+        out,
+        "  figures/       {} figures, SVG and PNG: recognised target over time, completion time, fluctuations, accuracy, tool path",
+        figures.map_or(0, |f| f.figures.len())
+    )?;
+    writeln!(
+        out,
+        "  report.md      design, tables per mode and subject, paired comparisons, the excerpt's findings held against these results"
+    )?;
+    writeln!(out, "\nRead the report: {}", report.display())?;
     Ok(ExitCode::SUCCESS)
 }

@@ -7,6 +7,7 @@ use anyhow::Context;
 use clap::Args;
 use intent_teleop::report::check::{check as run_checks, Baseline, METRICS};
 use intent_teleop::report::markdown::{render, Figure, ReportInputs};
+use intent_teleop::report::plot::{plot_all, PlotOptions, PlotSummary};
 use intent_teleop::report::Results;
 
 use super::output::write_atomic;
@@ -15,55 +16,78 @@ use super::output::write_atomic;
 #[derive(Debug, Args)]
 #[command(
     after_help = "Example:\n  intent-teleop run studies/demo.toml && intent-teleop report results/demo\n\n\
-The report is written to RESULTS/report.md: the design from the manifest, a table per mode and \
+The figures are drawn into RESULTS/figures/ (as `intent-teleop plot` does) and the report is \
+written to RESULTS/report.md: the design from the manifest, a table per mode and \
 subject, paired comparisons between modes (mean difference, 95% interval, Wilcoxon signed-rank \
 p), HMM against maximum projection on the same motion, and the results held against the \
-excerpt's findings. Figures in RESULTS/figures/ are embedded."
+excerpt's findings, with the figures embedded."
 )]
 pub struct ReportArgs {
     /// The results folder (`manifest.json`, `trials.csv`, `ticks.csv`).
     results: PathBuf,
-    /// Where to write the report (default RESULTS/report.md).
+    /// Skip drawing the figures (the report then embeds none).
     #[arg(long)]
-    out: Option<PathBuf>,
+    no_figures: bool,
 }
 
 pub fn report(args: ReportArgs) -> anyhow::Result<ExitCode> {
     let results = Results::load(&args.results)
         .with_context(|| format!("reading the results in {}", args.results.display()))?;
-    let figures = existing_figures(&results);
-    let inputs = ReportInputs::new(&results, figures)
+    let (figures, report) = figures_and_report(&results, !args.no_figures)?;
+    if let Some(f) = figures {
+        println!(
+            "figures: {} in {}",
+            f.figures.len(),
+            results.dir.join("figures").display()
+        );
+        for (figure, reason) in &f.skipped {
+            println!("  skipped {figure}: {reason}");
+        }
+    }
+    println!("report: {}", report.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Draws the figures into `RESULTS/figures/` (if `draw`) and writes `RESULTS/report.md`
+/// embedding them; returns what was drawn and the report's path.
+pub fn figures_and_report(
+    results: &Results,
+    draw: bool,
+) -> anyhow::Result<(Option<PlotSummary>, PathBuf)> {
+    let summary = if draw {
+        Some(
+            plot_all(
+                results,
+                &results.dir.join("figures"),
+                &PlotOptions::default(),
+            )
+            .with_context(|| format!("drawing the figures of {}", results.dir.display()))?,
+        )
+    } else {
+        None
+    };
+    let figures = summary
+        .iter()
+        .flat_map(|s| &s.figures)
+        .map(|f| Figure {
+            path: format!(
+                "figures/{}",
+                f.png
+                    .file_name()
+                    .map_or_else(|| f.name.clone(), |n| n.to_string_lossy().into_owned())
+            ),
+            caption: f.caption.clone(),
+        })
+        .collect();
+    let inputs = ReportInputs::new(results, figures)
         .with_context(|| format!("reading {}", results.ticks_path().display()))?;
     let text = render(&inputs)?;
-    let out = args.out.unwrap_or_else(|| args.results.join("report.md"));
+    let out = results.dir.join("report.md");
     write_atomic(&out, |w| {
         w.write_all(text.as_bytes())?;
         Ok(())
     })?;
-    println!("report: {}", out.display());
-    Ok(ExitCode::SUCCESS)
-}
-
-/// The PNG figures already in `RESULTS/figures/`, in name order, as report links.
-fn existing_figures(results: &Results) -> Vec<Figure> {
-    let dir = results.dir.join("figures");
-    let mut names: Vec<String> = std::fs::read_dir(&dir)
-        .map(|entries| {
-            entries
-                .filter_map(|e| e.ok())
-                .map(|e| e.file_name().to_string_lossy().into_owned())
-                .filter(|n| n.ends_with(".png") && !n.starts_with('.'))
-                .collect()
-        })
-        .unwrap_or_default();
-    names.sort();
-    names
-        .into_iter()
-        .map(|n| Figure {
-            caption: n.trim_end_matches(".png").replace(['_', '-'], " "),
-            path: format!("figures/{n}"),
-        })
-        .collect()
+    Ok((summary, out))
 }
 
 /// `intent-teleop check RESULTS --baseline FILE`.

@@ -483,7 +483,13 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
     if !inputs.figures.is_empty() {
         let _ = writeln!(w, "## Figures\n");
         for f in &inputs.figures {
-            let _ = writeln!(w, "![{}]({})\n\n*{}*\n", f.caption, f.path, f.caption);
+            let alt = f
+                .path
+                .rsplit('/')
+                .next()
+                .unwrap_or(&f.path)
+                .trim_end_matches(".png");
+            let _ = writeln!(w, "![{alt}]({})\n\n*{}*\n", f.path, f.caption);
         }
     }
     Ok(out)
