@@ -15,6 +15,7 @@ fn demo_writes_results_figures_and_a_report_and_says_where() {
     );
     let study_path = common::scratch_file("demo-small/study.toml", &study);
     let out = study_path.with_file_name("results");
+    let _ = std::fs::remove_dir_all(&out);
     let (code, stdout, stderr) = common::run_cli(&[
         "demo",
         "--study",
@@ -32,6 +33,11 @@ fn demo_writes_results_figures_and_a_report_and_says_where() {
         .filter(|e| e.file_name().to_string_lossy().ends_with(".png"))
         .collect();
     assert!(figures.len() >= 5, "{} PNG figures", figures.len());
+    let report = std::fs::read_to_string(out.join("report.md")).expect("report.md");
+    for f in &figures {
+        let link = format!("](figures/{})", f.file_name().to_string_lossy());
+        assert!(report.contains(&link), "report.md does not embed {link}");
+    }
     assert!(
         stdout.contains("report.md") && stdout.contains("figures/"),
         "{stdout}"

@@ -226,15 +226,27 @@ fn report_tables_and_comparisons_hold_the_numbers_put_in() {
     // differences are positive: the exact two-sided p is 2/64.
     let exact = wilcoxon_signed_rank(&[10.0, 12.0, 14.0, 11.0, 13.0, 15.0]).p_value;
     assert!((exact - 2.0 / 64.0).abs() < 1e-15);
+    let time_row = text
+        .lines()
+        .find(|l| l.starts_with("| max-projection − hmm | time (s) |"))
+        .expect("the paired time row");
     assert!(
-        text.contains("| max-projection − hmm | time (s) | 6 | 25.00 | 12.50 | 12.50 [")
-            && text.contains("| 0.0312 |"),
-        "{text}"
+        time_row.starts_with("| max-projection − hmm | time (s) | 6 | 25.00 | 12.50 | 12.50 [")
+            && time_row.ends_with("| 0.0312 |"),
+        "{time_row}"
     );
     assert!(text.contains("## Against the excerpt's findings"));
     let f = assess_findings(&inputs, &TARGETS);
     assert_eq!(f.len(), 4);
     assert_eq!(f[0].verdict, Verdict::Agrees, "{:?}", f[0]);
+    // Maximum projection changes 5 times in 0.06 s coarse and 4 times in 0.04 s fine (83 and
+    // 100 per s), the HMM never: the gap is larger in fine positioning.
+    assert_eq!(f[1].verdict, Verdict::Agrees, "{:?}", f[1]);
+    assert!(
+        f[1].evidence.contains("83.33") && f[1].evidence.contains("100.00"),
+        "{}",
+        f[1].evidence
+    );
     assert_eq!(f[2].verdict, Verdict::Agrees, "{:?}", f[2]);
     assert!(f[2].evidence.contains("2.00x"), "{}", f[2].evidence);
     // Unskilled subjects were given more fluctuations.
@@ -257,6 +269,54 @@ fn findings_that_the_results_contradict_are_reported_as_disagreeing() {
     assert_eq!(f[2].verdict, Verdict::Disagrees, "{:?}", f[2]);
     let text = render(&inputs).expect("report");
     assert!(text.contains("**disagrees**"));
+}
+
+#[test]
+fn timed_out_targets_are_left_out_and_small_samples_are_inconclusive() {
+    // Every trial towards two of the targets times out in both modes (30 s); only target 0 can
+    // be timed, so "twice as long for two of three targets" cannot be judged.
+    let dir = write_folder(
+        "untimed",
+        |_, t| if t == 0 { 20.0 } else { 30.0 },
+        |_, t| if t == 0 { 10.0 } else { 30.0 },
+        true,
+    );
+    let results = Results::load(&dir).expect("results");
+    let inputs = ReportInputs::new(&results, Vec::new()).expect("ticks");
+    let f = assess_findings(&inputs, &TARGETS);
+    assert_eq!(f[2].verdict, Verdict::NotTested, "{:?}", f[2]);
+    assert!(
+        f[2].evidence.contains("`B2/top` (0/2 and 0/2 succeeded)"),
+        "{}",
+        f[2].evidence
+    );
+    assert!(f[2].evidence.contains("2.00x"), "{}", f[2].evidence);
+
+    // Two trials in all: maximum projection fluctuates more in both, but two pairs cannot
+    // give p < 0.05 (the smallest two-sided p is 0.5).
+    let dir = agreeing_folder("two-trials");
+    let trials = std::fs::read_to_string(dir.join("trials.csv")).expect("read");
+    let kept: Vec<&str> = trials.lines().take(3).collect();
+    std::fs::write(dir.join("trials.csv"), kept.join("\n") + "\n").expect("write");
+    let ticks = std::fs::read_to_string(dir.join("ticks.csv")).expect("read");
+    let kept: Vec<&str> = ticks
+        .lines()
+        .filter(|l| l.starts_with("trial_id") || l.starts_with("0,") || l.starts_with("1,"))
+        .collect();
+    std::fs::write(dir.join("ticks.csv"), kept.join("\n") + "\n").expect("write");
+    let mut m = manifest("two-trials", 2);
+    m["complete"] = serde_json::json!(true);
+    std::fs::write(dir.join("manifest.json"), m.to_string()).expect("write");
+    let results = Results::load(&dir).expect("results");
+    let inputs = ReportInputs::new(&results, Vec::new()).expect("ticks");
+    let f = assess_findings(&inputs, &TARGETS);
+    assert_eq!(f[0].verdict, Verdict::Inconclusive, "{:?}", f[0]);
+    assert!(
+        f[0].evidence
+            .contains("the smallest p 2 pairs can give is 0.500"),
+        "{}",
+        f[0].evidence
+    );
 }
 
 fn err_text(dir: &Path) -> String {
@@ -313,6 +373,42 @@ fn broken_results_folders_are_refused_with_the_file_line_and_column() {
     std::fs::write(dir.join("trials.csv"), format!("{TRIAL_HEADER}\n")).expect("write");
     let e = err_text(&dir);
     assert!(e.contains("trials.csv") && e.contains("no trials"), "{e}");
+
+    // A value no trial can have, a duplicated trial, a file cut off mid-line, an empty file.
+    let dir = agreeing_folder("bad-values");
+    let text = std::fs::read_to_string(dir.join("trials.csv")).expect("read");
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    lines[2] = lines[2].replacen(",0.8000,", ",7.5000,", 1);
+    std::fs::write(dir.join("trials.csv"), lines.join("\n") + "\n").expect("write");
+    let e = err_text(&dir);
+    assert!(
+        e.contains("trials.csv:3") && e.contains("hmm_accuracy") && e.contains("fraction"),
+        "{e}"
+    );
+    let dir = agreeing_folder("duplicate-id");
+    let text = std::fs::read_to_string(dir.join("trials.csv")).expect("read");
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    lines[5] = format!("2,{}", lines[5].split_once(',').map_or("", |x| x.1));
+    std::fs::write(dir.join("trials.csv"), lines.join("\n") + "\n").expect("write");
+    let e = err_text(&dir);
+    assert!(
+        e.contains("trials.csv:6") && e.contains("trial 2 is also on line 4"),
+        "{e}"
+    );
+    let dir = agreeing_folder("cut-off");
+    let text = std::fs::read_to_string(dir.join("trials.csv")).expect("read");
+    std::fs::write(dir.join("trials.csv"), &text[..text.len() - 2]).expect("write");
+    let e = err_text(&dir);
+    assert!(e.contains("trials.csv") && e.contains("cut off"), "{e}");
+    let dir = agreeing_folder("empty-ticks");
+    std::fs::write(dir.join("ticks.csv"), "").expect("write");
+    let e = err_text(&dir);
+    assert!(e.contains("ticks.csv") && e.contains("empty"), "{e}");
+    // A missing file is named once, with the system's reason.
+    let dir = agreeing_folder("no-manifest");
+    std::fs::remove_file(dir.join("manifest.json")).expect("remove");
+    let e = err_text(&dir);
+    assert_eq!(e.matches("No such file").count(), 1, "{e}");
 
     // Ticks of a trial trials.csv does not have, found while streaming.
     let dir = agreeing_folder("stray-ticks");
@@ -395,6 +491,24 @@ fn check_measures_each_bound_and_names_the_miss() {
     ]);
     assert_eq!(code, 0, "{stdout}");
     assert!(stdout.contains("all 4 checks hold"));
+
+    // A check that selects no trials fails, saying so; the others are still measured.
+    let none = BASELINE.replace("skill = \"unskilled\"", "mode = \"oracle\"");
+    let path = common::scratch_file("baseline-agree-none.toml", &none);
+    let (code, stdout, _) = common::run_cli(&[
+        "check",
+        dir.to_str().expect("utf-8"),
+        "--baseline",
+        path.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(code, 1, "{stdout}");
+    assert!(stdout.contains("(selects no trials)"), "{stdout}");
+    assert_eq!(stdout.matches("  ok").count(), 3, "{stdout}");
+
+    // --list-metrics needs neither a results folder nor a baseline.
+    let (code, stdout, stderr) = common::run_cli(&["check", "--list-metrics"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("hmm_object_accuracy") && stdout.contains("success_rate"));
 }
 
 #[test]

@@ -79,8 +79,12 @@ pub fn figures_and_report(
             caption: f.caption.clone(),
         })
         .collect();
-    let inputs = ReportInputs::new(results, figures)
+    let mut inputs = ReportInputs::new(results, figures)
         .with_context(|| format!("reading {}", results.ticks_path().display()))?;
+    inputs.skipped = summary
+        .as_ref()
+        .map(|s| s.skipped.clone())
+        .unwrap_or_default();
     let text = render(&inputs)?;
     let out = results.dir.join("report.md");
     write_atomic(&out, |w| {
@@ -99,10 +103,11 @@ Prints each check with the measured value and exits with status 1 if any fails."
 )]
 pub struct CheckArgs {
     /// The results folder.
-    results: PathBuf,
+    #[arg(required_unless_present = "list_metrics")]
+    results: Option<PathBuf>,
     /// The baseline file (TOML): the floors, ceilings and tolerances to hold the results to.
-    #[arg(long)]
-    baseline: PathBuf,
+    #[arg(long, required_unless_present = "list_metrics")]
+    baseline: Option<PathBuf>,
     /// List the metrics a baseline can name, and stop.
     #[arg(long)]
     list_metrics: bool,
@@ -115,37 +120,59 @@ pub fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
         }
         return Ok(ExitCode::SUCCESS);
     }
-    let baseline = Baseline::load(&args.baseline)?;
-    let results = Results::load(&args.results)
-        .with_context(|| format!("reading the results in {}", args.results.display()))?;
+    let (Some(results_dir), Some(baseline_path)) = (&args.results, &args.baseline) else {
+        anyhow::bail!("check needs RESULTS and --baseline FILE");
+    };
+    let baseline = Baseline::load(baseline_path)?;
+    let results = Results::load(results_dir)
+        .with_context(|| format!("reading the results in {}", results_dir.display()))?;
     let outcomes = run_checks(&results, &baseline)?;
+    if let Some(note) = &baseline.note {
+        println!("baseline {}: {note}", baseline_path.display());
+    }
+    let requirements: Vec<String> = outcomes.iter().map(|o| o.requirement()).collect();
+    let width = requirements
+        .iter()
+        .map(|r| r.len())
+        .max()
+        .unwrap_or(11)
+        .max(11);
     println!(
-        "{:44} {:>8} {:>28} {:>7}  result",
-        "check", "trials", "requirement", "measured"
+        "{:44} {:>7} {:>width$} {:>9}  result",
+        "check", "values", "requirement", "measured"
     );
-    for o in &outcomes {
+    for (o, req) in outcomes.iter().zip(&requirements) {
+        let why = if o.values == 0 {
+            if o.trials == 0 {
+                "  (selects no trials)"
+            } else {
+                "  (no trial has a value)"
+            }
+        } else {
+            ""
+        };
         println!(
-            "{:44} {:>8} {:>28} {:>8.4}  {}",
+            "{:44} {:>7} {req:>width$} {:>9.4}  {}{why}",
             o.check.name,
-            o.trials,
-            o.requirement(),
+            format!("{}/{}", o.values, o.trials),
             o.measured,
             if o.passed { "ok" } else { "FAILED" }
         );
     }
+    let args_baseline = baseline_path;
     let failed = outcomes.iter().filter(|o| !o.passed).count();
     if failed > 0 {
         eprintln!(
             "{failed} of {} checks failed against {}",
             outcomes.len(),
-            args.baseline.display()
+            args_baseline.display()
         );
         return Ok(ExitCode::FAILURE);
     }
     println!(
         "all {} checks hold against {}",
         outcomes.len(),
-        args.baseline.display()
+        args_baseline.display()
     );
     Ok(ExitCode::SUCCESS)
 }

@@ -342,6 +342,21 @@ pub fn run_study(args: &RunArgs) -> anyhow::Result<RunOutcome> {
             dir.display()
         );
     }
+    if final_manifest.exists() && args.force && !args.resume {
+        // The old result goes before any new file lands, so the folder never pairs an old
+        // manifest, report or figures with new trials.
+        fs::remove_file(&final_manifest)
+            .with_context(|| format!("removing {}", final_manifest.display()))?;
+        let report = dir.join("report.md");
+        if report.exists() {
+            fs::remove_file(&report).with_context(|| format!("removing {}", report.display()))?;
+        }
+        let figures = dir.join("figures");
+        if figures.is_dir() {
+            fs::remove_dir_all(&figures)
+                .with_context(|| format!("removing {}", figures.display()))?;
+        }
+    }
     if partial.exists() {
         if !args.resume {
             bail!(

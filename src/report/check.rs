@@ -3,6 +3,7 @@
 //!
 //! ```toml
 //! study = "guard"        # the manifest's study name must match
+//! seed = 7               # and, if given, its seed
 //! trials = 24            # and its number of trials
 //!
 //! [[check]]
@@ -103,6 +104,7 @@ fn value(metric: &str, t: &TrialRow) -> Option<f64> {
 struct RawBaseline {
     study: Spanned<String>,
     trials: Option<Spanned<u64>>,
+    seed: Option<u64>,
     #[serde(default)]
     note: Option<String>,
     #[serde(default)]
@@ -167,6 +169,8 @@ pub struct Baseline {
     pub study: String,
     /// Its number of trials, if stated.
     pub trials: Option<u64>,
+    /// Its seed, if stated.
+    pub seed: Option<u64>,
     /// What the thresholds rest on.
     pub note: Option<String>,
     /// The checks, in file order.
@@ -180,9 +184,9 @@ fn line_of(text: &str, offset: usize) -> usize {
 impl Baseline {
     /// Reads a baseline file; errors name the file and line.
     pub fn load(path: &Path) -> Result<Self, ReportError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ReportError::Io {
+        let text = std::fs::read_to_string(path).map_err(|cause| ReportError::Io {
             path: path.to_path_buf(),
-            source,
+            cause,
         })?;
         Self::parse(path, &text)
     }
@@ -273,6 +277,7 @@ impl Baseline {
             path: path.to_path_buf(),
             study: raw.study.into_inner(),
             trials: raw.trials.map(Spanned::into_inner),
+            seed: raw.seed,
             note: raw.note,
             checks,
         })
@@ -288,8 +293,11 @@ pub struct Outcome {
     pub measured: f64,
     /// For `below`: the other metric's mean.
     pub other: Option<f64>,
-    /// Trials it was measured over.
+    /// Trials the check selects.
     pub trials: usize,
+    /// Of those, the trials with a value of the metric (a trial that never reached a stable
+    /// answer has no time to it).
+    pub values: usize,
     /// Whether it holds.
     pub passed: bool,
 }
@@ -310,7 +318,8 @@ impl Outcome {
 }
 
 /// Measures every check of `baseline` on `results`. Errors when the results are for another
-/// study or a check selects no trials.
+/// study (name, seed or trial count); a check that selects no trials, or trials without a
+/// value, fails.
 pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, ReportError> {
     let name = results.manifest.name();
     if name != baseline.study {
@@ -320,6 +329,15 @@ pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, Rep
             baseline.study,
             results.dir.display()
         )));
+    }
+    if let (Some(want), Some(got)) = (baseline.seed, results.manifest.seed()) {
+        if want != got {
+            return Err(ReportError::Insufficient(format!(
+                "{} is for seed {want}, but {} was run with seed {got}",
+                baseline.path.display(),
+                results.dir.display()
+            )));
+        }
     }
     if let Some(n) = baseline.trials {
         if n != results.trials.len() as u64 {
@@ -339,23 +357,14 @@ pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, Rep
             .filter(|t| c.mode.is_none_or(|m| t.mode == m))
             .filter(|t| c.skill.as_ref().is_none_or(|s| &t.skill == s))
             .collect();
-        if sel.is_empty() {
-            return Err(ReportError::Insufficient(format!(
-                "{}:{}: check `{}` selects no trials of {}",
-                baseline.path.display(),
-                c.line,
-                c.name,
-                results.dir.display()
-            )));
-        }
-        let mean_of = |metric: &str| {
-            let v: Vec<f64> = sel
-                .iter()
+        let values_of = |metric: &str| -> Vec<f64> {
+            sel.iter()
                 .filter_map(|t| value(metric, t))
                 .filter(|v| !v.is_nan())
-                .collect();
-            mean(&v)
+                .collect()
         };
+        let mean_of = |metric: &str| mean(&values_of(metric));
+        let values = values_of(&c.metric).len();
         let measured = mean_of(&c.metric);
         let (passed, other) = match &c.bound {
             Bound::AtLeast(v) => (measured >= *v, None),
@@ -371,7 +380,8 @@ pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, Rep
             measured,
             other,
             trials: sel.len(),
-            passed,
+            values,
+            passed: passed && values > 0,
         });
     }
     Ok(out)

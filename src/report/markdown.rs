@@ -190,6 +190,8 @@ pub struct ReportInputs<'a> {
     pub phases: Vec<PhaseCounts>,
     /// Figures to embed.
     pub figures: Vec<Figure>,
+    /// Figures that could not be drawn, with the reason.
+    pub skipped: Vec<(String, String)>,
 }
 
 impl<'a> ReportInputs<'a> {
@@ -215,6 +217,7 @@ impl<'a> ReportInputs<'a> {
             results,
             phases,
             figures,
+            skipped: Vec::new(),
         })
     }
 }
@@ -480,8 +483,11 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
 
     findings(w, inputs, &targets);
 
-    if !inputs.figures.is_empty() {
+    if !inputs.figures.is_empty() || !inputs.skipped.is_empty() {
         let _ = writeln!(w, "## Figures\n");
+        for (figure, reason) in &inputs.skipped {
+            let _ = writeln!(w, "- Not drawn: `{figure}`: {reason}\n");
+        }
         for f in &inputs.figures {
             let alt = f
                 .path
@@ -551,6 +557,8 @@ pub enum Verdict {
     Partly,
     /// They do not.
     Disagrees,
+    /// The direction agrees but the test cannot tell it from chance (p >= 0.05).
+    Inconclusive,
     /// The study lacks the trials to judge.
     NotTested,
 }
@@ -561,6 +569,7 @@ impl Verdict {
             Verdict::Agrees => "agrees",
             Verdict::Partly => "agrees in part",
             Verdict::Disagrees => "disagrees",
+            Verdict::Inconclusive => "inconclusive",
             Verdict::NotTested => "not tested by this study",
         }
     }
@@ -578,24 +587,50 @@ pub fn assess_findings(inputs: &ReportInputs, targets: &[&str]) -> Vec<Finding> 
         .map(|t| t.max_projection_fluctuations as f64)
         .collect();
     let c = Paired::of(&h, &p);
-    let ratio = c.mean_b / c.mean_a;
+    let significant = c.wilcoxon.p_value < 0.05;
+    // How often maximum projection changes its answer for each change of the HMM's (infinite
+    // when the HMM never changes and maximum projection does).
+    let ratio = if c.mean_a > 0.0 {
+        c.mean_b / c.mean_a
+    } else if c.mean_b > 0.0 {
+        f64::INFINITY
+    } else {
+        1.0
+    };
+    let smallest_p = 2.0 / 2f64.powi(c.wilcoxon.n.min(60) as i32);
     out.push(Finding {
         claim: "HMM recognition fluctuates far less than maximum projection.",
-        verdict: if ratio >= 2.0 && c.wilcoxon.p_value < 0.05 {
-            Verdict::Agrees
-        } else if ratio > 1.0 && c.wilcoxon.p_value < 0.05 {
-            Verdict::Partly
-        } else {
+        verdict: if trials.is_empty() {
+            Verdict::NotTested
+        } else if ratio <= 1.0 {
             Verdict::Disagrees
+        } else if !significant {
+            Verdict::Inconclusive
+        } else if ratio >= 2.0 {
+            Verdict::Agrees
+        } else {
+            Verdict::Partly
         },
         evidence: format!(
             "maximum projection changes its answer {} times a trial against the HMM's {} \
-             ({:.1} times as often; paired over {} trials, Wilcoxon p = {}).",
+             ({} as often; paired over {} trials, Wilcoxon p = {}{}).",
             fmt_num(c.mean_b, 1),
             fmt_num(c.mean_a, 1),
-            ratio,
+            if ratio.is_finite() {
+                format!("{ratio:.1} times")
+            } else {
+                "infinitely".into()
+            },
             h.len(),
-            fmt_p(&c.wilcoxon)
+            fmt_p(&c.wilcoxon),
+            if significant {
+                String::new()
+            } else {
+                format!(
+                    "; the smallest p {} pairs can give is {:.3}",
+                    c.wilcoxon.n, smallest_p
+                )
+            }
         ),
     });
 
@@ -615,12 +650,10 @@ pub fn assess_findings(inputs: &ReportInputs, targets: &[&str]) -> Vec<Finding> 
     let (gap_coarse, gap_fine) = (mc - hc, mf - hf);
     out.push(Finding {
         claim: "The difference is largest in fine positioning and orienting.",
-        verdict: if fine_s == 0.0 {
+        verdict: if fine_s == 0.0 || coarse_s == 0.0 {
             Verdict::NotTested
-        } else if gap_fine > gap_coarse && gap_fine > 0.0 {
+        } else if gap_fine > gap_coarse {
             Verdict::Agrees
-        } else if gap_fine > 0.0 {
-            Verdict::Partly
         } else {
             Verdict::Disagrees
         },
@@ -646,6 +679,7 @@ pub fn assess_findings(inputs: &ReportInputs, targets: &[&str]) -> Vec<Finding> 
     let mut per_target = Vec::new();
     let mut about_twice = 0;
     let mut longer = 0;
+    let mut untimed = Vec::new();
     for target in targets {
         let p: Vec<_> = pairs_mh
             .iter()
@@ -666,6 +700,16 @@ pub fn assess_findings(inputs: &ReportInputs, targets: &[&str]) -> Vec<Finding> 
         );
         let ok_a = p.iter().filter(|(a, _)| a.success).count();
         let ok_b = p.iter().filter(|(_, b)| b.success).count();
+        if ok_a == 0 && ok_b == 0 {
+            // Every trial timed out in both modes: equal times measure the timeout, not the
+            // assistance.
+            untimed.push(format!(
+                "`{target}` (0/{} and 0/{} succeeded)",
+                p.len(),
+                p.len()
+            ));
+            continue;
+        }
         let ratio = ta / tb;
         if ratio >= 1.5 {
             about_twice += 1;
@@ -685,7 +729,7 @@ pub fn assess_findings(inputs: &ReportInputs, targets: &[&str]) -> Vec<Finding> 
     let n_targets = per_target.len();
     out.push(Finding {
         claim: "Maximum-projection assistance took about twice as long as HMM assistance for two of the three targets.",
-        verdict: if n_targets == 0 {
+        verdict: if n_targets < 2 {
             Verdict::NotTested
         } else if about_twice * 3 >= 2 * n_targets {
             Verdict::Agrees
@@ -694,15 +738,27 @@ pub fn assess_findings(inputs: &ReportInputs, targets: &[&str]) -> Vec<Finding> 
         } else {
             Verdict::Disagrees
         },
-        evidence: if n_targets == 0 {
-            "the study has no paired max-projection and hmm trials.".into()
-        } else {
-            format!(
-                "mean time (timeouts counted at the timeout), max-projection vs hmm: {}. \
-                 Max projection took at least 1.5 times as long for {about_twice} of \
-                 {n_targets} targets and longer at all for {longer}.",
-                per_target.join("; ")
-            )
+        evidence: {
+            let mut e = if n_targets == 0 {
+                "no target has a successful max-projection or hmm trial to time.".to_string()
+            } else {
+                format!(
+                    "mean time (timeouts counted at the timeout), max-projection vs hmm: {}. \
+                     Max projection took at least 1.5 times as long for {about_twice} of \
+                     {n_targets} timed targets and longer at all for {longer}.",
+                    per_target.join("; ")
+                )
+            };
+            if !untimed.is_empty() {
+                e.push_str(&format!(
+                    " Left out, every trial timed out in both modes: {}.",
+                    untimed.join(", ")
+                ));
+            }
+            if n_targets < 2 {
+                e.push_str(" Fewer than two targets can be timed.");
+            }
+            e
         },
     });
 
@@ -757,8 +813,15 @@ fn findings(w: &mut String, inputs: &ReportInputs, targets: &[&str]) {
     let _ = writeln!(
         w,
         "The simulation is not tuned to reproduce these; each is measured here and the verdict \
-         follows the numbers. \"About twice as long\" is read as at least 1.5 times; \"far less\" \
-         as at most half as often with p < 0.05.\n"
+         follows the numbers (SPEC.md sections 12 and 13). The readings: \"far less\" is at most \
+         half as often with a Wilcoxon p < 0.05 (less but not half: *agrees in part*; less but \
+         p >= 0.05: *inconclusive*); \"largest in fine positioning\" is a larger per-second gap \
+         between the recognisers within {} mm of the target than outside; \"about twice as long\" \
+         is at least 1.5 times for at least two of three timed targets (longer for most, or 1.5 \
+         times for some: *agrees in part*), a target being timed when some trial of either mode \
+         succeeded; \"unskilled fluctuates more\" is more changes per trial and per second for \
+         both recognisers (for some of the four: *agrees in part*).\n",
+        FINE_PHASE_M * 1e3
     );
     let _ = writeln!(w, "| finding | here | evidence |\n|---|---|---|");
     for f in assess_findings(inputs, targets) {

@@ -15,12 +15,12 @@ pub use results::{Manifest, Results, TickRow, TrialRow};
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
     /// A file could not be read or written.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {cause}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
-        /// The cause.
-        source: std::io::Error,
+        /// The cause (shown in the message, so not chained again).
+        cause: std::io::Error,
     },
     /// The manifest is malformed or disagrees with the CSVs.
     #[error("{}: {message}", path.display())]
@@ -39,7 +39,7 @@ pub enum ReportError {
         columns: String,
     },
     /// A field could not be read.
-    #[error("{}:{line}: {}{message}", path.display(), if column.is_empty() { String::new() } else { format!("column `{column}`: ") })]
+    #[error("{}{}: {}{message}", path.display(), if *line > 0 { format!(":{line}") } else { String::new() }, if column.is_empty() { String::new() } else { format!("column `{column}`: ") })]
     Field {
         /// The file.
         path: PathBuf,

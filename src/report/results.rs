@@ -233,11 +233,36 @@ impl Columns {
     }
 }
 
+/// Opens a CSV the program wrote, refusing an empty file or one whose last line has no newline
+/// (the writers end every row with one: a file without it was cut off).
 fn open_csv(path: &Path) -> Result<csv::Reader<BufReader<File>>, ReportError> {
-    let file = File::open(path).map_err(|source| ReportError::Io {
+    use std::io::{Read, Seek, SeekFrom};
+    let io = |cause| ReportError::Io {
         path: path.to_path_buf(),
-        source,
-    })?;
+        cause,
+    };
+    let mut file = File::open(path).map_err(io)?;
+    let len = file.metadata().map_err(io)?.len();
+    if len == 0 {
+        return Err(ReportError::Field {
+            path: path.to_path_buf(),
+            line: 0,
+            column: String::new(),
+            message: "the file is empty (not even a header)".into(),
+        });
+    }
+    let mut last = [0u8; 1];
+    file.seek(SeekFrom::End(-1)).map_err(io)?;
+    file.read_exact(&mut last).map_err(io)?;
+    if last[0] != b'\n' {
+        return Err(ReportError::Field {
+            path: path.to_path_buf(),
+            line: 0,
+            column: String::new(),
+            message: "the last line has no newline: the file was cut off".into(),
+        });
+    }
+    file.seek(SeekFrom::Start(0)).map_err(io)?;
     Ok(csv::ReaderBuilder::new()
         .has_headers(true)
         .flexible(true)
@@ -297,18 +322,71 @@ const TICK_COLUMNS: [&str; 13] = [
     "contact",
 ];
 
+/// Values a trial row cannot hold: times and lengths negative or not finite, fractions outside
+/// [0, 1], a success without a time.
+fn check_values(path: &Path, line: u64, t: &TrialRow) -> Result<(), ReportError> {
+    let bad = |column: &str, message: String| ReportError::Field {
+        path: path.to_path_buf(),
+        line,
+        column: column.into(),
+        message,
+    };
+    for (column, v) in [
+        ("completion_time_s", t.completion_time_s),
+        ("master_path_m", t.master_path_m),
+        ("slave_path_m", t.slave_path_m),
+        ("final_position_error_m", t.final_position_error_m),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(bad(
+                column,
+                format!("`{v}` is not a finite non-negative number"),
+            ));
+        }
+    }
+    for (column, v) in [
+        ("hmm_accuracy", t.hmm_accuracy),
+        ("hmm_object_accuracy", t.hmm_object_accuracy),
+        ("max_projection_accuracy", t.max_projection_accuracy),
+        (
+            "max_projection_object_accuracy",
+            t.max_projection_object_accuracy,
+        ),
+    ] {
+        if !(0.0..=1.0).contains(&v) {
+            return Err(bad(
+                column,
+                format!("`{v}` is not a fraction between 0 and 1"),
+            ));
+        }
+    }
+    for (column, v) in [
+        ("hmm_time_to_stable_s", t.hmm_time_to_stable_s),
+        (
+            "max_projection_time_to_stable_s",
+            t.max_projection_time_to_stable_s,
+        ),
+    ] {
+        // NaN: never stable on the true target.
+        if !(v.is_nan() || (v.is_finite() && v >= 0.0)) {
+            return Err(bad(column, format!("`{v}` is neither NaN nor a time")));
+        }
+    }
+    Ok(())
+}
+
 impl Results {
     /// Reads `dir/manifest.json` and `dir/trials.csv`, and checks `dir/ticks.csv`'s header.
     pub fn load(dir: &Path) -> Result<Self, ReportError> {
         let manifest_path = dir.join("manifest.json");
-        let text = std::fs::read_to_string(&manifest_path).map_err(|source| ReportError::Io {
+        let text = std::fs::read_to_string(&manifest_path).map_err(|cause| ReportError::Io {
             path: manifest_path.clone(),
-            source,
+            cause,
         })?;
         let manifest: Manifest =
             serde_json::from_str(&text).map_err(|e| ReportError::Manifest {
                 path: manifest_path.clone(),
-                message: format!("line {}: {e}", e.line()),
+                message: e.to_string(),
             })?;
         if !manifest.complete {
             return Err(ReportError::Manifest {
@@ -333,7 +411,7 @@ impl Results {
                 column: "mode".into(),
                 message: m,
             })?;
-            trials.push(TrialRow {
+            let row = TrialRow {
                 trial_id: cols.parse(&rec, "trial_id", "a trial id")?,
                 scene: cols.raw(&rec, "scene")?.to_string(),
                 subject: cols.raw(&rec, "subject")?.to_string(),
@@ -363,10 +441,25 @@ impl Results {
                 final_position_error_m: cols.number(&rec, "final_position_error_m")?,
                 contact_ticks: cols.parse(&rec, "contact_ticks", "a count")?,
                 objects_knocked: cols.parse(&rec, "objects_knocked", "a count")?,
-            });
+            };
+            check_values(&trials_path, rec.position().map_or(0, |p| p.line()), &row)?;
+            trials.push(row);
         }
         if trials.is_empty() {
             return Err(ReportError::Empty { path: trials_path });
+        }
+        let mut seen: HashMap<u64, u64> = HashMap::new();
+        for (i, t) in trials.iter().enumerate() {
+            // Header is line 1; row i is line i + 2.
+            let line = i as u64 + 2;
+            if let Some(first) = seen.insert(t.trial_id, line) {
+                return Err(ReportError::Field {
+                    path: trials_path.clone(),
+                    line,
+                    column: "trial_id".into(),
+                    message: format!("trial {} is also on line {first}", t.trial_id),
+                });
+            }
         }
         if trials.len() as u64 != manifest.trials {
             return Err(ReportError::Manifest {

@@ -209,10 +209,11 @@ pub fn plot_all_with(
             Ok(())
         },
     )?;
-    std::fs::create_dir_all(out_dir).map_err(|source| ReportError::Io {
+    std::fs::create_dir_all(out_dir).map_err(|cause| ReportError::Io {
         path: out_dir.to_path_buf(),
-        source,
+        cause,
     })?;
+    remove_stale_figures(out_dir)?;
     let mut summary = PlotSummary::default();
     fn skip(
         summary: &mut PlotSummary,
@@ -284,6 +285,35 @@ pub fn plot_all_with(
     Ok(summary)
 }
 
+/// The figures `plot_all` writes, by file stem (and `recognition-trial-<id>`).
+const FIGURE_STEMS: [&str; 4] = ["completion-time", "fluctuations", "accuracy", "tool-path"];
+
+/// Removes the figure files an earlier `plot` wrote into `out_dir`, so a figure that is not
+/// drawn this time (another trial, data now missing) cannot pass for one of these results.
+/// Other files are left alone.
+fn remove_stale_figures(out_dir: &Path) -> Result<(), ReportError> {
+    let entries = std::fs::read_dir(out_dir).map_err(|e| io_error(out_dir, e))?;
+    for entry in entries {
+        let entry = entry.map_err(|e| io_error(out_dir, e))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(stem) = name
+            .strip_suffix(".svg")
+            .or_else(|| name.strip_suffix(".png"))
+        else {
+            continue;
+        };
+        let ours = FIGURE_STEMS.contains(&stem)
+            || stem
+                .strip_prefix("recognition-trial-")
+                .is_some_and(|id| !id.is_empty() && id.bytes().all(|b| b.is_ascii_digit()));
+        if ours {
+            let path = entry.path();
+            std::fs::remove_file(&path).map_err(|e| io_error(&path, e))?;
+        }
+    }
+    Ok(())
+}
+
 /// A figure that can draw itself on any plotters backend.
 pub(crate) trait Figure {
     /// Canvas size in pixels (the SVG's too).
@@ -299,10 +329,10 @@ fn plot_error(path: &Path, message: impl std::fmt::Display) -> ReportError {
     }
 }
 
-fn io_error(path: &Path, source: std::io::Error) -> ReportError {
+fn io_error(path: &Path, cause: std::io::Error) -> ReportError {
     ReportError::Io {
         path: path.to_path_buf(),
-        source,
+        cause,
     }
 }
 
@@ -323,15 +353,21 @@ pub(crate) fn write_figure(
         fig.draw(&root).map_err(|m| plot_error(&svg_path, m))?;
         root.present().map_err(|e| plot_error(&svg_path, e))?;
     }
-    let svg_tmp = out_dir.join(format!(".{name}.partial.svg"));
-    std::fs::write(&svg_tmp, svg.as_bytes()).map_err(|e| io_error(&svg_tmp, e))?;
-    std::fs::rename(&svg_tmp, &svg_path).map_err(|e| io_error(&svg_path, e))?;
+    let pid = std::process::id();
+    let svg_tmp = out_dir.join(format!(".{name}.{pid}.partial.svg"));
+    let written = std::fs::write(&svg_tmp, svg.as_bytes())
+        .map_err(|e| io_error(&svg_tmp, e))
+        .and_then(|_| std::fs::rename(&svg_tmp, &svg_path).map_err(|e| io_error(&svg_path, e)));
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&svg_tmp);
+        return Err(e);
+    }
     progress(PlotEvent::Written(&svg_path));
 
     let png_path = out_dir.join(format!("{name}.png"));
     // The bitmap encoder picks the format from the extension, so the temporary name ends in
     // `.png` too.
-    let png_tmp = out_dir.join(format!(".{name}.partial.png"));
+    let png_tmp = out_dir.join(format!(".{name}.{pid}.partial.png"));
     let drawn = (|| {
         let root = BitMapBackend::new(&png_tmp, size).into_drawing_area();
         fig.draw(&root)?;
@@ -341,7 +377,10 @@ pub(crate) fn write_figure(
         let _ = std::fs::remove_file(&png_tmp);
         return Err(plot_error(&png_path, m));
     }
-    std::fs::rename(&png_tmp, &png_path).map_err(|e| io_error(&png_path, e))?;
+    if let Err(e) = std::fs::rename(&png_tmp, &png_path) {
+        let _ = std::fs::remove_file(&png_tmp);
+        return Err(io_error(&png_path, e));
+    }
     progress(PlotEvent::Written(&png_path));
     Ok((svg_path, png_path))
 }
