@@ -338,8 +338,9 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
         w,
         "Trials are paired on (scene, subject, target, repetition). The difference is A − B, \
          its mean with a 95% Student-t interval; p is the two-sided Wilcoxon signed-rank test \
-         (exact without ties, by enumerating sign flips for up to 13 pairs with ties, the normal \
-         approximation otherwise; zero differences dropped). Time counts a timed-out trial at \
+         (exact without ties or zero differences up to 50 pairs, by enumerating sign flips up \
+         to 13 pairs with ties or zeros, the normal approximation with the tie correction \
+         otherwise; zero differences dropped, as scipy does). Time counts a timed-out trial at \
          the timeout, so it is a lower bound on the time that trial would have needed.\n"
     );
     let _ = writeln!(
@@ -509,7 +510,7 @@ fn per_s(changes: u64, s: f64) -> Option<f64> {
 fn table_header(w: &mut String, first: &str) {
     let _ = writeln!(
         w,
-        "| {first} | trials | success | time (s) | HMM fluct. | MP fluct. | HMM acc. | HMM obj. acc. | MP acc. | MP obj. acc. | clutches | objects knocked |"
+        "| {first} | trials | success | time (s) | HMM fluct. | MP fluct. | HMM acc. | HMM obj. acc. | MP acc. | MP obj. acc. | clutches | objects knocked (total) |"
     );
     let cols = first.matches('|').count() + 12;
     let _ = writeln!(w, "|{}", "---|".repeat(cols));

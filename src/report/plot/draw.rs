@@ -606,6 +606,14 @@ impl<'a> CompletionFigure<'a> {
                 "Intervals reaching below 0 s are cut at 0 s (drawn without a cap there).".into(),
             );
         }
+        if let Some(t) = self.timeout_s {
+            if self.groups.iter().any(|g| g.all.high > t * 1.05) {
+                notes.push(format!(
+                    "Intervals reaching above the {t:.0} s timeout are cut at the top of the plot \
+                     (drawn without a cap there)."
+                ));
+            }
+        }
         notes
     }
 }
@@ -629,10 +637,19 @@ impl Figure for CompletionFigure<'_> {
             &legend,
             &self.notes(),
         )?;
+        // No trial takes longer than the timeout, so an interval reaching above it says
+        // nothing about the trials: the axis stops just above the timeout and cuts it there.
         let y_max = nice_max(
             self.groups
                 .iter()
-                .flat_map(|g| g.trials.iter().map(|p| p.time_s).chain([g.all.high]))
+                .flat_map(|g| {
+                    let high = if self.timeout_s.is_some() {
+                        f64::NAN
+                    } else {
+                        g.all.high
+                    };
+                    g.trials.iter().map(|p| p.time_s).chain([high])
+                })
                 .chain(self.timeout_s)
                 .filter(|v| v.is_finite())
                 .fold(0.0, f64::max),
