@@ -2,7 +2,7 @@
 //! motors track a moving joint target (home plus sinusoids) within 5 mrad for 30 simulated
 //! seconds without NaN or energy growth; objects on the table settle and stay put; a gripper
 //! driven through an object pushes it and the contact is reported; the collision query finds a
-//! hand pushed into the table.
+//! hand pushed into the table; a joint aimed past its limit stops near it.
 
 mod common;
 
@@ -138,6 +138,48 @@ fn motors_track_a_moving_target() {
         energy_last <= 1.2 * energy_first + 1e-6,
         "energy grew: {energy_first} J then {energy_last} J"
     );
+}
+
+#[test]
+fn a_joint_aimed_past_its_limit_stops_at_it() {
+    let (scene, urdf, chain) = open_space();
+    let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
+    let home = scene.arm.home_q.clone();
+    let zero = vec![0.0; 7];
+    // Joint 6 (5 to 90 degrees) aimed 0.5 rad past each end in turn: slowly, with a moving
+    // target, and at once, with a step.
+    let j = 5;
+    let (lower, upper) = (chain.joints[j].limits.lower, chain.joints[j].limits.upper);
+    let (mut worst_slow, mut worst_step) = (0.0_f64, 0.0_f64);
+    for (end, past) in [(upper, upper + 0.5), (lower, lower - 0.5)] {
+        let start = world.joint_positions()[j];
+        for k in 1..=3000 {
+            let mut q = home.clone();
+            q[j] = start + (past - start) * (k as f64 / 2000.0).min(1.0);
+            world.set_joint_targets(&q, &zero).unwrap();
+            world.step();
+            let over = (world.joint_positions()[j] - end) * (past - end).signum();
+            worst_slow = worst_slow.max(over);
+        }
+        let mut q = home.clone();
+        q[j] = (lower + upper) / 2.0;
+        world.set_joint_positions(&q).unwrap();
+        q[j] = past;
+        for _ in 0..1000 {
+            world.set_joint_targets(&q, &zero).unwrap();
+            world.step();
+            let over = (world.joint_positions()[j] - end) * (past - end).signum();
+            worst_step = worst_step.max(over);
+        }
+    }
+    eprintln!(
+        "limits: joint 6 went at most {worst_slow:.5} rad past an end when aimed there slowly, \
+         {worst_step:.5} rad when aimed there at once"
+    );
+    // The limit is soft against a motor this stiff: a few hundredths of the 0.5 rad aimed past.
+    for worst in [worst_slow, worst_step] {
+        assert!(worst < 0.1, "joint 6 went {worst} rad past its limit");
+    }
 }
 
 #[test]

@@ -152,6 +152,26 @@ struct ArmJoint {
     kind: JointKind,
 }
 
+/// A joint limit of the arm, handed to the solver only while the joint could reach it.
+///
+/// Rapier builds and solves a limit constraint for every limited joint every step, active or
+/// not; away from both ends that constraint's impulse is bound to zero, and the motor's
+/// feed-forward velocity, which the limit also clamps, is far inside the clamp, so it changes
+/// nothing. Before every step the limit is switched on if the joint, its motor's target or one
+/// step at its speed comes within [`LIMIT_WATCH_SPEED_PER_S`]` * dt` of an end: the solver sees
+/// it in every step in which it could act, and the arm moves exactly as with it always on.
+#[derive(Debug, Clone, Copy)]
+struct WatchedLimit {
+    handle: MultibodyJointHandle,
+    axis: JointAxis,
+    limits: [f32; 2],
+    on: bool,
+}
+
+/// How fast (rad/s or m/s) a joint would have to move in one step to cross the band in which its
+/// limit is watched; the arm's motors move it at about 1 rad/s.
+const LIMIT_WATCH_SPEED_PER_S: f64 = 100.0;
+
 #[derive(Debug, Clone)]
 struct ObjectBody {
     body: RigidBodyHandle,
@@ -172,6 +192,8 @@ pub struct SimWorld {
     contacts: ContactReport,
     stiffness: f32,
     damping: f32,
+    limits: Vec<WatchedLimit>,
+    limit_margin: f32,
 }
 
 fn axis_of(kind: JointKind) -> JointAxis {
@@ -290,7 +312,10 @@ impl SimWorld {
             contacts: ContactReport::default(),
             stiffness,
             damping,
+            limits: Vec::new(),
+            limit_margin: (LIMIT_WATCH_SPEED_PER_S * config.dt_s()) as f32,
         };
+        sim.collect_limits();
 
         // The table.
         let t = &scene.table;
@@ -450,6 +475,7 @@ impl SimWorld {
 
     /// One physics step; the contacts it found are in [`SimWorld::contacts`].
     pub fn step(&mut self) {
+        self.watch_limits();
         self.world.step();
         self.update_contacts();
     }
@@ -457,7 +483,67 @@ impl SimWorld {
     /// One physics step without reading its contacts ([`SimWorld::contacts`] keeps the last
     /// read ones): for the steps of a control interval before its last.
     pub fn step_without_contacts(&mut self) {
+        self.watch_limits();
         self.world.step();
+    }
+
+    /// Takes every limited joint's limits into [`WatchedLimit`]s, all off.
+    fn collect_limits(&mut self) {
+        let joints = self.joints.iter().chain(&self.fingers);
+        for j in joints {
+            let axis = axis_of(j.kind);
+            let Some((mb, id)) = self.world.multibody_joints.get_mut(j.handle) else {
+                continue;
+            };
+            let Some(link) = mb.link_mut(id) else {
+                continue;
+            };
+            let data = &mut link.joint.data;
+            if let Some(l) = data.limits(axis) {
+                let limits = [l.min, l.max];
+                data.limit_axes.remove(axis.into());
+                self.limits.push(WatchedLimit {
+                    handle: j.handle,
+                    axis,
+                    limits,
+                    on: false,
+                });
+            }
+        }
+    }
+
+    /// Hands each joint limit to the solver for the next step if the joint could come near it
+    /// in that step, and takes it away otherwise.
+    fn watch_limits(&mut self) {
+        let margin = self.limit_margin;
+        let dt = self.config.dt_s() as f32;
+        for w in &mut self.limits {
+            let Some((mb, id)) = self.world.multibody_joints.get_mut(w.handle) else {
+                continue;
+            };
+            let Some(link) = mb.link(id) else {
+                continue;
+            };
+            let i = w.axis as usize;
+            let q = link.joint.coords()[i];
+            let v = mb.joint_velocity(link).get(0).copied().unwrap_or(0.0);
+            let motor = &link.joint.data.motors[i];
+            let inside = |x: f32| x > w.limits[0] + margin && x < w.limits[1] - margin;
+            let slow = (v.abs() + motor.target_vel.abs()) * dt < margin;
+            let near = !(inside(q) && inside(motor.target_pos) && slow);
+            if near == w.on {
+                continue;
+            }
+            let Some(link) = mb.link_mut(id) else {
+                continue;
+            };
+            w.on = near;
+            if near {
+                link.joint.data.set_limits(w.axis, w.limits);
+            } else {
+                link.joint.data.limit_axes.remove(w.axis.into());
+            }
+        }
     }
 
     fn update_contacts(&mut self) {
