@@ -172,6 +172,11 @@ struct WatchedLimit {
 /// limit is watched; the arm's motors move it at about 1 rad/s.
 const LIMIT_WATCH_SPEED_PER_S: f64 = 100.0;
 
+/// The collision group of the arm's colliders. The arm's self-contacts are off, so a pair of
+/// two of its colliders is dropped by the narrow phase every step; outside the group's filter,
+/// the broad phase never makes such a pair.
+const ARM_GROUP: Group = Group::GROUP_1;
+
 #[derive(Debug, Clone)]
 struct ObjectBody {
     body: RigidBodyHandle,
@@ -316,6 +321,16 @@ impl SimWorld {
             limit_margin: (LIMIT_WATCH_SPEED_PER_S * config.dt_s()) as f32,
         };
         sim.collect_limits();
+        let arm_groups = InteractionGroups::new(
+            ARM_GROUP,
+            Group::ALL.difference(ARM_GROUP),
+            InteractionTestMode::And,
+        );
+        for &c in &sim.arm_colliders {
+            if let Some(collider) = sim.world.colliders.get_mut(c) {
+                collider.set_collision_groups(arm_groups);
+            }
+        }
 
         // The table.
         let t = &scene.table;
