@@ -18,6 +18,10 @@ pub trait Workload {
     fn target_ns(&self) -> f64;
     /// Runs one operation.
     fn run_once(&mut self);
+    /// Simulated seconds one operation covers, for a real-time factor (None: not a simulation).
+    fn simulated_s(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// One IK tick of the 7-DOF arm: FK, Jacobian, manipulability, Chan-Dubey weights and the
@@ -511,7 +515,7 @@ impl Trial30s {
         }
     }
 
-    fn run(&mut self) -> u64 {
+    fn run(&mut self) -> f64 {
         self.seed = self.seed.wrapping_add(1);
         self.trial(
             self.seed,
@@ -541,7 +545,7 @@ impl Trial30s {
     }
 
     /// One trial of the default subject: `timeout_s` long, or until within `tolerance` (mm and
-    /// degrees) of `target` for 0.5 s.
+    /// degrees) of `target` for 0.5 s. Returns the simulated seconds it covered.
     fn trial(
         &self,
         seed: u64,
@@ -549,7 +553,7 @@ impl Trial30s {
         mode: crate::study::Mode,
         timeout_s: f64,
         tolerance: f64,
-    ) -> u64 {
+    ) -> f64 {
         let mut sink = crate::study::CsvObserver {
             ticks: std::io::sink(),
             trials: std::io::sink(),
@@ -565,7 +569,7 @@ impl Trial30s {
         timeout_s: f64,
         tolerance: f64,
         sink: &mut dyn crate::study::TrialObserver,
-    ) -> u64 {
+    ) -> f64 {
         use crate::study::trial::{run_trial, TrialLabels, TrialSetup};
         let targets = self.scene.targets();
         let teleop = TeleopConfig::default();
@@ -586,21 +590,19 @@ impl Trial30s {
         };
         let subject = crate::operator::SubjectProfile::default();
         let mapping = crate::teleop::FrameMapping::new(teleop.frame);
-        let Ok(mut op) =
+        // The workload is built from the bundled scene, subject and model: a failure here is a
+        // bug, and timing an empty run instead would report it as fast.
+        let mut op =
             crate::operator::SyntheticOperator::new(&subject, &mapping, &teleop.omni, seed)
-        else {
-            return 0;
-        };
-        let (Ok(mut hmm), Ok(mut mp)) = (
-            crate::intent::HmmRecognizer::new(
-                &self.bank,
-                &self.scene,
-                crate::intent::HmmRecognizerConfig::default(),
-            ),
-            crate::intent::MaxProjection::new(*self.bank.features(), &self.scene),
-        ) else {
-            return 0;
-        };
+                .expect("the default subject builds");
+        let mut hmm = crate::intent::HmmRecognizer::new(
+            &self.bank,
+            &self.scene,
+            crate::intent::HmmRecognizerConfig::default(),
+        )
+        .expect("the bundled model fits the bundled scene");
+        let mut mp = crate::intent::MaxProjection::new(*self.bank.features(), &self.scene)
+            .expect("maximum projection builds on the bundled scene");
         let labels = TrialLabels {
             trial_id: 0,
             subject: subject.id.clone(),
@@ -610,7 +612,9 @@ impl Trial30s {
             repetition: 0,
             seed,
         };
-        run_trial(&setup, &labels, &mut op, &mut hmm, &mut mp, sink).map_or(0, |r| r.trial_id)
+        let record = run_trial(&setup, &labels, &mut op, &mut hmm, &mut mp, sink)
+            .expect("a bundled-scene trial runs");
+        record.completion_time_s
     }
 }
 
@@ -624,6 +628,10 @@ impl Workload for Trial30s {
     fn run_once(&mut self) {
         black_box(self.run());
     }
+    fn simulated_s(&self) -> Option<f64> {
+        // Unassisted with a tolerance no trial meets: always the whole 30 s.
+        Some(30.0)
+    }
 }
 
 /// A study of 100 trials (the default subject, cycling through every target of the default
@@ -631,9 +639,11 @@ impl Workload for Trial30s {
 /// Targets: 100 trials at 60 times real time on one thread, and 1.8 times that throughput on two.
 pub struct StudyThroughput {
     trials: Trial30s,
-    pool: Option<rayon::ThreadPool>,
+    pool: rayon::ThreadPool,
     threads: usize,
-    round: u64,
+    seed: u64,
+    /// Simulated seconds of the last run (500 before any: 100 trials of 5 s at most).
+    simulated_s: f64,
 }
 
 impl StudyThroughput {
@@ -644,9 +654,10 @@ impl StudyThroughput {
             pool: rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
-                .ok(),
+                .expect("a thread pool of the benchmark's size"),
             threads,
-            round: 0,
+            seed,
+            simulated_s: 500.0,
         }
     }
 }
@@ -660,12 +671,17 @@ impl Workload for StudyThroughput {
         }
     }
     fn target_ns(&self) -> f64 {
-        let one = 100.0 * 5.0 / 60.0 * 1e9;
+        // 60 times real time over the simulated seconds the trials cover (those that succeed
+        // end before their 5 s), and on two threads 1.8 times that throughput.
+        let one = self.simulated_s / 60.0 * 1e9;
         if self.threads == 1 {
             one
         } else {
             one / 1.8
         }
+    }
+    fn simulated_s(&self) -> Option<f64> {
+        Some(self.simulated_s)
     }
     fn run_once(&mut self) {
         use rayon::prelude::*;
@@ -676,8 +692,8 @@ impl Workload for StudyThroughput {
             .into_iter()
             .map(|t| t.label)
             .collect();
-        let round = self.round;
-        self.round += 1;
+        // The same 100 trials every time, on one thread or two: the medians compare equal work.
+        let seed = self.seed;
         let trials = &self.trials;
         let work = || {
             (0..100u64)
@@ -685,14 +701,11 @@ impl Workload for StudyThroughput {
                 .map(|i| {
                     let mode = crate::study::Mode::ALL[(i % 4) as usize];
                     let target = &targets[(i as usize / 4) % targets.len()];
-                    trials.trial(crate::study::trial_seed(round, i), target, mode, 5.0, 10.0)
+                    trials.trial(crate::study::trial_seed(seed, i), target, mode, 5.0, 10.0)
                 })
-                .sum::<u64>()
+                .sum::<f64>()
         };
-        black_box(match &self.pool {
-            Some(pool) => pool.install(work),
-            None => work(),
-        });
+        self.simulated_s = black_box(self.pool.install(work));
     }
 }
 
@@ -779,4 +792,25 @@ pub fn all_workloads(seed: u64) -> Vec<Box<dyn Workload>> {
         Box::new(StudyThroughput::new(seed, 1)),
         Box::new(StudyThroughput::new(seed, 2)),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_bench_names_are_the_ones_results_and_ci_read() {
+        let names: Vec<&str> = super::all_workloads(1).iter().map(|w| w.name()).collect();
+        assert_eq!(
+            names,
+            [
+                "ik_tick",
+                "pipeline_tick",
+                "operator_tick",
+                "physics_step",
+                "recognizer_update",
+                "trial_30s",
+                "study_100_trials_1_thread",
+                "study_100_trials_2_threads",
+            ]
+        );
+    }
 }

@@ -44,13 +44,13 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
             continue;
         }
         let median = measure(w.as_mut(), budget);
-        rows.push((w.name(), median, w.target_ns()));
+        rows.push((w.name(), median, w.target_ns(), w.simulated_s()));
     }
     let mut out = std::io::stdout().lock();
     if args.json {
         let v: Vec<_> = rows
             .iter()
-            .map(|(n, m, t)| json!({"name": n, "median_ns": m, "target_ns": t}))
+            .map(|(n, m, t, _)| json!({"name": n, "median_ns": m, "target_ns": t}))
             .collect();
         write_json(&mut out, &serde_json::Value::Array(v))?;
     } else {
@@ -59,13 +59,33 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
             "{:<28} {:>14} {:>14}  verdict",
             "hot path", "median", "target"
         )?;
-        for (n, m, t) in &rows {
+        for (n, m, t, sim) in &rows {
             let verdict = if m <= t { "ok" } else { "SLOWER THAN TARGET" };
+            let factor = sim.map_or(String::new(), |s| {
+                format!(
+                    " ({:.0}x real time; target {:.0}x)",
+                    s * 1e9 / m,
+                    s * 1e9 / t
+                )
+            });
             writeln!(
                 out,
-                "{n:<28} {:>14} {:>14}  {verdict}",
+                "{n:<28} {:>14} {:>14}  {verdict}{factor}",
                 fmt_ns(*m),
                 fmt_ns(*t)
+            )?;
+        }
+        let median_of = |name: &str| rows.iter().find(|r| r.0 == name).map(|r| r.1);
+        if let (Some(one), Some(two)) = (
+            median_of("study_100_trials_1_thread"),
+            median_of("study_100_trials_2_threads"),
+        ) {
+            let speedup = one / two;
+            let verdict = if speedup >= 1.8 { "ok" } else { "BELOW TARGET" };
+            writeln!(
+                out,
+                "{:<28} {:>13.2}x {:>13.2}x  {verdict}",
+                "study_2_thread_speedup", speedup, 1.8
             )?;
         }
         if let Some(bytes) = memory {
