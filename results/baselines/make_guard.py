@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Measure the guard study and write results/baselines/guard.toml.
 
-The guard study (studies/guard.toml) is deterministic: the same program gives the same bytes on
-every run. What can legitimately move its numbers is floating-point rounding that differs
-between machines, compilers and libm versions: the closed loop (operator, IK, physics) amplifies
+The guard study (studies/guard.toml) is deterministic: the same build gives the same bytes on
+every run. What can legitimately move its numbers is floating-point rounding that another
+compiler or libm version may do differently: the closed loop (operator, IK, physics) amplifies
 a last-bit difference into a different trajectory, much as a different seed does. So each
 threshold is the value measured at the committed seed, moved by twice the standard deviation of
 that value across SEEDS other seeds of the same design (the spread of a fresh draw), on the side
@@ -30,7 +30,8 @@ SEEDS = [101, 102, 103, 104, 105, 106, 107, 108]
 K = 2.0
 
 # (metric, mode, skill, direction): "floor" = must stay at least, "ceiling" = at most,
-# "near" = within the margin either way.
+# "near" = within the margin either way. Every check is one-sided where better is one way, so a
+# change that improves recognition or assistance passes (and the baseline is then re-measured).
 CHECKS = [
     ("hmm_accuracy", None, None, "floor"),
     ("hmm_object_accuracy", None, None, "floor"),
@@ -40,10 +41,13 @@ CHECKS = [
     ("hmm_fluctuations", None, "unskilled", "ceiling"),
     ("max_projection_accuracy", None, None, "floor"),
     ("success_rate", None, None, "floor"),
+    ("success_rate", "hmm", None, "floor"),
     ("success_rate", "oracle", None, "floor"),
-    ("completion_time_s", "hmm", None, "near"),
-    ("completion_time_s", "max-projection", None, "near"),
-    ("completion_time_s", "oracle", None, "near"),
+    # Mean completion time, a timed-out trial counting at the timeout: a ceiling, since only
+    # slower assistance (or fewer successes) raises it.
+    ("completion_time_s", "hmm", None, "ceiling"),
+    ("completion_time_s", "max-projection", None, "ceiling"),
+    ("completion_time_s", "oracle", None, "ceiling"),
 ]
 
 
@@ -74,6 +78,7 @@ def value(rows, metric, mode, skill):
 def main():
     text = open(STUDY).read()
     seed = int(re.search(r"^seed = (\d+)", text, re.M).group(1))
+    timeout = float(re.search(r"^timeout_s = ([0-9.]+)", text, re.M).group(1))
     measured = run(text, "guard-committed")
     spreads = []
     for s in SEEDS:
@@ -86,9 +91,12 @@ def main():
         "# Written by results/baselines/make_guard.py: each threshold is the value measured at the",
         f"# study's seed ({seed}) moved by {K:g} standard deviations of that value across seeds",
         f"# {SEEDS[0]}-{SEEDS[-1]} (the spread a different draw gives; the study itself is",
-        "# deterministic, so the margin is for floating-point rounding that differs between machines",
-        "# and compilers and that the closed loop amplifies like a change of seed).",
+        "# deterministic for one build, so the margin is for floating-point rounding that another",
+        "# compiler or libm may do differently and that the closed loop amplifies like a change of",
+        "# seed). A margin of 2 sd lets a real loss smaller than that pass: the guard catches",
+        "# regressions of about a seed's spread or more.",
         'study = "guard"',
+        f"seed = {seed}",
         f"trials = {len(measured)}",
         f'note = "thresholds: value at seed {seed} -+ {K:g} sd over {len(SEEDS)} other seeds (make_guard.py)"',
         "",
@@ -102,6 +110,15 @@ def main():
         m = K * sd
         lines.append("")
         lines.append(f"# measured {v:.4f}, seed-to-seed sd {sd:.4f}")
+        bound = v - m if direction == "floor" else v + m
+        what = f"{metric}" + (f" [{mode}]" if mode else "") + (f" [{skill}]" if skill else "")
+        if direction == "floor" and bound <= 0.0:
+            lines.append(f"# {what}: a floor {bound:.4f} is no floor at all; not checked")
+            continue
+        if direction == "ceiling" and metric == "completion_time_s" and bound >= timeout:
+            lines.append(f"# {what}: a ceiling {bound:.4f} s at or above the {timeout:g} s "
+                         "timeout cannot fail; not checked")
+            continue
         lines.append("[[check]]")
         lines.append(f'metric = "{metric}"')
         if mode:
@@ -109,6 +126,12 @@ def main():
         if skill:
             lines.append(f'skill = "{skill}"')
         digits = 4
+        if sd == 0.0:
+            # No seed moved it (a rate every seed gives the same): a margin of one trial's
+            # worth, so the check is not stricter than the study can resolve.
+            n = sum(1 for r in measured if (mode is None or r["mode"] == mode)
+                    and (skill is None or r["skill"] == skill))
+            m = 1.0 / n if metric == "success_rate" else 0.0
         if direction == "floor":
             lines.append(f"at_least = {round(v - m, digits)}")
         elif direction == "ceiling":
