@@ -404,6 +404,36 @@ fn broken_results_folders_are_refused_with_the_file_line_and_column() {
     std::fs::write(dir.join("ticks.csv"), "").expect("write");
     let e = err_text(&dir);
     assert!(e.contains("ticks.csv") && e.contains("empty"), "{e}");
+    // A target the manifest does not list, in trials.csv and in ticks.csv.
+    let dir = agreeing_folder("unknown-target");
+    let text = std::fs::read_to_string(dir.join("trials.csv")).expect("read");
+    std::fs::write(
+        dir.join("trials.csv"),
+        text.replacen(",C1/top,", ",C9/top,", 1),
+    )
+    .expect("write");
+    let e = err_text(&dir);
+    assert!(
+        e.contains("trials.csv:2") && e.contains("`target`") && e.contains("C9/top"),
+        "{e}"
+    );
+    let dir = agreeing_folder("unknown-answer");
+    let text = std::fs::read_to_string(dir.join("ticks.csv")).expect("read");
+    std::fs::write(
+        dir.join("ticks.csv"),
+        text.replacen(",C2/top,", ",C7/side,", 1),
+    )
+    .expect("write");
+    let results = Results::load(&dir).expect("the trials are fine");
+    let e = ReportInputs::new(&results, Vec::new())
+        .err()
+        .expect("an unknown answer")
+        .to_string();
+    assert!(
+        e.contains("ticks.csv:3") && e.contains("max_projection_target") && e.contains("C7/side"),
+        "{e}"
+    );
+
     // A missing file is named once, with the system's reason.
     let dir = agreeing_folder("no-manifest");
     std::fs::remove_file(dir.join("manifest.json")).expect("remove");

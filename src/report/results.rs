@@ -477,6 +477,20 @@ impl Results {
             manifest,
             trials,
         };
+        for (i, t) in results.trials.iter().enumerate() {
+            let targets = results.scene_targets(&t.scene)?;
+            if !targets.contains(&t.target) {
+                return Err(ReportError::Field {
+                    path: trials_path.clone(),
+                    line: i as u64 + 2,
+                    column: "target".into(),
+                    message: format!(
+                        "`{}` is not a target of scene `{}` in the manifest",
+                        t.target, t.scene
+                    ),
+                });
+            }
+        }
         // The tick file's header is checked now, so a missing column fails before any work.
         let ticks_path = results.ticks_path();
         let mut ticks = open_csv(&ticks_path)?;
@@ -496,6 +510,25 @@ impl Results {
             .layout
             .as_ref()
             .and_then(|l| l.iter().find(|s| s.scene == scene))
+    }
+
+    /// The targets of the scene called `scene`, in posterior order (the manifest's `targets`,
+    /// matched to scenes through `layout`, or the only list when there is one).
+    pub fn scene_targets(&self, scene: &str) -> Result<&[String], ReportError> {
+        let index = match &self.manifest.layout {
+            Some(layout) => layout.iter().position(|l| l.scene == scene),
+            None if self.manifest.targets.len() == 1 => Some(0),
+            None => None,
+        };
+        index
+            .and_then(|i| self.manifest.targets.get(i))
+            .map(Vec::as_slice)
+            .ok_or_else(|| {
+                ReportError::Insufficient(format!(
+                    "{}: no target list for scene `{scene}`",
+                    self.dir.join("manifest.json").display()
+                ))
+            })
     }
 
     /// The trial with id `id`.
@@ -525,6 +558,7 @@ impl Results {
         let mut done = vec![false; self.trials.len()];
         let mut buffer: Vec<TickRow> = Vec::new();
         let mut rec = csv::StringRecord::new();
+        let mut labels: &[String] = &[];
         loop {
             let more = reader
                 .read_record(&mut rec)
@@ -568,6 +602,7 @@ impl Results {
                     });
                 }
                 current = Some((i, wanted(&self.trials[i])));
+                labels = self.scene_targets(&self.trials[i].scene)?;
             }
             if current.is_some_and(|(_, keep)| keep) {
                 let row = TickRow {
@@ -586,6 +621,23 @@ impl Results {
                     assist_target: cols.raw(&rec, "assist_target")?.to_string(),
                     contact: cols.flag(&rec, "contact")?,
                 };
+                for (column, answer) in [
+                    ("hmm_target", &row.hmm_target),
+                    ("max_projection_target", &row.max_projection_target),
+                    ("assist_target", &row.assist_target),
+                ] {
+                    if !answer.is_empty() && !labels.contains(answer) {
+                        return Err(ReportError::Field {
+                            path: path.clone(),
+                            line,
+                            column: column.into(),
+                            message: format!(
+                                "`{answer}` is not a target of scene `{}` in the manifest",
+                                self.trials[i].scene
+                            ),
+                        });
+                    }
+                }
                 if let Some(last) = buffer.last() {
                     if row.tick <= last.tick {
                         return Err(ReportError::Field {

@@ -15,20 +15,7 @@ use crate::study::{Mode, SceneLayout};
 /// The manifest lists targets per scene in the order of its `layout`; a study with one scene
 /// needs no layout to find them.
 pub fn scene_targets<'r>(results: &'r Results, scene: &str) -> Result<&'r [String], ReportError> {
-    let index = match &results.manifest.layout {
-        Some(layout) => layout.iter().position(|l| l.scene == scene),
-        None if results.manifest.targets.len() == 1 => Some(0),
-        None => None,
-    };
-    index
-        .and_then(|i| results.manifest.targets.get(i))
-        .map(Vec::as_slice)
-        .ok_or_else(|| {
-            ReportError::Insufficient(format!(
-                "{}: no target list for scene `{scene}`",
-                results.dir.join("manifest.json").display()
-            ))
-        })
+    results.scene_targets(scene)
 }
 
 /// The object part of a target label (`C2` of `C2/top`).
