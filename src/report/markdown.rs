@@ -681,14 +681,25 @@ pub fn assess_findings(inputs: &ReportInputs, targets: &[&str]) -> Vec<Finding> 
     let mut about_twice = 0;
     let mut longer = 0;
     let mut untimed = Vec::new();
-    for target in targets {
+    // A target is a label within one scene: the same label in two scenes is two targets.
+    let scenes = ordered_unique(trials.iter().map(|t| t.scene.as_str()));
+    let keyed: Vec<(&str, &str)> = scenes
+        .iter()
+        .flat_map(|sc| targets.iter().map(move |t| (*sc, *t)))
+        .collect();
+    for (scene, label) in keyed {
         let p: Vec<_> = pairs_mh
             .iter()
-            .filter(|(a, _)| a.target == *target)
+            .filter(|(a, _)| a.target == label && a.scene == scene)
             .collect();
         if p.is_empty() {
             continue;
         }
+        let target = if scenes.len() > 1 {
+            format!("{scene}:{label}")
+        } else {
+            label.to_string()
+        };
         let ta = mean(
             &p.iter()
                 .map(|(a, _)| a.completion_time_s)
