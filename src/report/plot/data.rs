@@ -10,14 +10,6 @@ use crate::report::stats::MeanInterval;
 use crate::report::{ReportError, Results, TickRow, TrialRow};
 use crate::study::{Mode, SceneLayout};
 
-/// The targets of `scene` in the manifest's (posterior) order.
-///
-/// The manifest lists targets per scene in the order of its `layout`; a study with one scene
-/// needs no layout to find them.
-pub fn scene_targets<'r>(results: &'r Results, scene: &str) -> Result<&'r [String], ReportError> {
-    results.scene_targets(scene)
-}
-
 /// The object part of a target label (`C2` of `C2/top`).
 pub fn object_of(label: &str) -> &str {
     label.split('/').next().unwrap_or(label)
@@ -135,7 +127,7 @@ pub fn timeline_of(
     trial: &TrialRow,
     ticks: &[TickRow],
 ) -> Result<Timeline, ReportError> {
-    let targets = scene_targets(results, &trial.scene)?.to_vec();
+    let targets = results.scene_targets(&trial.scene)?.to_vec();
     let true_target = target_index(&targets, &trial.target, trial)?;
     let answers = |pick: fn(&TickRow) -> &str| -> Result<Vec<AnswerRun>, ReportError> {
         let mut list = Vec::with_capacity(ticks.len());
@@ -510,7 +502,7 @@ impl AccuracyAccumulator {
         ticks: &[TickRow],
     ) -> Result<(), ReportError> {
         if !self.known.contains_key(&t.scene) {
-            let labels = scene_targets(results, &t.scene)?.iter().cloned().collect();
+            let labels = results.scene_targets(&t.scene)?.iter().cloned().collect();
             self.known.insert(t.scene.clone(), labels);
         }
         if let Some(known) = self.known.get(&t.scene) {
