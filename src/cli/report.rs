@@ -115,8 +115,8 @@ pub struct CheckArgs {
 
 pub fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     if args.list_metrics {
-        for (name, what) in METRICS {
-            println!("{name:34} {what}");
+        for m in METRICS {
+            println!("{:34} {}", m.name, m.meaning);
         }
         return Ok(ExitCode::SUCCESS);
     }

@@ -24,79 +24,111 @@ use super::results::{Results, TrialRow};
 use super::stats::mean;
 use super::ReportError;
 
-/// The metrics a check can name, with what each means.
-pub const METRICS: [(&str, &str); 16] = [
-    (
+/// A metric a check can name: its name, what it means, and its value for one trial (NaN: the
+/// trial has none, as a trial that never reached a stable answer has no time to it).
+#[derive(Debug, Clone, Copy)]
+pub struct Metric {
+    /// The name baselines use.
+    pub name: &'static str,
+    /// What it means.
+    pub meaning: &'static str,
+    /// Its value for one trial; a check takes the mean over the trials it selects.
+    pub value: fn(&TrialRow) -> f64,
+}
+
+const fn metric(name: &'static str, meaning: &'static str, value: fn(&TrialRow) -> f64) -> Metric {
+    Metric {
+        name,
+        meaning,
+        value,
+    }
+}
+
+/// Every metric a check can name.
+pub const METRICS: [Metric; 16] = [
+    metric(
         "success_rate",
         "fraction of trials meeting the task criterion",
+        |t| t.success as u8 as f64,
     ),
-    (
+    metric(
         "successful_time_s",
         "mean completion time of the successful trials, s",
-    ),
-    (
-        "completion_time_s",
-        "mean completion time, timeouts counted at the timeout, s",
-    ),
-    ("hmm_accuracy", "HMM fraction of ticks on the true target"),
-    (
-        "hmm_object_accuracy",
-        "HMM fraction of ticks on the true object",
-    ),
-    (
-        "max_projection_accuracy",
-        "maximum-projection fraction of ticks on the true target",
-    ),
-    (
-        "max_projection_object_accuracy",
-        "maximum-projection fraction of ticks on the true object",
-    ),
-    ("hmm_fluctuations", "HMM changes of answer per trial"),
-    (
-        "max_projection_fluctuations",
-        "maximum-projection changes of answer per trial",
-    ),
-    (
-        "hmm_time_to_stable_s",
-        "HMM time to its final stable correct answer (trials that have one), s",
-    ),
-    (
-        "max_projection_time_to_stable_s",
-        "the same for maximum projection, s",
-    ),
-    ("clutches", "clutch openings per trial"),
-    ("slave_path_m", "tool path length per trial, m"),
-    ("master_path_m", "stylus path length per trial, m"),
-    ("final_position_error_m", "final distance to the target, m"),
-    ("objects_knocked", "objects moved more than 5 mm per trial"),
-];
-
-fn value(metric: &str, t: &TrialRow) -> Option<f64> {
-    Some(match metric {
-        "success_rate" => t.success as u8 as f64,
-        "successful_time_s" => {
+        |t| {
             if t.success {
                 t.completion_time_s
             } else {
                 f64::NAN
             }
-        }
-        "completion_time_s" => t.completion_time_s,
-        "hmm_accuracy" => t.hmm_accuracy,
-        "hmm_object_accuracy" => t.hmm_object_accuracy,
-        "max_projection_accuracy" => t.max_projection_accuracy,
-        "max_projection_object_accuracy" => t.max_projection_object_accuracy,
-        "hmm_fluctuations" => t.hmm_fluctuations as f64,
-        "max_projection_fluctuations" => t.max_projection_fluctuations as f64,
-        "hmm_time_to_stable_s" => t.hmm_time_to_stable_s,
-        "max_projection_time_to_stable_s" => t.max_projection_time_to_stable_s,
-        "clutches" => t.clutches as f64,
-        "slave_path_m" => t.slave_path_m,
-        "master_path_m" => t.master_path_m,
-        "final_position_error_m" => t.final_position_error_m,
-        "objects_knocked" => t.objects_knocked as f64,
-        _ => return None,
-    })
+        },
+    ),
+    metric(
+        "completion_time_s",
+        "mean completion time, timeouts counted at the timeout, s",
+        |t| t.completion_time_s,
+    ),
+    metric(
+        "hmm_accuracy",
+        "HMM fraction of ticks on the true target",
+        |t| t.hmm_accuracy,
+    ),
+    metric(
+        "hmm_object_accuracy",
+        "HMM fraction of ticks on the true object",
+        |t| t.hmm_object_accuracy,
+    ),
+    metric(
+        "max_projection_accuracy",
+        "maximum-projection fraction of ticks on the true target",
+        |t| t.max_projection_accuracy,
+    ),
+    metric(
+        "max_projection_object_accuracy",
+        "maximum-projection fraction of ticks on the true object",
+        |t| t.max_projection_object_accuracy,
+    ),
+    metric("hmm_fluctuations", "HMM changes of answer per trial", |t| {
+        t.hmm_fluctuations as f64
+    }),
+    metric(
+        "max_projection_fluctuations",
+        "maximum-projection changes of answer per trial",
+        |t| t.max_projection_fluctuations as f64,
+    ),
+    metric(
+        "hmm_time_to_stable_s",
+        "HMM time to its final stable correct answer (trials that have one), s",
+        |t| t.hmm_time_to_stable_s,
+    ),
+    metric(
+        "max_projection_time_to_stable_s",
+        "the same for maximum projection, s",
+        |t| t.max_projection_time_to_stable_s,
+    ),
+    metric("clutches", "clutch openings per trial", |t| {
+        t.clutches as f64
+    }),
+    metric("slave_path_m", "tool path length per trial, m", |t| {
+        t.slave_path_m
+    }),
+    metric("master_path_m", "stylus path length per trial, m", |t| {
+        t.master_path_m
+    }),
+    metric(
+        "final_position_error_m",
+        "final distance to the target, m",
+        |t| t.final_position_error_m,
+    ),
+    metric(
+        "objects_knocked",
+        "objects moved more than 5 mm per trial",
+        |t| t.objects_knocked as f64,
+    ),
+];
+
+/// The metric called `name`.
+pub fn find_metric(name: &str) -> Option<&'static Metric> {
+    METRICS.iter().find(|m| m.name == name)
 }
 
 #[derive(Debug, Deserialize)]
@@ -206,14 +238,14 @@ impl Baseline {
         for c in raw.check {
             let line = line_of(text, c.span().start);
             let c = c.into_inner();
-            let known = |m: &str| METRICS.iter().any(|(n, _)| *n == m);
+            let known = |m: &str| find_metric(m).is_some();
             if !known(&c.metric) {
                 return Err(err(
                     line,
                     format!(
                         "unknown metric `{}` (metrics: {})",
                         c.metric,
-                        METRICS.map(|(n, _)| n).join(", ")
+                        METRICS.map(|m| m.name).join(", ")
                     ),
                 ));
             }
@@ -357,15 +389,20 @@ pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, Rep
             .filter(|t| c.mode.is_none_or(|m| t.mode == m))
             .filter(|t| c.skill.as_ref().is_none_or(|s| &t.skill == s))
             .collect();
-        let values_of = |metric: &str| -> Vec<f64> {
+        // Names were checked when the baseline was read.
+        let values_of = |name: &str| -> Vec<f64> {
+            let Some(m) = find_metric(name) else {
+                return Vec::new();
+            };
             sel.iter()
-                .filter_map(|t| value(metric, t))
+                .map(|t| (m.value)(t))
                 .filter(|v| !v.is_nan())
                 .collect()
         };
-        let mean_of = |metric: &str| mean(&values_of(metric));
-        let values = values_of(&c.metric).len();
-        let measured = mean_of(&c.metric);
+        let mean_of = |name: &str| mean(&values_of(name));
+        let own = values_of(&c.metric);
+        let values = own.len();
+        let measured = mean(&own);
         let (passed, other) = match &c.bound {
             Bound::AtLeast(v) => (measured >= *v, None),
             Bound::AtMost(v) => (measured <= *v, None),
