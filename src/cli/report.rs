@@ -6,8 +6,8 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::Args;
 use intent_teleop::report::check::{check as run_checks, Baseline, METRICS};
-use intent_teleop::report::markdown::{render, Figure, ReportInputs};
-use intent_teleop::report::plot::{plot_all, PlotOptions, PlotSummary};
+use intent_teleop::report::markdown::{render, Figure, PhaseCollector, ReportInputs};
+use intent_teleop::report::plot::{plot_all_visiting, PlotOptions, PlotSummary};
 use intent_teleop::report::Results;
 
 use super::output::write_atomic;
@@ -54,17 +54,19 @@ pub fn figures_and_report(
     results: &Results,
     draw: bool,
 ) -> anyhow::Result<(Option<PlotSummary>, PathBuf)> {
-    let summary = if draw {
-        Some(
-            plot_all(
-                results,
-                &results.dir.join("figures"),
-                &PlotOptions::default(),
-            )
-            .with_context(|| format!("drawing the figures of {}", results.dir.display()))?,
+    let (summary, phases) = if draw {
+        let mut phases = PhaseCollector::new(results);
+        let summary = plot_all_visiting(
+            results,
+            &results.dir.join("figures"),
+            &PlotOptions::default(),
+            &mut |_| {},
+            &mut |t, ticks| phases.visit(t, ticks),
         )
+        .with_context(|| format!("drawing the figures of {}", results.dir.display()))?;
+        (Some(summary), Some(phases.finish()))
     } else {
-        None
+        (None, None)
     };
     let figures = summary
         .iter()
@@ -79,8 +81,11 @@ pub fn figures_and_report(
             caption: f.caption.clone(),
         })
         .collect();
-    let mut inputs = ReportInputs::new(results, figures)
-        .with_context(|| format!("reading {}", results.ticks_path().display()))?;
+    let mut inputs = match phases {
+        Some(phases) => ReportInputs::with_phases(results, phases, figures),
+        None => ReportInputs::new(results, figures)
+            .with_context(|| format!("reading {}", results.ticks_path().display()))?,
+    };
     inputs.skipped = summary
         .as_ref()
         .map(|s| s.skipped.clone())

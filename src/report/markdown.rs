@@ -194,31 +194,66 @@ pub struct ReportInputs<'a> {
     pub skipped: Vec<(String, String)>,
 }
 
+/// Gathers every trial's [`PhaseCounts`] from a pass over `ticks.csv` (its own, or one shared
+/// with the figures).
+pub struct PhaseCollector {
+    index: BTreeMap<u64, usize>,
+    phases: Vec<PhaseCounts>,
+}
+
+impl PhaseCollector {
+    /// For the trials of `results`.
+    pub fn new(results: &Results) -> Self {
+        Self {
+            index: results
+                .trials
+                .iter()
+                .enumerate()
+                .map(|(i, t)| (t.trial_id, i))
+                .collect(),
+            phases: vec![PhaseCounts::default(); results.trials.len()],
+        }
+    }
+
+    /// Takes one trial's ticks.
+    pub fn visit(&mut self, trial: &TrialRow, ticks: &[TickRow]) {
+        if let Some(&i) = self.index.get(&trial.trial_id) {
+            self.phases[i] = phase_counts(ticks);
+        }
+    }
+
+    /// The phase counts, in `results.trials` order.
+    pub fn finish(self) -> Vec<PhaseCounts> {
+        self.phases
+    }
+}
+
 impl<'a> ReportInputs<'a> {
     /// Reads the ticks once to split every trial's recognition into phases.
     pub fn new(results: &'a Results, figures: Vec<Figure>) -> Result<Self, ReportError> {
-        let index: BTreeMap<u64, usize> = results
-            .trials
-            .iter()
-            .enumerate()
-            .map(|(i, t)| (t.trial_id, i))
-            .collect();
-        let mut phases = vec![PhaseCounts::default(); results.trials.len()];
+        let mut phases = PhaseCollector::new(results);
         results.for_each_trial_ticks(
             |_| true,
             |trial, ticks| {
-                if let Some(&i) = index.get(&trial.trial_id) {
-                    phases[i] = phase_counts(ticks);
-                }
+                phases.visit(trial, ticks);
                 Ok(())
             },
         )?;
-        Ok(Self {
+        Ok(Self::with_phases(results, phases.finish(), figures))
+    }
+
+    /// From phase counts already gathered (by a [`PhaseCollector`] in another pass).
+    pub fn with_phases(
+        results: &'a Results,
+        phases: Vec<PhaseCounts>,
+        figures: Vec<Figure>,
+    ) -> Self {
+        Self {
             results,
             phases,
             figures,
             skipped: Vec::new(),
-        })
+        }
     }
 }
 

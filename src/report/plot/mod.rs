@@ -28,7 +28,7 @@ use plotters::prelude::*;
 
 use crate::study::Mode;
 
-use super::{ReportError, Results};
+use super::{ReportError, Results, TickRow, TrialRow};
 
 pub use data::{
     accuracy_curve, completion_summary, default_timeline_trials, fluctuation_summary, thin_path,
@@ -182,6 +182,18 @@ pub fn plot_all_with(
     options: &PlotOptions,
     progress: &mut dyn FnMut(PlotEvent<'_>),
 ) -> Result<PlotSummary, ReportError> {
+    plot_all_visiting(results, out_dir, options, progress, &mut |_, _| {})
+}
+
+/// [`plot_all_with`], also handing every trial's ticks to `also` in the same pass over
+/// `ticks.csv` (so a report drawn with the figures reads the ticks once).
+pub fn plot_all_visiting(
+    results: &Results,
+    out_dir: &Path,
+    options: &PlotOptions,
+    progress: &mut dyn FnMut(PlotEvent<'_>),
+    also: &mut dyn FnMut(&TrialRow, &[TickRow]),
+) -> Result<PlotSummary, ReportError> {
     register_font()?;
     let timeline_ids = match options.trial {
         Some(id) => {
@@ -206,6 +218,7 @@ pub fn plot_all_with(
             timeline_acc.visit(results, t, ticks)?;
             accuracy_acc.visit(results, t, ticks)?;
             path_acc.visit(t, ticks);
+            also(t, ticks);
             Ok(())
         },
     )?;
