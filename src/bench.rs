@@ -160,7 +160,7 @@ impl Workload for PipelineTick {
             black_box(&self.qs[k]),
             Some(&self.goal),
         );
-        let _ = black_box(trace.map(|t| t.dq[0]));
+        let _ = black_box(trace.map(|t| t.command.dq[0]));
     }
 }
 
@@ -418,6 +418,8 @@ pub fn synthetic_model_bank(
 /// objects with four grasps each: features to all 24 targets, six online forward and Viterbi
 /// updates, the posterior; on a seeded stream of tool poses and increments.
 pub struct RecognizerUpdate {
+    features: crate::intent::FeatureExtractor,
+    observation: crate::intent::Observation,
     hmm: crate::intent::HmmRecognizer,
     max_projection: crate::intent::MaxProjection,
     tools: Vec<Pose>,
@@ -436,6 +438,9 @@ impl RecognizerUpdate {
             .expect("the synthetic models fit the scene");
         let max_projection =
             MaxProjection::new(*bank.features(), &scene).expect("the scene has targets");
+        let targets = scene.targets();
+        let features = crate::intent::FeatureExtractor::new(*bank.features(), &targets)
+            .expect("the scene has targets");
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let tools = (0..256)
             .map(|_| {
@@ -457,6 +462,8 @@ impl RecognizerUpdate {
             })
             .collect();
         Self {
+            observation: crate::intent::Observation::missing(targets.len()),
+            features,
             hmm,
             max_projection,
             tools,
@@ -480,8 +487,9 @@ impl Workload for RecognizerUpdate {
         self.i = self.i.wrapping_add(1);
         let tool = black_box(&self.tools[k]);
         let inc = black_box(&self.increments[k]);
-        black_box(self.hmm.update(tool, inc).target);
-        black_box(self.max_projection.update(tool, inc).target);
+        self.features.observe(tool, inc, &mut self.observation);
+        black_box(self.hmm.observe(&self.observation).target);
+        black_box(self.max_projection.observe(&self.observation).target);
     }
 }
 
@@ -489,30 +497,51 @@ impl Workload for RecognizerUpdate {
 /// reaching for `C1/top` unassisted (the criterion made unreachable so every trial lasts the full
 /// 30 s), both recognisers every tick, physics at 1 kHz. Target: 0.5 s (60 times real time).
 pub struct Trial30s {
-    scene: crate::scene::Scene,
-    chain: Chain,
-    bank: crate::intent::ModelBank,
+    study: crate::study::LoadedStudy,
     seed: u64,
 }
 
 /// The shipped default model.
 pub const DEFAULT_MODEL_JSON: &str = include_str!("../results/models/default.json");
 
+/// A study of the bundled default scene, the default subject and the shipped model: every
+/// target, every mode, one repetition (what the trial workloads run trials of).
+pub fn default_study(seed: u64) -> crate::study::LoadedStudy {
+    let scene = crate::study::LoadedScene::from_strs(DEFAULT_SCENE_TOML, WMRA7_URDF)
+        .expect("the shipped default scene and arm load");
+    let bank = crate::intent::ModelBank::from_json_str_for_scene(DEFAULT_MODEL_JSON, &scene.scene)
+        .expect("the shipped model fits the shipped scene");
+    let study = crate::study::Study::from_toml_str(&format!(
+        "name = \"bench\"\nseed = {seed}\nscenes = [\"default\"]\nsubjects = [\"default\"]\n\
+         targets = \"all\"\nmodes = [\"unassisted\", \"max-projection\", \"hmm\", \"oracle\"]\n"
+    ))
+    .expect("the benchmark study parses");
+    crate::study::LoadedStudy::new(
+        study,
+        std::path::Path::new("bench"),
+        vec![scene],
+        vec![crate::operator::SubjectProfile::default()],
+        vec![bank],
+        0,
+    )
+    .expect("the benchmark study plans")
+}
+
 impl Trial30s {
     /// The workload.
     pub fn new(seed: u64) -> Self {
-        let scene = crate::scene::Scene::from_toml_str(DEFAULT_SCENE_TOML)
-            .expect("the shipped default scene parses");
-        let chain = Chain::from_urdf_str(WMRA7_URDF, &scene.arm.base_link, &scene.arm.tip_link)
-            .expect("the shipped arm loads");
-        let bank = crate::intent::ModelBank::from_json_str_for_scene(DEFAULT_MODEL_JSON, &scene)
-            .expect("the shipped model fits the shipped scene");
         Self {
-            scene,
-            chain,
-            bank,
+            study: default_study(seed),
             seed,
         }
+    }
+
+    fn targets(&self) -> Vec<String> {
+        self.study
+            .target_labels()
+            .into_iter()
+            .next()
+            .unwrap_or_default()
     }
 
     fn run(&mut self) -> f64 {
@@ -570,49 +599,30 @@ impl Trial30s {
         tolerance: f64,
         sink: &mut dyn crate::study::TrialObserver,
     ) -> f64 {
-        use crate::study::trial::{run_trial, TrialLabels, TrialSetup};
-        let targets = self.scene.targets();
-        let teleop = TeleopConfig::default();
-        let task = crate::study::TaskCriterion {
+        // The workload is built from the bundled scene, subject and model: a failure here is a
+        // bug, and timing an empty run instead would report it as fast.
+        let mut setup = self
+            .study
+            .setup(0)
+            .expect("the benchmark study has its scene");
+        setup.task = crate::study::TaskCriterion {
             position_tolerance_mm: tolerance,
             orientation_tolerance_deg: tolerance,
             hold_s: 0.5f64.min(timeout_s / 2.0),
             timeout_s,
         };
-        let setup = TrialSetup {
-            scene: &self.scene,
-            urdf: WMRA7_URDF,
-            chain: &self.chain,
-            targets: &targets,
-            teleop,
-            physics: crate::sim::SimConfig::default(),
-            task,
-        };
-        let subject = crate::operator::SubjectProfile::default();
-        let mapping = crate::teleop::FrameMapping::new(teleop.frame);
-        // The workload is built from the bundled scene, subject and model: a failure here is a
-        // bug, and timing an empty run instead would report it as fast.
-        let mut op =
-            crate::operator::SyntheticOperator::new(&subject, &mapping, &teleop.omni, seed)
-                .expect("the default subject builds");
-        let mut hmm = crate::intent::HmmRecognizer::new(
-            &self.bank,
-            &self.scene,
-            crate::intent::HmmRecognizerConfig::default(),
-        )
-        .expect("the bundled model fits the bundled scene");
-        let mut mp = crate::intent::MaxProjection::new(*self.bank.features(), &self.scene)
-            .expect("maximum projection builds on the bundled scene");
-        let labels = TrialLabels {
-            trial_id: 0,
-            subject: subject.id.clone(),
-            skill: "skilled".into(),
+        let spec = crate::study::TrialSpec {
+            id: 0,
+            scene: 0,
+            subject: 0,
             target: target.into(),
             mode,
             repetition: 0,
             seed,
         };
-        let record = run_trial(&setup, &labels, &mut op, &mut hmm, &mut mp, sink)
+        let record = self
+            .study
+            .run_trial_in(&setup, &spec, sink)
             .expect("a bundled-scene trial runs");
         record.completion_time_s
     }
@@ -685,13 +695,7 @@ impl Workload for StudyThroughput {
     }
     fn run_once(&mut self) {
         use rayon::prelude::*;
-        let targets: Vec<String> = self
-            .trials
-            .scene
-            .targets()
-            .into_iter()
-            .map(|t| t.label)
-            .collect();
+        let targets = self.trials.targets();
         // The same 100 trials every time, on one thread or two: the medians compare equal work.
         let seed = self.seed;
         let trials = &self.trials;
@@ -716,7 +720,7 @@ impl Workload for StudyThroughput {
 pub fn study_peak_memory_bytes(trials: usize, threads: usize, seed: u64) -> Option<u64> {
     use rayon::prelude::*;
     let w = Trial30s::new(seed);
-    let targets: Vec<String> = w.scene.targets().into_iter().map(|t| t.label).collect();
+    let targets = w.targets();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()

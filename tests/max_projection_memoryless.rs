@@ -7,10 +7,23 @@
 mod common;
 
 use intent_teleop::intent::{
-    Cosines, FeatureConfig, FeatureExtractor, MaxProjection, Recognizer, TargetIndex,
+    FeatureConfig, FeatureExtractor, MaxProjection, Observation, Recognition, Recognizer,
+    TargetIndex,
 };
 use intent_teleop::kinematics::{desired_directions, Pose, Twist};
+use intent_teleop::scene::Scene;
 use nalgebra::{Rotation3, Vector3};
+
+/// One tick of `mp` on this tool pose and increment, observed as a trial observes it.
+fn update<'a>(
+    mp: &'a mut MaxProjection,
+    scene: &Scene,
+    tool: &Pose,
+    inc: &Twist,
+) -> &'a Recognition {
+    let ex = FeatureExtractor::new(FeatureConfig::default(), &scene.targets()).unwrap();
+    mp.observe(&ex.observation_of(tool, inc))
+}
 
 fn tool() -> Pose {
     Pose::new(
@@ -29,7 +42,7 @@ fn an_increment_aimed_at_a_target_scores_two() {
         let v = d.translation.unwrap().into_inner() * 1e-3;
         let w = d.rotation.unwrap().into_inner() * 5e-3;
         let inc = Twist::new(v.x, v.y, v.z, w.x, w.y, w.z);
-        let rec = mp.update(&tool(), &inc).clone();
+        let rec = update(&mut mp, &scene, &tool(), &inc).clone();
         assert_eq!(rec.target_position, Some(i), "{}", t.label);
         assert_eq!(
             rec.target,
@@ -50,17 +63,21 @@ fn below_the_noise_thresholds_there_is_no_answer() {
     let t = &scene.targets()[1];
     let d = desired_directions(&tool(), &t.pose_arm);
     let v = d.translation.unwrap().into_inner() * 1e-3;
-    assert!(mp
-        .update(&tool(), &Twist::new(v.x, v.y, v.z, 0.0, 0.0, 0.0))
-        .target
-        .is_some());
+    assert!(update(
+        &mut mp,
+        &scene,
+        &tool(),
+        &Twist::new(v.x, v.y, v.z, 0.0, 0.0, 0.0)
+    )
+    .target
+    .is_some());
     // 0.04 mm and 0.04 degrees: both below the defaults, so nothing is kept.
     let tiny = Twist::new(4e-5, 0.0, 0.0, 0.0, 0.04f64.to_radians(), 0.0);
-    let rec = mp.update(&tool(), &tiny);
+    let rec = update(&mut mp, &scene, &tool(), &tiny);
     assert_eq!(rec.target, None);
     assert!(!rec.confident);
     // Non-finite inputs are missing ticks, never a panic.
-    let rec = mp.update(&tool(), &Twist::from_element(f64::NAN));
+    let rec = update(&mut mp, &scene, &tool(), &Twist::from_element(f64::NAN));
     assert_eq!(rec.target, None);
 }
 
@@ -72,20 +89,21 @@ fn each_tick_stands_alone() {
     let mut b = MaxProjection::new(FeatureConfig::default(), &scene).unwrap();
     let mut rng = common::rng(3);
     use rand::RngExt;
-    let mut c = Cosines::missing(ex.n_targets());
+    let mut o = Observation::missing(ex.n_targets());
     for _ in 0..50 {
         let inc =
             Twist::from_fn(|r, _| (if r < 3 { 1e-3 } else { 1e-2 }) * rng.random_range(-1.0..1.0));
-        ex.cosines(&tool(), &inc, &mut c);
-        let ra = a.update(&tool(), &inc).clone();
+        ex.observe(&tool(), &inc, &mut o);
+        let ra = a.observe(&o).clone();
         // A fresh baseline sees the same tick the same way: nothing carried over.
         b.reset();
-        let rb = b.update_cosines(&c);
+        let rb = b.observe(&o);
         assert_eq!(&ra, rb);
         // Translation only: the missing rotation contributes 0.
+        let c = &o.cosines;
         let mut t_only = c.clone();
         t_only.rotation.iter_mut().for_each(|x| *x = f64::NAN);
-        let r = b.update_cosines(&t_only).clone();
+        let r = b.observe(&Observation::from_cosines(t_only)).clone();
         for (s, t) in r.scores.iter().zip(&c.translation) {
             assert_eq!(*s, *t);
         }

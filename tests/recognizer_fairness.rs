@@ -7,7 +7,7 @@
 mod common;
 
 use intent_teleop::intent::{
-    Cosines, Fairness, HmmRecognizer, HmmRecognizerConfig, Recognizer, TargetIndex,
+    Cosines, Fairness, HmmRecognizer, HmmRecognizerConfig, Observation, Recognizer, TargetIndex,
 };
 
 /// Targets: C1/top, C1/side-60, C1/side0, C1/side+60, B1/top, B1/side. Deviations `1 - c`.
@@ -42,7 +42,7 @@ fn run(fairness: Fairness, c: &Cosines, ticks: usize) -> HmmRecognizer {
     };
     let mut r = HmmRecognizer::new(&common::sticky_bank(6.0, 1.0), &scene, config).unwrap();
     for _ in 0..ticks {
-        r.update_cosines(c);
+        r.observe(&Observation::from_cosines(c.clone()));
     }
     r
 }
@@ -100,11 +100,11 @@ fn a_change_of_mind_is_followed() {
     )
     .unwrap();
     for _ in 0..200 {
-        r.update_cosines(&aimed_at_cylinder());
+        r.observe(&Observation::from_cosines(aimed_at_cylinder()));
     }
     assert_eq!(r.recognition().target.map(|t| t.object), Some(0));
     for _ in 0..100 {
-        r.update_cosines(&aimed_at_sphere());
+        r.observe(&Observation::from_cosines(aimed_at_sphere()));
     }
     assert_eq!(
         r.recognition().target,
@@ -122,7 +122,7 @@ fn not_confident_before_the_minimum_ticks_nor_on_missing_ticks() {
     let mut r = run(Fairness::default(), &aimed_at_sphere(), 40);
     let before = r.recognition().clone();
     // A tick with both channels missing changes nothing.
-    r.update_cosines(&Cosines::missing(6));
+    r.observe(&Observation::missing(6));
     assert_eq!(r.recognition(), &before);
     assert_eq!(r.informative_ticks(), 40);
     r.reset();

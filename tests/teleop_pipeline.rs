@@ -31,25 +31,29 @@ fn increments_only_while_clutched_and_reclutching_does_not_jump() {
     let mut q = HOME.to_vec();
     // First clutched sample only sets the reference.
     let t = p.tick(&stylus(0.0, 0.0, 0.0), true, &q, None).unwrap();
-    assert_eq!(t.v_m.norm(), 0.0);
-    assert!(t.dq.iter().all(|d| *d == 0.0));
+    assert_eq!(t.increment.v_m.norm(), 0.0);
+    assert!(t.command.dq.iter().all(|d| *d == 0.0));
     // A 2 mm move along master -z is slave +x (eq. 3).
     let t = p.tick(&stylus(0.0, 0.0, -2.0), true, &q, None).unwrap();
-    assert!((t.v_s[0] - 0.002).abs() < 1e-15 && t.v_s[1].abs() < 1e-15 && t.v_s[2].abs() < 1e-15);
-    q.clone_from(&t.q_target);
+    assert!(
+        (t.increment.v_s[0] - 0.002).abs() < 1e-15
+            && t.increment.v_s[1].abs() < 1e-15
+            && t.increment.v_s[2].abs() < 1e-15
+    );
+    q.clone_from(&t.command.q_target);
     // Clutch open: the stylus travels 50 mm, nothing moves.
     for z in [-10.0, -30.0, -52.0] {
         let t = p.tick(&stylus(0.0, 0.0, z), false, &q, None).unwrap();
-        assert_eq!(t.v_m.norm(), 0.0);
-        assert!(t.dq.iter().all(|d| *d == 0.0));
+        assert_eq!(t.increment.v_m.norm(), 0.0);
+        assert!(t.command.dq.iter().all(|d| *d == 0.0));
     }
     // Clutch closed again far away: no jump.
     let t = p.tick(&stylus(20.0, 5.0, 30.0), true, &q, None).unwrap();
-    assert_eq!(t.v_m.norm(), 0.0);
-    assert!(t.dq.iter().all(|d| *d == 0.0));
+    assert_eq!(t.increment.v_m.norm(), 0.0);
+    assert!(t.command.dq.iter().all(|d| *d == 0.0));
     // And motion resumes from there.
     let t = p.tick(&stylus(20.0, 6.0, 30.0), true, &q, None).unwrap();
-    assert!((t.v_s[2] - 0.001).abs() < 1e-15);
+    assert!((t.increment.v_s[2] - 0.001).abs() < 1e-15);
 }
 
 #[test]
@@ -57,8 +61,8 @@ fn no_target_no_scaling() {
     let mut p = pipeline(ControlFrame::Base);
     p.tick(&stylus(0.0, 0.0, 0.0), true, &HOME, None).unwrap();
     let t = p.tick(&stylus(1.0, -2.0, 0.5), true, &HOME, None).unwrap();
-    assert!(!t.assisted && t.directions.is_none());
-    assert_eq!(t.v_s_scaled, t.v_s);
+    assert!(!t.command.assisted && t.command.directions.is_none());
+    assert_eq!(t.command.v_s_scaled, t.increment.v_s);
 }
 
 #[test]
@@ -78,15 +82,15 @@ fn target_scales_about_its_directions_in_either_frame() {
             Vector3::new(0.001, -0.002, 0.0015),
         );
         let t = p.tick(&moved, true, &HOME, Some(&goal)).unwrap();
-        assert!(t.assisted);
+        assert!(t.command.assisted);
         let mut dirs = desired_directions(&tool, &goal);
         if frame == ControlFrame::Tool {
             dirs = dirs.rotated(&tool.rotation.inverse());
         }
-        let want = scale_twist(&t.v_s, &dirs, &gains);
-        assert!((t.v_s_scaled - want).norm() < 1e-15, "{frame:?}");
+        let want = scale_twist(&t.increment.v_s, &dirs, &gains);
+        assert!((t.command.v_s_scaled - want).norm() < 1e-15, "{frame:?}");
         assert!(
-            (t.v_s_scaled - t.v_s).norm() > 1e-4,
+            (t.command.v_s_scaled - t.increment.v_s).norm() > 1e-4,
             "{frame:?}: nothing was scaled"
         );
     }
@@ -126,7 +130,7 @@ fn reach(assist: bool) -> (usize, f64) {
                 assist.then_some(&goal),
             )
             .unwrap();
-        q.clone_from(&t.q_target);
+        q.clone_from(&t.command.q_target);
         let d = chain.fk(&q).unwrap().translation - start.translation;
         off = off.max((d - line * d.dot(&line)).norm());
     }

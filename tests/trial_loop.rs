@@ -5,35 +5,61 @@
 
 mod common;
 
-use intent_teleop::kinematics::{Chain, Pose, Twist};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
+
+use intent_teleop::intent::{
+    FeatureConfig, FeatureExtractor, Observation, Recognition, Recognizer,
+};
+use intent_teleop::kinematics::Chain;
 use intent_teleop::operator::streams::{read_pose_csv, ReadOptions};
 use intent_teleop::scene::Scene;
 use intent_teleop::sim::SimConfig;
-use intent_teleop::study::trial::{run_trial, Answer, TargetRecognizer, TrialLabels, TrialSetup};
-use intent_teleop::study::{Mode, TaskCriterion, TickRecord, TrialObserver, TrialRecord};
+use intent_teleop::study::trial::{run_trial, TrialLabels, TrialSetup};
+use intent_teleop::study::{Mode, TaskCriterion, Tick, TickRecord, TrialObserver, TrialRecord};
 use intent_teleop::teleop::TeleopConfig;
 
 /// A test double: names a fixed target, and counts how often it was asked.
 struct Fixed {
-    target: usize,
-    calls: usize,
-    posterior: Vec<f64>,
+    calls: Arc<AtomicUsize>,
+    out: Recognition,
 }
 
-impl TargetRecognizer for Fixed {
-    fn reset(&mut self) {
-        self.calls = 0;
-    }
-    fn update(&mut self, _tool: &Pose, _increment: &Twist) -> Answer {
-        self.calls += 1;
-        Answer {
-            target: Some(self.target),
-            probability: 1.0,
+impl Fixed {
+    fn new(target: usize, n_targets: usize) -> (Self, Arc<AtomicUsize>) {
+        let calls = Arc::new(AtomicUsize::new(0));
+        let mut scores = vec![0.0; n_targets];
+        scores[target] = 1.0;
+        let out = Recognition {
+            target: None,
+            target_position: Some(target),
+            scores,
             confident: true,
-        }
+        };
+        (
+            Self {
+                calls: calls.clone(),
+                out,
+            },
+            calls,
+        )
     }
-    fn posterior(&self) -> &[f64] {
-        &self.posterior
+}
+
+impl Recognizer for Fixed {
+    fn name(&self) -> &'static str {
+        "fixed"
+    }
+    fn reset(&mut self) {
+        self.calls.store(0, Ordering::SeqCst);
+    }
+    fn observe(&mut self, observation: &Observation) -> &Recognition {
+        assert_eq!(observation.len(), self.out.scores.len());
+        self.calls.fetch_add(1, Ordering::SeqCst);
+        &self.out
+    }
+    fn recognition(&self) -> &Recognition {
+        &self.out
     }
 }
 
@@ -45,9 +71,10 @@ struct Collect {
 }
 
 impl TrialObserver for Collect {
-    fn observe_tick(&mut self, tick: &TickRecord) -> std::io::Result<()> {
+    fn observe_tick(&mut self, tick: &Tick) -> std::io::Result<()> {
+        let tick = TickRecord::of(tick);
         tick.write_csv(&mut self.bytes)?;
-        self.ticks.push(tick.clone());
+        self.ticks.push(tick);
         Ok(())
     }
     fn observe_trial(&mut self, trial: &TrialRecord) -> std::io::Result<()> {
@@ -65,11 +92,13 @@ fn run(mode: Mode) -> (Collect, usize, usize) {
     let urdf = std::fs::read_to_string(common::path("scenes/robots/wmra7.urdf")).unwrap();
     let chain = Chain::from_urdf_str(&urdf, "base_link", "tool").unwrap();
     let targets = scene.targets();
+    let features = FeatureExtractor::new(FeatureConfig::default(), &targets).unwrap();
     let setup = TrialSetup {
         scene: &scene,
         urdf: &urdf,
         chain: &chain,
         targets: &targets,
+        features: &features,
         teleop: TeleopConfig::default(),
         physics: SimConfig::default(),
         task: TaskCriterion::default(),
@@ -78,16 +107,10 @@ fn run(mode: Mode) -> (Collect, usize, usize) {
         std::fs::File::open(common::path("data/recordings/wpi_geomagic_touch_pose.csv")).unwrap();
     let mut stream = read_pose_csv(file, &ReadOptions::default()).unwrap();
     let n = targets.len();
-    let mut hmm = Fixed {
-        target: 3,
-        calls: 0,
-        posterior: vec![1.0 / n as f64; n],
-    };
-    let mut mp = Fixed {
-        target: 5,
-        calls: 0,
-        posterior: Vec::new(),
-    };
+    let (hmm, hmm_calls) = Fixed::new(3, n);
+    let (mp, mp_calls) = Fixed::new(5, n);
+    // In the order of RecognizerKind::ALL: the HMM, then maximum projection.
+    let mut recognizers: Vec<Box<dyn Recognizer + Send>> = vec![Box::new(hmm), Box::new(mp)];
     let labels = TrialLabels {
         trial_id: 7,
         subject: "recording".into(),
@@ -98,14 +121,18 @@ fn run(mode: Mode) -> (Collect, usize, usize) {
         seed: 1,
     };
     let mut out = Collect::default();
-    let rec = run_trial(&setup, &labels, &mut stream, &mut hmm, &mut mp, &mut out).unwrap();
+    let rec = run_trial(&setup, &labels, &mut stream, &mut recognizers, &mut out).unwrap();
     assert_eq!(out.trials.len(), 1);
     let mut a = Vec::new();
     let mut b = Vec::new();
     out.trials[0].write_csv(&mut a).unwrap();
     rec.write_csv(&mut b).unwrap();
     assert_eq!(a, b, "the observer saw the record the trial returned");
-    (out, hmm.calls, mp.calls)
+    (
+        out,
+        hmm_calls.load(Ordering::SeqCst),
+        mp_calls.load(Ordering::SeqCst),
+    )
 }
 
 #[test]

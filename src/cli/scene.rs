@@ -6,9 +6,8 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Subcommand;
-use intent_teleop::kinematics::Chain;
-use intent_teleop::scene::Scene;
 use intent_teleop::sim::check::{check_scene, ReachSettings};
+use intent_teleop::study::LoadedScene;
 
 #[derive(Debug, Subcommand)]
 pub enum SceneCommand {
@@ -30,44 +29,9 @@ pub enum SceneCommand {
     },
 }
 
-/// A scene with its arm: the parsed file, the URDF text and the chain from base to tip.
-pub struct LoadedScene {
-    pub scene: Scene,
-    pub urdf_text: String,
-    pub chain: Chain,
-}
-
 /// Reads a scene file and its arm's URDF (relative to the scene file); errors name the file.
 pub fn load(path: &Path) -> anyhow::Result<LoadedScene> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("reading the scene {}", path.display()))?;
-    let scene =
-        Scene::from_toml_str(&text).with_context(|| format!("in the scene {}", path.display()))?;
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let urdf_path = dir.join(&scene.arm.urdf);
-    let urdf_text = std::fs::read_to_string(&urdf_path).with_context(|| {
-        format!(
-            "reading the arm's URDF {} (named by arm.urdf in {})",
-            urdf_path.display(),
-            path.display()
-        )
-    })?;
-    let chain = Chain::from_urdf_str(&urdf_text, &scene.arm.base_link, &scene.arm.tip_link)
-        .with_context(|| {
-            format!(
-                "building the arm from {} as {} asks",
-                urdf_path.display(),
-                path.display()
-            )
-        })?;
-    scene
-        .check_arm(&chain)
-        .with_context(|| format!("in the scene {}", path.display()))?;
-    Ok(LoadedScene {
-        scene,
-        urdf_text,
-        chain,
-    })
+    Ok(LoadedScene::load(path)?)
 }
 
 pub fn run(cmd: SceneCommand) -> anyhow::Result<ExitCode> {

@@ -13,58 +13,34 @@ use std::process::ExitCode;
 use anyhow::{bail, Context};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use intent_teleop::intent::{HmmRecognizer, HmmRecognizerConfig, MaxProjection, ModelBank};
-use intent_teleop::operator::{SubjectProfile, SyntheticOperator};
-use intent_teleop::scene::Target;
+use intent_teleop::intent::ModelBank;
+use intent_teleop::operator::SubjectProfile;
 use intent_teleop::study::merge::merge_csv;
-use intent_teleop::study::trial::{run_trial, TrialLabels, TrialSetup};
+use intent_teleop::study::trial::TrialLabels;
 use intent_teleop::study::{
-    fnv1a64, tick_header, CsvObserver, Mode, SceneLayout, Shard, Study, TrialSpec, TRIAL_HEADER,
+    read_text, tick_header, CsvObserver, LoadedScene, LoadedStudy, Mode, SceneLayout, Shard, Study,
+    TrialSpec, TRIAL_HEADER,
 };
-use intent_teleop::teleop::FrameMapping;
 use rayon::prelude::*;
 use serde_json::json;
 
 use super::output::write_atomic;
-use super::scene::{load as load_scene, LoadedScene};
+use super::scene::load as load_scene;
 
 /// Trials per chunk file: the unit of resumption. Fixed, so chunking is the same for any
 /// thread count.
 const CHUNK: usize = 16;
 
-/// A study with everything it reads, checked before any trial starts.
-pub struct LoadedStudy {
-    pub study: Study,
-    pub path: PathBuf,
-    pub scenes: Vec<LoadedScene>,
-    pub targets: Vec<Vec<Target>>,
-    pub subjects: Vec<SubjectProfile>,
-    pub models: Vec<ModelBank>,
-    /// Fingerprint of the study file and every file it names.
-    pub hash: u64,
-}
-
-fn skill_name(s: &SubjectProfile) -> String {
-    match s.skill {
-        intent_teleop::operator::subject::Skill::Skilled => "skilled".into(),
-        intent_teleop::operator::subject::Skill::Unskilled => "unskilled".into(),
-    }
-}
-
-fn read(path: &Path, what: &str) -> anyhow::Result<String> {
-    fs::read_to_string(path).with_context(|| format!("reading the {what} {}", path.display()))
-}
-
 /// Reads a subject file.
 pub fn load_subject(path: &Path) -> anyhow::Result<SubjectProfile> {
-    let text = read(path, "subject")?;
+    let text = read_text(path, "subject")?;
     SubjectProfile::from_toml_str(&text)
         .with_context(|| format!("in the subject {}", path.display()))
 }
 
 /// Reads a model file and checks it against a scene.
 pub fn load_model(path: &Path, scene: &LoadedScene) -> anyhow::Result<ModelBank> {
-    let text = read(path, "model")?;
+    let text = read_text(path, "model")?;
     ModelBank::from_json_str_for_scene(&text, &scene.scene).with_context(|| {
         format!(
             "the model {} does not fit the scene `{}`",
@@ -75,115 +51,26 @@ pub fn load_model(path: &Path, scene: &LoadedScene) -> anyhow::Result<ModelBank>
 }
 
 pub fn load_study(path: &Path) -> anyhow::Result<LoadedStudy> {
-    let text = read(path, "study")?;
-    let study =
-        Study::from_toml_str(&text).with_context(|| format!("in the study {}", path.display()))?;
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let mut fingerprint = text.clone().into_bytes();
-    let mut scenes = Vec::new();
-    for s in &study.scenes {
-        let p = dir.join(s);
-        fingerprint.extend(read(&p, "scene")?.bytes());
-        scenes.push(
-            load_scene(&p).with_context(|| format!("named by scenes in {}", path.display()))?,
-        );
-    }
-    let mut subjects = Vec::new();
-    for s in &study.subjects {
-        let p = dir.join(s);
-        fingerprint.extend(read(&p, "subject")?.bytes());
-        subjects.push(
-            load_subject(&p).with_context(|| format!("named by subjects in {}", path.display()))?,
-        );
-    }
-    let mut models = Vec::new();
-    if let Some(m) = &study.model {
-        let p = dir.join(m);
-        fingerprint.extend(read(&p, "model")?.bytes());
-        for s in &scenes {
-            models.push(load_model(&p, s)?);
-        }
-    } else {
-        // Both recognisers run in every mode, so every study needs the HMM's model.
-        bail!(
-            "the study {} names no model: give `model = \"...\"` (train one with `intent-teleop train`)",
-            path.display()
-        );
-    }
-    let targets: Vec<Vec<Target>> = scenes.iter().map(|s| s.scene.targets()).collect();
-    let labels: Vec<Vec<String>> = targets
-        .iter()
-        .map(|t| t.iter().map(|x| x.label.clone()).collect())
-        .collect();
-    study
-        .plan(&labels)
-        .with_context(|| format!("in the study {}", path.display()))?;
-    Ok(LoadedStudy {
-        study,
-        path: path.to_path_buf(),
-        scenes,
-        targets,
-        subjects,
-        models,
-        hash: fnv1a64(&fingerprint),
-    })
+    Ok(LoadedStudy::load(path)?)
 }
 
-impl LoadedStudy {
-    pub fn plan(&self) -> Vec<TrialSpec> {
-        let labels: Vec<Vec<String>> = self
-            .targets
-            .iter()
-            .map(|t| t.iter().map(|x| x.label.clone()).collect())
-            .collect();
-        self.study.plan(&labels).unwrap_or_default()
-    }
-
-    /// Runs one trial; returns its tick rows and its trial row as CSV bytes.
-    pub fn run_one(&self, spec: &TrialSpec) -> anyhow::Result<(Vec<u8>, Vec<u8>)> {
-        let scene = &self.scenes[spec.scene];
-        let setup = TrialSetup {
-            scene: &scene.scene,
-            urdf: &scene.urdf_text,
-            chain: &scene.chain,
-            targets: &self.targets[spec.scene],
-            teleop: self.study.teleop,
-            physics: self.study.physics,
-            task: self.study.task,
-        };
-        let subject = &self.subjects[spec.subject];
-        let mapping = FrameMapping::new(self.study.teleop.frame).with_scale(
-            self.study.teleop.translation_scale,
-            self.study.teleop.rotation_scale,
-        );
-        let mut operator =
-            SyntheticOperator::new(subject, &mapping, &self.study.teleop.omni, spec.seed)?;
-        let bank = &self.models[spec.scene];
-        let mut hmm = HmmRecognizer::new(bank, &scene.scene, HmmRecognizerConfig::default())?;
-        let mut mp = MaxProjection::new(*bank.features(), &scene.scene)?;
-        let labels = TrialLabels {
-            trial_id: spec.id,
-            subject: subject.id.clone(),
-            skill: skill_name(subject),
-            target: spec.target.clone(),
-            mode: spec.mode,
-            repetition: spec.repetition,
-            seed: spec.seed,
-        };
-        let mut obs = CsvObserver {
-            ticks: Vec::new(),
-            trials: Vec::new(),
-        };
-        run_trial(&setup, &labels, &mut operator, &mut hmm, &mut mp, &mut obs).with_context(
-            || {
-                format!(
-                    "trial {} ({} / {} / {})",
-                    spec.id, subject.id, spec.target, spec.mode
-                )
-            },
-        )?;
-        Ok((obs.ticks, obs.trials))
-    }
+/// Runs one trial; returns its tick rows and its trial row as CSV bytes.
+fn run_one(loaded: &LoadedStudy, spec: &TrialSpec) -> anyhow::Result<(Vec<u8>, Vec<u8>)> {
+    let mut obs = CsvObserver {
+        ticks: Vec::new(),
+        trials: Vec::new(),
+    };
+    loaded.run_trial(spec, &mut obs).with_context(|| {
+        let subject = loaded
+            .subjects
+            .get(spec.subject)
+            .map_or("?", |s| s.id.as_str());
+        format!(
+            "trial {} ({} / {} / {})",
+            spec.id, subject, spec.target, spec.mode
+        )
+    })?;
+    Ok((obs.ticks, obs.trials))
 }
 
 #[derive(Debug, Args)]
@@ -296,8 +183,8 @@ fn manifest(
         "shard": shard,
         "trials": trials.len(),
         "first_trial_id": trials.first().map(|t| t.id),
-        "targets": loaded.targets.iter().map(|t| t.iter().map(|x| x.label.clone()).collect::<Vec<_>>()).collect::<Vec<_>>(),
-        "subjects": loaded.subjects.iter().map(|s| json!({"id": s.id, "skill": skill_name(s)})).collect::<Vec<_>>(),
+        "targets": loaded.target_labels(),
+        "subjects": loaded.subjects.iter().map(|s| json!({"id": s.id, "skill": s.skill.name()})).collect::<Vec<_>>(),
         "layout": loaded.scenes.iter().map(|s| SceneLayout::of(&s.scene)).collect::<Vec<_>>(),
         "complete": complete,
     })
@@ -365,7 +252,7 @@ pub fn run_study(args: &RunArgs) -> anyhow::Result<RunOutcome> {
                 partial.display()
             );
         }
-        let text = read(&partial.join("manifest.json"), "interrupted run's manifest")?;
+        let text = read_text(&partial.join("manifest.json"), "interrupted run's manifest")?;
         let old: serde_json::Value =
             serde_json::from_str(&text).context("the interrupted run's manifest")?;
         if old["study_hash"] != draft["study_hash"] || old["shard"] != draft["shard"] {
@@ -415,7 +302,7 @@ pub fn run_study(args: &RunArgs) -> anyhow::Result<RunOutcome> {
         let results: Vec<anyhow::Result<(Vec<u8>, Vec<u8>)>> = pool.install(|| {
             c.par_iter()
                 .map(|t| {
-                    let r = loaded.run_one(t);
+                    let r = run_one(&loaded, t);
                     bar.inc(1);
                     r
                 })
@@ -477,7 +364,7 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<ExitCode> {
     let mut manifests = Vec::new();
     for s in &args.shards {
         let p = s.join("manifest.json");
-        let m: serde_json::Value = serde_json::from_str(&read(&p, "shard manifest")?)
+        let m: serde_json::Value = serde_json::from_str(&read_text(&p, "shard manifest")?)
             .with_context(|| format!("{} is not a manifest", p.display()))?;
         if m["complete"] != json!(true) {
             bail!("{} is not a finished shard", s.display());
@@ -557,18 +444,17 @@ fn parse_mode(text: &str) -> anyhow::Result<Mode> {
         .context("--mode")
 }
 
-/// The scene's targets, once `label` is known to be one of them.
-fn scene_targets(scene: &LoadedScene, path: &Path, label: &str) -> anyhow::Result<Vec<Target>> {
-    let targets = scene.scene.targets();
-    if !targets.iter().any(|t| t.label == label) {
-        let all: Vec<&str> = targets.iter().map(|t| t.label.as_str()).collect();
+/// Refuses a `--target` the scene does not have, naming those it has.
+fn check_target(scene: &LoadedScene, path: &Path, label: &str) -> anyhow::Result<()> {
+    if !scene.targets.iter().any(|t| t.label == label) {
+        let all: Vec<&str> = scene.targets.iter().map(|t| t.label.as_str()).collect();
         bail!(
             "--target {label}: the scene {} has {}",
             path.display(),
             all.join(", ")
         );
     }
-    Ok(targets)
+    Ok(())
 }
 
 /// Writes one trial's rows under headers into `dir` and prints its summary.
@@ -623,7 +509,7 @@ pub fn trial(args: TrialArgs) -> anyhow::Result<ExitCode> {
     let scene = load_scene(&args.scene)?;
     let subject = load_subject(&args.subject)?;
     let model = load_model(&args.model, &scene)?;
-    let targets = scene_targets(&scene, &args.scene, &args.target)?;
+    check_target(&scene, &args.scene, &args.target)?;
     let study = single_study(
         &args.scene,
         &args.subject,
@@ -632,15 +518,14 @@ pub fn trial(args: TrialArgs) -> anyhow::Result<ExitCode> {
         mode,
         args.seed,
     )?;
-    let loaded = LoadedStudy {
-        hash: 0,
-        path: args.scene.clone(),
-        targets: vec![targets],
-        scenes: vec![scene],
-        subjects: vec![subject],
-        models: vec![model],
+    let loaded = LoadedStudy::new(
         study,
-    };
+        &args.scene,
+        vec![scene],
+        vec![subject],
+        vec![model],
+        0,
+    )?;
     let spec = TrialSpec {
         id: 0,
         scene: 0,
@@ -651,7 +536,7 @@ pub fn trial(args: TrialArgs) -> anyhow::Result<ExitCode> {
         seed: args.seed,
     };
     fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    let (ticks, row) = loaded.run_one(&spec)?;
+    let (ticks, row) = run_one(&loaded, &spec)?;
     write_single(&args.out, loaded.scenes[0].chain.dof(), &ticks, &row)?;
     Ok(ExitCode::SUCCESS)
 }
@@ -822,20 +707,19 @@ pub fn replay(args: ReplayArgs) -> anyhow::Result<ExitCode> {
     let mode = parse_mode(&args.mode)?;
     let scene = load_scene(&args.scene)?;
     let model = load_model(&args.model, &scene)?;
-    let targets = scene_targets(&scene, &args.scene, &args.target)?;
+    check_target(&scene, &args.scene, &args.target)?;
     let mut stream = super::stream::load_stream(&args.input)?;
     let study = Study::from_toml_str("name = \"replay\"\nseed = 0\nscenes = [\"-\"]\nsubjects = [\"-\"]\ntargets = \"all\"\nmodes = [\"hmm\"]\n")?;
-    let setup = TrialSetup {
-        scene: &scene.scene,
-        urdf: &scene.urdf_text,
-        chain: &scene.chain,
-        targets: &targets,
-        teleop: study.teleop,
-        physics: study.physics,
-        task: study.task,
+    let loaded = LoadedStudy::new(study, &args.scene, vec![scene], Vec::new(), vec![model], 0)?;
+    let spec = TrialSpec {
+        id: 0,
+        scene: 0,
+        subject: 0,
+        target: args.target.clone(),
+        mode,
+        repetition: 0,
+        seed: 0,
     };
-    let mut hmm = HmmRecognizer::new(&model, &scene.scene, HmmRecognizerConfig::default())?;
-    let mut mp = MaxProjection::new(*model.features(), &scene.scene)?;
     let labels = TrialLabels {
         trial_id: 0,
         subject: args.input_name(),
@@ -849,9 +733,14 @@ pub fn replay(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         ticks: Vec::new(),
         trials: Vec::new(),
     };
-    run_trial(&setup, &labels, &mut stream, &mut hmm, &mut mp, &mut obs)?;
+    loaded.run_input(&spec, &labels, &mut stream, &mut obs)?;
     fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    write_single(&args.out, scene.chain.dof(), &obs.ticks, &obs.trials)?;
+    write_single(
+        &args.out,
+        loaded.scenes[0].chain.dof(),
+        &obs.ticks,
+        &obs.trials,
+    )?;
     Ok(ExitCode::SUCCESS)
 }
 

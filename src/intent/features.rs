@@ -27,12 +27,12 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
-use super::IntentError;
-use crate::kinematics::{desired_directions, rotation_increment, Pose, Twist};
+use nalgebra::{Unit, Vector3};
 
-/// Below this distance (m) the tool is at a grasp position and has no reference translation
-/// (as [`desired_directions`]).
-const AT_GOAL: f64 = 1e-9;
+use super::IntentError;
+use crate::kinematics::{
+    desired_directions, orientation_error_rad, rotation_increment, Pose, Twist, AT_GOAL,
+};
 use crate::scene::Target;
 
 /// How a cosine becomes an observation.
@@ -172,6 +172,72 @@ impl Cosines {
     }
 }
 
+/// What every recogniser observes in one tick, computed once by
+/// [`FeatureExtractor::observe`]: the tool pose and the slave increment (arm base frame), and
+/// for every scene target (object then grasp order) its reference vectors, cosines, distance
+/// and angle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Observation {
+    /// The tool pose, arm base frame.
+    pub tool: Pose,
+    /// The slave increment `V_s = [v; w]`, arm base frame, m and rad per tick.
+    pub increment: Twist,
+    /// Per target: the cosines of the increment's channels with the reference vectors (NaN
+    /// where missing).
+    pub cosines: Cosines,
+    /// Per target: the unit direction from the tool position to the preshape's (`None` at it).
+    pub translation_reference: Vec<Option<Unit<Vector3<f64>>>>,
+    /// Per target: the unit rotation vector from the tool orientation to the preshape's
+    /// (eqs 11-13; `None` when aligned).
+    pub rotation_reference: Vec<Option<Unit<Vector3<f64>>>>,
+    /// Per target: the distance from the tool position to the preshape's, m.
+    pub distance_m: Vec<f64>,
+    /// Per target: the angle from the tool orientation to the preshape's, rad.
+    pub angle_rad: Vec<f64>,
+}
+
+impl Observation {
+    /// Nothing observed, for `n_targets` targets: cosines, distances and angles NaN.
+    pub fn missing(n_targets: usize) -> Self {
+        Self {
+            tool: Pose::identity(),
+            increment: Twist::zeros(),
+            cosines: Cosines::missing(n_targets),
+            translation_reference: vec![None; n_targets],
+            rotation_reference: vec![None; n_targets],
+            distance_m: vec![f64::NAN; n_targets],
+            angle_rad: vec![f64::NAN; n_targets],
+        }
+    }
+
+    /// An observation of these cosines alone (scripted inputs): distances, angles and
+    /// reference vectors unknown.
+    pub fn from_cosines(cosines: Cosines) -> Self {
+        let mut o = Self::missing(cosines.len());
+        o.cosines = cosines;
+        o
+    }
+
+    /// The number of targets.
+    pub fn len(&self) -> usize {
+        self.cosines.len()
+    }
+
+    /// Whether there are no targets.
+    pub fn is_empty(&self) -> bool {
+        self.cosines.is_empty()
+    }
+
+    fn resize(&mut self, n: usize) {
+        self.cosines.translation.resize(n, f64::NAN);
+        self.cosines.rotation.resize(n, f64::NAN);
+        self.translation_reference.resize(n, None);
+        self.rotation_reference.resize(n, None);
+        self.distance_m.resize(n, f64::NAN);
+        self.angle_rad.resize(n, f64::NAN);
+    }
+}
+
 /// The reference vectors of every target and the per-tick cosines and features.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FeatureExtractor {
@@ -239,13 +305,15 @@ impl FeatureExtractor {
         self.objects.get(object).cloned().unwrap_or(0..0)
     }
 
-    /// The cosines of one tick, written into `out` (resized to the number of targets):
-    /// `increment` is the slave increment `[v; w]` and `tool` the tool pose, both in the arm's
-    /// base frame.
-    pub fn cosines(&self, tool: &Pose, increment: &Twist, out: &mut Cosines) {
+    /// What the recognisers observe this tick, written into `out` (resized to the number of
+    /// targets): `increment` is the slave increment `[v; w]` and `tool` the tool pose, both in
+    /// the arm's base frame. Every target's reference vectors, distance and angle are filled
+    /// whatever the increment; its cosines only for the channels above their noise thresholds.
+    pub fn observe(&self, tool: &Pose, increment: &Twist, out: &mut Observation) {
         let n = self.targets.len();
-        out.translation.resize(n, f64::NAN);
-        out.rotation.resize(n, f64::NAN);
+        out.resize(n);
+        out.tool = *tool;
+        out.increment = *increment;
         let v = increment.fixed_rows::<3>(0).into_owned();
         let w = increment.fixed_rows::<3>(3).into_owned();
         let (vn, wn) = (v.norm(), w.norm());
@@ -253,47 +321,47 @@ impl FeatureExtractor {
         // `>=` and `> 0` so that a zero threshold still leaves a zero increment missing.
         let has_v = finite && vn >= self.config.min_translation_m && vn > 0.0;
         let has_w = finite && wn >= self.min_rotation_rad && wn > 0.0;
-        for ((pose, tc), rc) in self
-            .targets
-            .iter()
-            .zip(out.translation.iter_mut())
-            .zip(out.rotation.iter_mut())
-        {
-            *tc = f64::NAN;
-            *rc = f64::NAN;
-            if !(has_v || has_w) {
-                continue;
-            }
-            if has_v {
-                let d = pose.translation - tool.translation;
-                let dist = d.norm();
-                if dist > AT_GOAL {
-                    *tc = (v.dot(&d) / (vn * dist)).clamp(-1.0, 1.0);
-                }
+        for (i, pose) in self.targets.iter().enumerate() {
+            let d = pose.translation - tool.translation;
+            let dist = d.norm();
+            out.distance_m[i] = dist;
+            out.angle_rad[i] = orientation_error_rad(tool, pose);
+            out.translation_reference[i] = (dist > AT_GOAL).then(|| Unit::new_unchecked(d / dist));
+            // Eqs 11-13's vector is the direction whenever it is clearly non-zero; near zero
+            // (aligned, or turned 180 degrees) `desired_directions` decides.
+            let r = rotation_increment(tool, pose);
+            let rn = r.norm();
+            let k = if rn > 1e-6 {
+                Some(Unit::new_unchecked(r / rn))
+            } else {
+                desired_directions(tool, pose).rotation
+            };
+            out.rotation_reference[i] = k;
+            let (mut tc, mut rc) = (f64::NAN, f64::NAN);
+            if has_v && dist > AT_GOAL {
+                tc = (v.dot(&d) / (vn * dist)).clamp(-1.0, 1.0);
             }
             if has_w {
-                // Eqs 11-13's vector is the direction whenever it is clearly non-zero; near
-                // zero (aligned, or turned 180 degrees) `desired_directions` decides.
-                let r = rotation_increment(tool, pose);
-                let rn = r.norm();
-                let k = if rn > 1e-6 {
-                    Some(r / rn)
-                } else {
-                    desired_directions(tool, pose)
-                        .rotation
-                        .map(|k| k.into_inner())
-                };
                 if let Some(k) = k {
-                    *rc = (w.dot(&k) / wn).clamp(-1.0, 1.0);
+                    rc = (w.dot(&k) / wn).clamp(-1.0, 1.0);
                 }
             }
+            out.cosines.translation[i] = tc;
+            out.cosines.rotation[i] = rc;
         }
     }
 
-    /// Object `object`'s observation from a tick's cosines, written into `out` (resized to
+    /// [`FeatureExtractor::observe`] into a new [`Observation`].
+    pub fn observation_of(&self, tool: &Pose, increment: &Twist) -> Observation {
+        let mut out = Observation::missing(self.n_targets());
+        self.observe(tool, increment, &mut out);
+        out
+    }
+
+    /// Object `object`'s features from a tick's cosines, written into `out` (resized to
     /// `2 K`): the `K` mapped translation cosines, then the `K` mapped rotation cosines, NaN
     /// where missing. Returns the number of present values.
-    pub fn observation(&self, cosines: &Cosines, object: usize, out: &mut Vec<f64>) -> usize {
+    pub fn object_features(&self, cosines: &Cosines, object: usize, out: &mut Vec<f64>) -> usize {
         let range = self.object_targets(object);
         out.clear();
         let map = self.config.map;

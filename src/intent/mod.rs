@@ -18,18 +18,20 @@
 mod error;
 pub mod features;
 pub mod hmm;
+mod kinds;
 pub mod model;
 pub mod recognizer;
 pub mod train;
 
 pub use error::IntentError;
-pub use features::{Cosines, FeatureConfig, FeatureExtractor, FeatureMap};
+pub use features::{Cosines, FeatureConfig, FeatureExtractor, FeatureMap, Observation};
 pub use hmm::{
     baum_welch, truncated_exponential_log_normaliser, BaumWelchConfig, BaumWelchFit, Categorical,
     Emission, Evaluation, Exponential, Hmm, HmmError, Location, Memory, ObservationError,
     OnlineForward, OnlineViterbi, PerDimension, TruncatedExponential, ViterbiPath,
     ROW_SUM_TOLERANCE,
 };
+pub use kinds::{build_recognizers, RecognizerKind};
 pub use model::{ModelBank, ModelFile, ShapeModel, ShapeModelFile, MODEL_FORMAT_VERSION};
 pub use recognizer::{
     Fairness, HmmRecognizer, HmmRecognizerConfig, MaxProjection, Recognition, Recognizer,

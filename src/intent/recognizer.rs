@@ -55,9 +55,8 @@ use serde::{Deserialize, Serialize};
 
 use super::{
     Cosines, Emission, FeatureConfig, FeatureExtractor, IntentError, Memory, ModelBank,
-    OnlineForward, OnlineViterbi,
+    Observation, OnlineForward, OnlineViterbi,
 };
-use crate::kinematics::{Pose, Twist};
 use crate::scene::Scene;
 
 /// One target of a scene by index: object, and grasp within the object.
@@ -94,7 +93,22 @@ impl Recognition {
     }
 }
 
-/// A per-tick intention recogniser.
+impl Recognition {
+    /// The recognised target's score (its posterior probability for the HMM), 0 with no answer.
+    pub fn probability(&self) -> f64 {
+        self.target_position
+            .and_then(|i| self.scores.get(i).copied())
+            .unwrap_or(0.0)
+    }
+
+    /// The recognised target's position if the answer is confident enough to act on.
+    pub fn confident_target(&self) -> Option<usize> {
+        self.target_position.filter(|_| self.confident)
+    }
+}
+
+/// A per-tick intention recogniser over every target of a scene. Every recogniser of a trial
+/// observes the same [`Observation`], computed once per tick.
 pub trait Recognizer {
     /// The recogniser's name (`hmm`, `max-projection`).
     fn name(&self) -> &'static str;
@@ -102,19 +116,12 @@ pub trait Recognizer {
     /// Forgets every tick: back to no answer.
     fn reset(&mut self);
 
-    /// One tick: the slave increment `[v; w]` and the tool pose, both in the arm's base frame.
-    fn update(&mut self, tool: &Pose, increment: &Twist) -> &Recognition;
+    /// One tick. An observation for a different number of targets is ignored: the answer stays
+    /// as it was.
+    fn observe(&mut self, observation: &Observation) -> &Recognition;
 
-    /// One tick from cosines already computed (by an extractor with the same targets and
-    /// thresholds, so one computation can feed both recognisers). Cosines for a different
-    /// number of targets are ignored: the answer stays as it was.
-    fn update_cosines(&mut self, cosines: &Cosines) -> &Recognition;
-
-    /// The answer after the last tick.
+    /// The answer and the posterior (or scores) over every target after the last tick.
     fn recognition(&self) -> &Recognition;
-
-    /// The feature extractor (targets, thresholds).
-    fn extractor(&self) -> &FeatureExtractor;
 }
 
 /// How the HMM recogniser makes objects with different numbers of grasps comparable.
@@ -189,7 +196,6 @@ pub struct HmmRecognizer {
     config: HmmRecognizerConfig,
     models: Vec<super::Hmm<super::TruncatedExponential>>,
     objects: Vec<ObjectTrack>,
-    cosines: Cosines,
     informative: usize,
     null_log_density: f64,
     out: Recognition,
@@ -244,7 +250,6 @@ impl HmmRecognizer {
             config,
             models,
             objects,
-            cosines: Cosines::missing(n),
             informative: 0,
             out: Recognition::none(n, 0.0),
         };
@@ -278,10 +283,10 @@ impl HmmRecognizer {
         }
     }
 
-    fn step(&mut self) {
+    fn step(&mut self, cosines: &Cosines) {
         let mut any = false;
         for (o, track) in self.objects.iter_mut().enumerate() {
-            let present = self.extractor.observation(&self.cosines, o, &mut track.obs);
+            let present = self.extractor.object_features(cosines, o, &mut track.obs);
             if present == 0 {
                 continue;
             }
@@ -388,26 +393,15 @@ impl Recognizer for HmmRecognizer {
         self.uniform_prior();
     }
 
-    fn update(&mut self, tool: &Pose, increment: &Twist) -> &Recognition {
-        self.extractor.cosines(tool, increment, &mut self.cosines);
-        self.step();
-        &self.out
-    }
-
-    fn update_cosines(&mut self, cosines: &Cosines) -> &Recognition {
-        if cosines.len() == self.cosines.len() {
-            self.cosines.clone_from(cosines);
-            self.step();
+    fn observe(&mut self, observation: &Observation) -> &Recognition {
+        if observation.len() == self.extractor.n_targets() {
+            self.step(&observation.cosines);
         }
         &self.out
     }
 
     fn recognition(&self) -> &Recognition {
         &self.out
-    }
-
-    fn extractor(&self) -> &FeatureExtractor {
-        &self.extractor
     }
 }
 
@@ -416,7 +410,6 @@ impl Recognizer for HmmRecognizer {
 #[derive(Debug, Clone)]
 pub struct MaxProjection {
     extractor: FeatureExtractor,
-    cosines: Cosines,
     out: Recognition,
 }
 
@@ -427,20 +420,19 @@ impl MaxProjection {
         let n = extractor.n_targets();
         Ok(Self {
             extractor,
-            cosines: Cosines::missing(n),
             out: Recognition::none(n, 0.0),
         })
     }
 
-    fn step(&mut self) {
+    fn step(&mut self, cosines: &Cosines) {
         let mut best: Option<(usize, f64)> = None;
         let mut any = false;
         for (i, ((s, &t), &r)) in self
             .out
             .scores
             .iter_mut()
-            .zip(&self.cosines.translation)
-            .zip(&self.cosines.rotation)
+            .zip(&cosines.translation)
+            .zip(&cosines.rotation)
             .enumerate()
         {
             any |= !(t.is_nan() && r.is_nan());
@@ -477,25 +469,14 @@ impl Recognizer for MaxProjection {
         self.out.confident = false;
     }
 
-    fn update(&mut self, tool: &Pose, increment: &Twist) -> &Recognition {
-        self.extractor.cosines(tool, increment, &mut self.cosines);
-        self.step();
-        &self.out
-    }
-
-    fn update_cosines(&mut self, cosines: &Cosines) -> &Recognition {
-        if cosines.len() == self.cosines.len() {
-            self.cosines.clone_from(cosines);
-            self.step();
+    fn observe(&mut self, observation: &Observation) -> &Recognition {
+        if observation.len() == self.extractor.n_targets() {
+            self.step(&observation.cosines);
         }
         &self.out
     }
 
     fn recognition(&self) -> &Recognition {
         &self.out
-    }
-
-    fn extractor(&self) -> &FeatureExtractor {
-        &self.extractor
     }
 }

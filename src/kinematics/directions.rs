@@ -12,7 +12,7 @@ use nalgebra::{Rotation3, Unit, Vector3};
 use super::{orientation_error_rad, rotation_increment, Pose};
 
 /// Below this distance (m) or angle (rad) the tool is at the goal and has no desired direction.
-const AT_GOAL: f64 = 1e-9;
+pub const AT_GOAL: f64 = 1e-9;
 
 /// The unit directions from the current tool pose towards a target pose.
 #[derive(Debug, Clone, Copy, PartialEq)]

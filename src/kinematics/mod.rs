@@ -14,7 +14,7 @@ pub use chain::{
     ChainWorkspace, JointKind, JointLimits,
 };
 pub use dh::{DhRow, DhTable, WMRA7_QDOT_MAX_RAD_S};
-pub use directions::{desired_directions, DesiredDirections};
+pub use directions::{desired_directions, DesiredDirections, AT_GOAL};
 pub use ik::{
     damping_si, joint_limit_gradient, sr_damping, ControlFrame, IkConfig, IkReport, VelocityIk,
 };

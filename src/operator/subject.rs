@@ -18,6 +18,16 @@ pub enum Skill {
     Unskilled,
 }
 
+impl Skill {
+    /// The name used in files (`skilled`, `unskilled`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Skill::Skilled => "skilled",
+            Skill::Unskilled => "unskilled",
+        }
+    }
+}
+
 /// What the subject sees, and how late.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

@@ -202,6 +202,11 @@ pub struct SimWorld {
     damping: f32,
     limits: Vec<WatchedLimit>,
     limit_margin: f32,
+    /// The last joint command, where [`SimWorld::advance`] interpolates from.
+    command: Vec<f64>,
+    /// Scratch of [`SimWorld::advance`]: feed-forward velocities and one substep's targets.
+    command_velocity: Vec<f64>,
+    substep_target: Vec<f64>,
 }
 
 fn axis_of(kind: JointKind) -> JointAxis {
@@ -322,6 +327,9 @@ impl SimWorld {
             damping,
             limits: Vec::new(),
             limit_margin: (LIMIT_WATCH_SPEED_PER_S * config.dt_s()) as f32,
+            command: Vec::new(),
+            command_velocity: Vec::new(),
+            substep_target: Vec::new(),
         };
         sim.collect_limits();
         let arm_groups = InteractionGroups::new(
@@ -437,9 +445,58 @@ impl SimWorld {
         }
         let zero = vec![0.0; q.len()];
         self.set_joint_targets(q, &zero)?;
+        self.command.clear();
+        self.command.extend_from_slice(q);
         let open = vec![open; self.fingers.len()];
         self.set_finger_targets(&open);
         Ok(())
+    }
+
+    /// Advances the arm from the last joint command (the home pose, or what
+    /// [`SimWorld::set_joint_positions`] or the last call set) to `q_target` over one control
+    /// interval of `interval_s`: the motors follow the command interpolated linearly over the
+    /// interval's physics steps, with its rate as feed-forward velocity. Contacts are read at
+    /// the interval's last step and returned.
+    pub fn advance(
+        &mut self,
+        q_target: &[f64],
+        interval_s: f64,
+    ) -> Result<&ContactReport, SimError> {
+        if q_target.len() != self.joints.len() {
+            return Err(SimError::JointCount {
+                expected: self.joints.len(),
+                got: q_target.len(),
+            });
+        }
+        let substeps = ((interval_s * self.config.physics_rate_hz).round() as usize).max(1);
+        let mut qd = std::mem::take(&mut self.command_velocity);
+        let mut step_target = std::mem::take(&mut self.substep_target);
+        qd.clear();
+        qd.extend(
+            q_target
+                .iter()
+                .zip(&self.command)
+                .map(|(t, c)| (t - c) / interval_s),
+        );
+        step_target.resize(q_target.len(), 0.0);
+        for s in 1..=substeps {
+            let f = s as f64 / substeps as f64;
+            for ((st, t), c) in step_target.iter_mut().zip(q_target).zip(&self.command) {
+                *st = c + (t - c) * f;
+            }
+            // The lengths were checked above: this cannot fail.
+            self.set_joint_targets(&step_target, &qd)?;
+            if s < substeps {
+                self.step_without_contacts();
+            } else {
+                self.step();
+            }
+        }
+        self.command_velocity = qd;
+        self.substep_target = step_target;
+        self.command.clear();
+        self.command.extend_from_slice(q_target);
+        Ok(&self.contacts)
     }
 
     /// Aims the arm's joint motors at positions `q` (rad) with feed-forward velocities `qdot`

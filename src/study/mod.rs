@@ -1,16 +1,21 @@
 //! Studies: a study file crosses scenes, subjects, targets, modes and repetitions under one
 //! seed; the plan lists every trial with its id and seed; shards split the plan for job arrays.
 
+mod files;
+mod load;
 pub mod merge;
 mod plan;
 mod record;
 pub mod training;
 pub mod trial;
 
+pub use files::{read_text, relative_to, FileError};
+pub use load::{LoadedScene, LoadedStudy, SceneLoadError};
 pub use plan::{
-    fnv1a64, trial_seed, Mode, Shard, Study, StudyError, TargetSelection, TaskCriterion, TrialSpec,
+    fnv1a64, trial_seed, HoldTimer, Mode, Shard, Study, StudyError, TargetSelection, TaskCriterion,
+    TrialSpec,
 };
 pub use record::{
-    tick_header, CsvObserver, ObjectLayout, SceneLayout, TableLayout, TargetLayout, TickRecord,
-    TrialObserver, TrialRecord, TRIAL_HEADER,
+    tick_header, CsvObserver, ObjectLayout, SceneLayout, TableLayout, TargetLayout, Tick,
+    TickRecord, TrialObserver, TrialRecord, TRIAL_HEADER,
 };

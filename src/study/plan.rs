@@ -6,6 +6,8 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
+use crate::intent::{Recognition, RecognizerKind};
+
 /// How a trial is assisted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -36,6 +38,30 @@ impl Mode {
             Mode::MaxProjection => "max-projection",
             Mode::Hmm => "hmm",
             Mode::Oracle => "oracle",
+        }
+    }
+
+    /// The recogniser whose answer this mode assists towards, if any.
+    pub fn recognizer(&self) -> Option<RecognizerKind> {
+        match self {
+            Mode::MaxProjection => Some(RecognizerKind::MaxProjection),
+            Mode::Hmm => Some(RecognizerKind::Hmm),
+            Mode::Unassisted | Mode::Oracle => None,
+        }
+    }
+
+    /// The target assistance scales towards this tick (an index into the scene's targets), or
+    /// none: nothing when unassisted, the true target `truth` for the oracle, and otherwise the
+    /// mode's recogniser's answer when it is confident enough to act on. `answers` are every
+    /// recogniser's, in [`RecognizerKind::ALL`] order.
+    pub fn choose(&self, truth: usize, answers: &[Recognition]) -> Option<usize> {
+        match self {
+            Mode::Unassisted => None,
+            Mode::Oracle => Some(truth),
+            Mode::MaxProjection | Mode::Hmm => self
+                .recognizer()
+                .and_then(|r| answers.get(r.index()))
+                .and_then(Recognition::confident_target),
         }
     }
 }
@@ -82,6 +108,49 @@ impl Default for TaskCriterion {
             hold_s: 0.5,
             timeout_s: 120.0,
         }
+    }
+}
+
+impl TaskCriterion {
+    /// Whether a tool this far from the target preshape (m, rad) is within the tolerances.
+    pub fn within(&self, position_error_m: f64, orientation_error_rad: f64) -> bool {
+        position_error_m <= self.position_tolerance_mm * 1e-3
+            && orientation_error_rad <= self.orientation_tolerance_deg.to_radians()
+    }
+}
+
+/// The task's hold (SPEC section 11): done once the tool has been within the tolerances for
+/// `hold_s` without a break.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoldTimer {
+    hold_s: f64,
+    since: Option<f64>,
+}
+
+impl HoldTimer {
+    /// A timer for holds of `hold_s` seconds.
+    pub fn new(hold_s: f64) -> Self {
+        Self {
+            hold_s,
+            since: None,
+        }
+    }
+
+    /// At time `t_s` the tool is (`within`) or is not within the tolerances; returns whether it
+    /// has now been within them for the hold time (with 1 ns of slack for the rounding of
+    /// `t_s`).
+    pub fn update(&mut self, t_s: f64, within: bool) -> bool {
+        if !within {
+            self.since = None;
+            return false;
+        }
+        let since = *self.since.get_or_insert(t_s);
+        t_s - since + 1e-9 >= self.hold_s
+    }
+
+    /// When the current run within the tolerances began, s.
+    pub fn since_s(&self) -> Option<f64> {
+        self.since
     }
 }
 

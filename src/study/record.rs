@@ -5,6 +5,12 @@ use std::io::Write;
 
 use serde::{Deserialize, Serialize};
 
+use super::trial::TrialLabels;
+use crate::intent::{Recognition, RecognizerKind};
+use crate::kinematics::Pose;
+use crate::scene::Target;
+use crate::teleop::IncrementTrace;
+
 /// One tick of a trial (the `ticks.csv` row).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TickRecord {
@@ -202,11 +208,98 @@ impl TrialRecord {
     }
 }
 
-/// Receives what a trial produces, as it happens: CSV writers, progress bars and viewers
-/// implement it; the trial only calls it.
+/// One tick of a trial as it happens, for every [`TrialObserver`]: what the operator did, where
+/// the arm went and what every recogniser said.
+#[derive(Debug, Clone, Copy)]
+pub struct Tick<'a> {
+    /// Who the trial is for and what it is.
+    pub labels: &'a TrialLabels,
+    /// The scene's targets, in order (answers index into them).
+    pub targets: &'a [Target],
+    /// The true target's index.
+    pub truth: usize,
+    /// Tick number from 0.
+    pub tick: u64,
+    /// When the tick began, s since the trial began.
+    pub start_s: f64,
+    /// When it ended (the arm's state below is at that time), s.
+    pub end_s: f64,
+    /// The increment stage: clutch, `V_m`, `V_s`.
+    pub increment: &'a IncrementTrace,
+    /// The tool pose at the end of the tick, arm base frame.
+    pub tool: &'a Pose,
+    /// The measured joint positions at the end of the tick, rad.
+    pub q_rad: &'a [f64],
+    /// Distance from the tool to the true target's preshape at the end of the tick, m.
+    pub position_error_m: f64,
+    /// Angle from the tool to the true target's preshape orientation, rad.
+    pub orientation_error_rad: f64,
+    /// Every recogniser's answer, in [`crate::intent::RecognizerKind::ALL`] order.
+    pub answers: &'a [Recognition],
+    /// The target assistance scaled towards, if any.
+    pub assist_target: Option<usize>,
+    /// The arm or gripper touched an object or the table at the tick's last physics step.
+    pub contact: bool,
+}
+
+impl Tick<'_> {
+    /// One recogniser's answer.
+    pub fn answer(&self, kind: RecognizerKind) -> Option<&Recognition> {
+        self.answers.get(kind.index())
+    }
+
+    fn label(&self, target: Option<usize>) -> String {
+        target
+            .and_then(|i| self.targets.get(i))
+            .map_or(String::new(), |t| t.label.clone())
+    }
+}
+
+impl TickRecord {
+    /// The `ticks.csv` row of a tick.
+    pub fn of(tick: &Tick) -> Self {
+        let tool = tick.tool;
+        let q4 = tool.quaternion();
+        let s = if q4.w < 0.0 { -1.0 } else { 1.0 };
+        let none = Recognition {
+            target: None,
+            target_position: None,
+            scores: Vec::new(),
+            confident: false,
+        };
+        let hmm = tick.answer(RecognizerKind::Hmm).unwrap_or(&none);
+        let mp = tick.answer(RecognizerKind::MaxProjection).unwrap_or(&none);
+        TickRecord {
+            trial_id: tick.labels.trial_id,
+            tick: tick.tick,
+            t_s: tick.end_s,
+            clutch: tick.increment.clutch,
+            tool_xyz_m: [tool.translation.x, tool.translation.y, tool.translation.z],
+            tool_quat: [s * q4.i, s * q4.j, s * q4.k, s * q4.w],
+            q_rad: tick.q_rad.to_vec(),
+            position_error_m: tick.position_error_m,
+            orientation_error_rad: tick.orientation_error_rad,
+            hmm_target: tick.label(hmm.target_position),
+            hmm_probability: hmm.probability(),
+            hmm_confident: hmm.confident,
+            max_projection_target: tick.label(mp.target_position),
+            assist_target: tick.label(tick.assist_target),
+            contact: tick.contact,
+            hmm_posterior: if hmm.scores.len() == tick.targets.len() {
+                hmm.scores.clone()
+            } else {
+                Vec::new()
+            },
+            max_projection_score: mp.probability(),
+        }
+    }
+}
+
+/// Receives what a trial produces, as it happens: CSV writers, the trial's own metrics,
+/// progress bars and viewers implement it; the trial only calls it.
 pub trait TrialObserver {
     /// Called once per tick.
-    fn observe_tick(&mut self, tick: &TickRecord) -> std::io::Result<()>;
+    fn observe_tick(&mut self, tick: &Tick) -> std::io::Result<()>;
     /// Called once at the end.
     fn observe_trial(&mut self, trial: &TrialRecord) -> std::io::Result<()>;
 }
@@ -220,8 +313,8 @@ pub struct CsvObserver<W1: Write, W2: Write> {
 }
 
 impl<W1: Write, W2: Write> TrialObserver for CsvObserver<W1, W2> {
-    fn observe_tick(&mut self, tick: &TickRecord) -> std::io::Result<()> {
-        tick.write_csv(&mut self.ticks)
+    fn observe_tick(&mut self, tick: &Tick) -> std::io::Result<()> {
+        TickRecord::of(tick).write_csv(&mut self.ticks)
     }
     fn observe_trial(&mut self, trial: &TrialRecord) -> std::io::Result<()> {
         trial.write_csv(&mut self.trials)

@@ -13,8 +13,8 @@ use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use crate::intent::{
-    train_shape_model, Cosines, Demonstration, FeatureConfig, FeatureExtractor, IntentError,
-    ModelBank, SelfTransition,
+    train_shape_model, Demonstration, FeatureConfig, FeatureExtractor, IntentError, ModelBank,
+    Observation, SelfTransition,
 };
 use crate::kinematics::{orientation_error_rad, position_error_m, Chain};
 use crate::operator::{InputSource, OperatorView, SubjectError, SubjectProfile, SyntheticOperator};
@@ -108,7 +108,7 @@ pub fn train_bank(
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let mut demos: BTreeMap<ShapeClass, Vec<Demonstration>> = BTreeMap::new();
     let mut report = TrainingReport::default();
-    let mut cosines = Cosines::missing(targets.len());
+    let mut observation = Observation::missing(targets.len());
     let mut obs = Vec::new();
     for (ti, target) in targets.iter().enumerate() {
         let object = &scene.objects[target.object];
@@ -143,16 +143,13 @@ pub fn train_bank(
                 let Some(sample) = op.next_sample(&view) else {
                     break;
                 };
-                let trace =
-                    pipeline.tick_with(&sample.pose, sample.buttons.clutch(), &q, |tool, v| {
-                        extractor.cosines(tool, v, &mut cosines);
-                        None
-                    })?;
-                if trace.clutch {
-                    extractor.observation(&cosines, target.object, &mut obs);
+                let increment = pipeline.increment(&sample.pose, sample.buttons.clutch(), &tool)?;
+                if increment.clutch {
+                    extractor.observe(&tool, &increment.v_s_base, &mut observation);
+                    extractor.object_features(&observation.cosines, target.object, &mut obs);
                     observations.push(obs.clone());
                 }
-                q.clone_from(&trace.q_target);
+                q.clone_from(&pipeline.command(&q, None)?.q_target);
                 tool = chain.fk(&q).map_err(TeleopError::from)?;
                 if position_error_m(&tool, &target.pose_arm)
                     <= subject.task.position_tolerance_mm * 1e-3

@@ -1,58 +1,19 @@
-//! One trial, closed loop: operator, device, mapping, both recognisers, the mode's choice of
-//! target, scaling, IK, physics substeps, FK of the measured joints, and back to what the
-//! operator sees. Both recognisers run every tick in every mode, on the same motion.
+//! One trial, closed loop, straight through each tick: the operator's sample; the increment
+//! stage (`V_m`, `V_s`); one [`Observation`] that every recogniser observes; the mode's choice of
+//! target; the command stage (scaling, IK); the physics world advanced to the new joint
+//! command; forward kinematics of the measured joints, once; and the tick handed to every
+//! observer, the trial's own metrics ([`TrialMetrics`]) among them. Every recogniser runs every
+//! tick in every mode, on the same motion.
 
-use crate::kinematics::{orientation_error_rad, position_error_m, Chain, Pose, Twist};
+use crate::intent::{FeatureExtractor, Observation, Recognition, Recognizer, RecognizerKind};
+use crate::kinematics::{orientation_error_rad, position_error_m, Chain, Pose};
 use crate::operator::{InputSource, OperatorView};
 use crate::scene::{Scene, Target};
 use crate::sim::{SimConfig, SimError, SimWorld};
 use crate::teleop::{TeleopConfig, TeleopError, TeleopPipeline};
 
-use super::plan::{Mode, TaskCriterion};
-use super::record::{TickRecord, TrialObserver, TrialRecord};
-
-/// What a recogniser said this tick, for the trial.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Answer {
-    /// The recognised target (index into the scene's targets), if any.
-    pub target: Option<usize>,
-    /// Its probability or score.
-    pub probability: f64,
-    /// Confident enough to act on.
-    pub confident: bool,
-}
-
-/// A recogniser as the trial uses it: given the tool pose and the mapped master increment (arm
-/// base frame) each tick, it names a target of the scene.
-pub trait TargetRecognizer {
-    /// Forgets everything (a new trial).
-    fn reset(&mut self);
-    /// One tick.
-    fn update(&mut self, tool: &Pose, increment: &Twist) -> Answer;
-    /// The posterior (or normalised scores) over every target, in the scene's target order,
-    /// after the last update.
-    fn posterior(&self) -> &[f64];
-}
-
-impl<R: crate::intent::Recognizer> TargetRecognizer for R {
-    fn reset(&mut self) {
-        crate::intent::Recognizer::reset(self);
-    }
-    fn update(&mut self, tool: &Pose, increment: &Twist) -> Answer {
-        let r = crate::intent::Recognizer::update(self, tool, increment);
-        Answer {
-            target: r.target_position,
-            probability: r
-                .target_position
-                .and_then(|i| r.scores.get(i).copied())
-                .unwrap_or(0.0),
-            confident: r.confident,
-        }
-    }
-    fn posterior(&self) -> &[f64] {
-        &self.recognition().scores
-    }
-}
+use super::plan::{HoldTimer, Mode, TaskCriterion};
+use super::record::{Tick, TrialObserver, TrialRecord};
 
 /// Errors of a trial.
 #[derive(Debug, thiserror::Error)]
@@ -64,9 +25,40 @@ pub enum TrialError {
     /// The teleoperation pipeline refused a tick.
     #[error(transparent)]
     Teleop(#[from] TeleopError),
+    /// The recognisers' features could not be set up.
+    #[error(transparent)]
+    Intent(#[from] crate::intent::IntentError),
+    /// The synthetic operator could not be built from its subject.
+    #[error(transparent)]
+    Operator(#[from] crate::operator::SubjectError),
+    /// The study's plan is not valid for its scenes.
+    #[error(transparent)]
+    Study(#[from] super::plan::StudyError),
     /// The target is not one of the scene's.
     #[error("the scene has no target `{0}`")]
     UnknownTarget(String),
+    /// A trial names a scene the study does not have.
+    #[error("the study has no scene {0}")]
+    NoScene(usize),
+    /// A trial names a subject the study does not have.
+    #[error("the study has no subject {0}")]
+    NoSubject(usize),
+    /// A study needs one model bank per scene.
+    #[error("the study has {scenes} scenes but {models} model banks")]
+    ModelCount {
+        /// Scenes.
+        scenes: usize,
+        /// Model banks.
+        models: usize,
+    },
+    /// The trial was given a different number of recognisers than [`RecognizerKind::ALL`].
+    #[error("a trial runs {expected} recognisers, one of each kind; it was given {got}")]
+    RecognizerCount {
+        /// How many it runs.
+        expected: usize,
+        /// How many it was given.
+        got: usize,
+    },
     /// An observer failed to write.
     #[error("writing the results: {0}")]
     Io(#[from] std::io::Error),
@@ -82,6 +74,9 @@ pub struct TrialSetup<'a> {
     pub chain: &'a Chain,
     /// The scene's targets, in order.
     pub targets: &'a [Target],
+    /// The feature extractor over those targets (the model bank's thresholds): what the
+    /// recognisers observe is computed with it once per tick.
+    pub features: &'a FeatureExtractor,
     /// Teleoperation settings.
     pub teleop: TeleopConfig,
     /// Physics settings.
@@ -109,8 +104,9 @@ pub struct TrialLabels {
     pub seed: u64,
 }
 
-/// Counts changes of the recognised target and where the last stable correct run began.
-#[derive(Debug, Default)]
+/// One recogniser's answers over a trial: changes of answer, ticks on the true target and
+/// object, and where the last run on the true target began.
+#[derive(Debug, Default, Clone)]
 struct AnswerStats {
     last: Option<usize>,
     fluctuations: u32,
@@ -135,22 +131,165 @@ impl AnswerStats {
         } else {
             self.stable_since = None;
         }
-        if a.is_some_and(|x| targets[x].object == targets[truth].object) {
+        let object = |i: usize| targets.get(i).map(|t| t.object);
+        if a.is_some_and(|x| object(x).is_some() && object(x) == object(truth)) {
             self.object_correct += 1;
         }
     }
 }
 
-/// Runs one trial; the observer receives every tick and the trial's record.
-#[allow(clippy::too_many_arguments)]
+/// The per-trial metrics, accumulated from ticks: path lengths, clutches, contact ticks, every
+/// recogniser's fluctuations, accuracy and time to stable recognition, and the task's hold
+/// timer. Any consumer of a trial's ticks can keep one.
+#[derive(Debug, Clone)]
+pub struct TrialMetrics {
+    task: TaskCriterion,
+    hold: HoldTimer,
+    answers: Vec<AnswerStats>,
+    last_tool: Pose,
+    master_path_m: f64,
+    master_rotation_rad: f64,
+    slave_path_m: f64,
+    slave_rotation_rad: f64,
+    clutches: u32,
+    was_clutched: bool,
+    contact_ticks: u64,
+    ticks: u64,
+    end_s: f64,
+    success: bool,
+}
+
+impl TrialMetrics {
+    /// Metrics of a trial under `task` whose tool starts at `start_tool`.
+    pub fn new(task: TaskCriterion, start_tool: Pose) -> Self {
+        Self {
+            task,
+            hold: HoldTimer::new(task.hold_s),
+            answers: vec![AnswerStats::default(); RecognizerKind::ALL.len()],
+            last_tool: start_tool,
+            master_path_m: 0.0,
+            master_rotation_rad: 0.0,
+            slave_path_m: 0.0,
+            slave_rotation_rad: 0.0,
+            clutches: 0,
+            was_clutched: false,
+            contact_ticks: 0,
+            ticks: 0,
+            end_s: 0.0,
+            success: false,
+        }
+    }
+
+    /// Takes one tick in.
+    pub fn add(&mut self, tick: &Tick) {
+        let inc = tick.increment;
+        if self.was_clutched && !inc.clutch {
+            self.clutches += 1;
+        }
+        self.was_clutched = inc.clutch;
+        self.master_path_m += inc.v_m.fixed_rows::<3>(0).norm();
+        self.master_rotation_rad += inc.v_m.fixed_rows::<3>(3).norm();
+        self.slave_path_m += position_error_m(&self.last_tool, tick.tool);
+        self.slave_rotation_rad += orientation_error_rad(&self.last_tool, tick.tool);
+        self.last_tool = *tick.tool;
+        self.contact_ticks += tick.contact as u64;
+        for (stats, answer) in self.answers.iter_mut().zip(tick.answers) {
+            stats.add(
+                answer.target_position,
+                tick.truth,
+                tick.targets,
+                tick.start_s,
+            );
+        }
+        self.ticks = tick.tick + 1;
+        self.end_s = tick.end_s;
+        let within = self
+            .task
+            .within(tick.position_error_m, tick.orientation_error_rad);
+        self.success |= self.hold.update(tick.end_s, within);
+    }
+
+    /// Whether the task criterion has been met (the tool held within the tolerances).
+    pub fn success(&self) -> bool {
+        self.success
+    }
+
+    /// The trial's record: the metrics with the trial's labels, the scene's name, the tool's
+    /// final errors and how far each object moved (m).
+    pub fn record(
+        &self,
+        labels: &TrialLabels,
+        scene: &str,
+        final_tool: &Pose,
+        goal: &Pose,
+        object_displacements_m: &[f64],
+    ) -> TrialRecord {
+        let n = self.ticks.max(1) as f64;
+        let none = AnswerStats::default();
+        let of = |k: RecognizerKind| self.answers.get(k.index()).unwrap_or(&none);
+        let (hmm, mp) = (of(RecognizerKind::Hmm), of(RecognizerKind::MaxProjection));
+        let stable = |s: &AnswerStats| s.stable_since.unwrap_or(f64::NAN);
+        TrialRecord {
+            trial_id: labels.trial_id,
+            scene: scene.to_string(),
+            subject: labels.subject.clone(),
+            skill: labels.skill.clone(),
+            target: labels.target.clone(),
+            mode: labels.mode.name().to_string(),
+            repetition: labels.repetition,
+            seed: labels.seed,
+            success: self.success,
+            completion_time_s: self.end_s,
+            master_path_m: self.master_path_m,
+            master_rotation_rad: self.master_rotation_rad,
+            slave_path_m: self.slave_path_m,
+            slave_rotation_rad: self.slave_rotation_rad,
+            clutches: self.clutches,
+            hmm_fluctuations: hmm.fluctuations,
+            max_projection_fluctuations: mp.fluctuations,
+            hmm_accuracy: hmm.correct as f64 / n,
+            hmm_object_accuracy: hmm.object_correct as f64 / n,
+            max_projection_accuracy: mp.correct as f64 / n,
+            max_projection_object_accuracy: mp.object_correct as f64 / n,
+            hmm_time_to_stable_s: stable(hmm),
+            max_projection_time_to_stable_s: stable(mp),
+            final_position_error_m: position_error_m(final_tool, goal),
+            final_orientation_error_rad: orientation_error_rad(final_tool, goal),
+            contact_ticks: self.contact_ticks,
+            max_object_displacement_m: object_displacements_m.iter().copied().fold(0.0, f64::max),
+            objects_knocked: object_displacements_m
+                .iter()
+                .filter(|d| **d > 0.005)
+                .count() as u32,
+        }
+    }
+}
+
+impl TrialObserver for TrialMetrics {
+    fn observe_tick(&mut self, tick: &Tick) -> std::io::Result<()> {
+        self.add(tick);
+        Ok(())
+    }
+    fn observe_trial(&mut self, _trial: &TrialRecord) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// Runs one trial: `recognizers` are one of each [`RecognizerKind`], in
+/// [`RecognizerKind::ALL`] order; the observer receives every tick and the trial's record.
 pub fn run_trial(
     setup: &TrialSetup,
     labels: &TrialLabels,
     operator: &mut dyn InputSource,
-    hmm: &mut dyn TargetRecognizer,
-    max_projection: &mut dyn TargetRecognizer,
+    recognizers: &mut [Box<dyn Recognizer + Send>],
     observer: &mut dyn TrialObserver,
 ) -> Result<TrialRecord, TrialError> {
+    if recognizers.len() != RecognizerKind::ALL.len() {
+        return Err(TrialError::RecognizerCount {
+            expected: RecognizerKind::ALL.len(),
+            got: recognizers.len(),
+        });
+    }
     let truth = setup
         .targets
         .iter()
@@ -159,170 +298,80 @@ pub fn run_trial(
     let goal = setup.targets[truth].pose_arm;
     let mut world = SimWorld::new(setup.scene, setup.urdf, setup.chain, setup.physics)?;
     let mut pipeline = TeleopPipeline::new(setup.chain.clone(), setup.teleop)?;
-    hmm.reset();
-    max_projection.reset();
+    for r in recognizers.iter_mut() {
+        r.reset();
+    }
+    let mut answers: Vec<Recognition> = recognizers
+        .iter()
+        .map(|r| r.recognition().clone())
+        .collect();
+    let mut observation = Observation::missing(setup.targets.len());
     let dt = setup.teleop.omni.increment_period_s;
-    let substeps = ((dt * setup.physics.physics_rate_hz).round() as usize).max(1);
     let mut q = setup.scene.arm.home_q.clone();
-    let mut q_cmd = q.clone();
     let mut tool = setup.chain.fk(&q).map_err(TeleopError::from)?;
-    let n_targets = setup.targets.len();
-    let tol_m = setup.task.position_tolerance_mm * 1e-3;
-    let tol_rad = setup.task.orientation_tolerance_deg.to_radians();
+    let mut metrics = TrialMetrics::new(setup.task, tool);
     let max_ticks = (setup.task.timeout_s / dt).ceil() as u64;
 
-    let mut hmm_stats = AnswerStats::default();
-    let mut mp_stats = AnswerStats::default();
-    let (mut master_path, mut master_rot, mut slave_path, mut slave_rot) = (0.0, 0.0, 0.0, 0.0);
-    let mut clutches = 0u32;
-    let mut was_clutched = false;
-    let mut contact_ticks = 0u64;
-    let mut within_since: Option<f64> = None;
-    let mut success = false;
-    let mut t_end = 0.0;
-    let mut ticks = 0u64;
-    let mut qd = vec![0.0; q.len()];
-    let mut step_target = vec![0.0; q.len()];
-
     for tick in 0..max_ticks {
-        let t_s = tick as f64 * dt;
+        let start_s = tick as f64 * dt;
         let view = OperatorView {
-            t_s,
+            t_s: start_s,
             tool,
             target: Some(goal),
         };
         let Some(sample) = operator.next_sample(&view) else {
             break;
         };
-        let clutch = sample.buttons.clutch();
-        if was_clutched && !clutch {
-            clutches += 1;
+        let increment = pipeline.increment(&sample.pose, sample.buttons.clutch(), &tool)?;
+        setup
+            .features
+            .observe(&tool, &increment.v_s_base, &mut observation);
+        for (answer, r) in answers.iter_mut().zip(recognizers.iter_mut()) {
+            answer.clone_from(r.observe(&observation));
         }
-        was_clutched = clutch;
-        let mut hmm_answer = Answer::default();
-        let mut mp_answer = Answer::default();
-        let mode = labels.mode;
-        let mut chosen = None;
-        let trace = pipeline.tick_with(&sample.pose, clutch, &q, |tool, v_s| {
-            hmm_answer = hmm.update(tool, v_s);
-            mp_answer = max_projection.update(tool, v_s);
-            chosen = match mode {
-                Mode::Unassisted => None,
-                Mode::MaxProjection => mp_answer.target,
-                Mode::Hmm => hmm_answer.target.filter(|_| hmm_answer.confident),
-                Mode::Oracle => Some(truth),
-            };
-            chosen.map(|i| setup.targets[i].pose_arm)
-        })?;
-        let assist_target = chosen.filter(|_| trace.assisted);
-        master_path += trace.v_m.fixed_rows::<3>(0).norm();
-        master_rot += trace.v_m.fixed_rows::<3>(3).norm();
-
-        // Physics: the motors follow the new joint targets, interpolated over the interval.
-        for (v, (t, c)) in qd.iter_mut().zip(trace.q_target.iter().zip(&q_cmd)) {
-            *v = (t - c) / dt;
-        }
-        let mut contact = false;
-        for s in 1..=substeps {
-            let f = s as f64 / substeps as f64;
-            for ((st, t), c) in step_target.iter_mut().zip(&trace.q_target).zip(&q_cmd) {
-                *st = c + (t - c) * f;
-            }
-            world.set_joint_targets(&step_target, &qd)?;
-            if s < substeps {
-                world.step_without_contacts();
-            } else {
-                world.step();
-                let c = world.contacts();
-                contact = c.arm_object || c.arm_table;
-            }
-        }
-        q_cmd.clone_from(&trace.q_target);
+        let chosen = labels.mode.choose(truth, &answers);
+        let target = chosen
+            .and_then(|i| setup.targets.get(i))
+            .map(|t| &t.pose_arm);
+        let command = pipeline.command(&q, target)?;
+        let assist_target = chosen.filter(|_| command.assisted);
+        let contact = {
+            let c = world.advance(&command.q_target, dt)?;
+            c.arm_object || c.arm_table
+        };
         q = world.joint_positions();
-        let new_tool = setup.chain.fk(&q).map_err(TeleopError::from)?;
-        slave_path += position_error_m(&tool, &new_tool);
-        slave_rot += orientation_error_rad(&tool, &new_tool);
-        tool = new_tool;
-        contact_ticks += contact as u64;
-
-        let t_after = (tick + 1) as f64 * dt;
-        hmm_stats.add(hmm_answer.target, truth, setup.targets, t_s);
-        mp_stats.add(mp_answer.target, truth, setup.targets, t_s);
-        let pe = position_error_m(&tool, &goal);
-        let oe = orientation_error_rad(&tool, &goal);
-        let q4 = tool.quaternion();
-        let s = if q4.w < 0.0 { -1.0 } else { 1.0 };
-        let label = |a: Option<usize>| a.map_or(String::new(), |i| setup.targets[i].label.clone());
-        let posterior = hmm.posterior();
-        observer.observe_tick(&TickRecord {
-            trial_id: labels.trial_id,
+        tool = setup.chain.fk(&q).map_err(TeleopError::from)?;
+        let increment = pipeline.last_increment();
+        let t = Tick {
+            labels,
+            targets: setup.targets,
+            truth,
             tick,
-            t_s: t_after,
-            clutch,
-            tool_xyz_m: [tool.translation.x, tool.translation.y, tool.translation.z],
-            tool_quat: [s * q4.i, s * q4.j, s * q4.k, s * q4.w],
-            q_rad: q.clone(),
-            position_error_m: pe,
-            orientation_error_rad: oe,
-            hmm_target: label(hmm_answer.target),
-            hmm_probability: hmm_answer.probability,
-            hmm_confident: hmm_answer.confident,
-            max_projection_target: label(mp_answer.target),
-            assist_target: label(assist_target),
+            start_s,
+            end_s: (tick + 1) as f64 * dt,
+            increment,
+            tool: &tool,
+            q_rad: &q,
+            position_error_m: position_error_m(&tool, &goal),
+            orientation_error_rad: orientation_error_rad(&tool, &goal),
+            answers: &answers,
+            assist_target,
             contact,
-            hmm_posterior: if posterior.len() == n_targets {
-                posterior.to_vec()
-            } else {
-                Vec::new()
-            },
-            max_projection_score: mp_answer.probability,
-        })?;
-        ticks = tick + 1;
-        t_end = t_after;
-        if pe <= tol_m && oe <= tol_rad {
-            let since = *within_since.get_or_insert(t_after);
-            if t_after - since + 1e-9 >= setup.task.hold_s {
-                success = true;
-                break;
-            }
-        } else {
-            within_since = None;
+        };
+        metrics.add(&t);
+        observer.observe_tick(&t)?;
+        if metrics.success() {
+            break;
         }
     }
 
-    let displacements = world.object_displacements_m();
-    let n = ticks.max(1) as f64;
-    let stable = |s: &AnswerStats| s.stable_since.unwrap_or(f64::NAN);
-    let record = TrialRecord {
-        trial_id: labels.trial_id,
-        scene: setup.scene.name.clone(),
-        subject: labels.subject.clone(),
-        skill: labels.skill.clone(),
-        target: labels.target.clone(),
-        mode: labels.mode.name().to_string(),
-        repetition: labels.repetition,
-        seed: labels.seed,
-        success,
-        completion_time_s: t_end,
-        master_path_m: master_path,
-        master_rotation_rad: master_rot,
-        slave_path_m: slave_path,
-        slave_rotation_rad: slave_rot,
-        clutches,
-        hmm_fluctuations: hmm_stats.fluctuations,
-        max_projection_fluctuations: mp_stats.fluctuations,
-        hmm_accuracy: hmm_stats.correct as f64 / n,
-        hmm_object_accuracy: hmm_stats.object_correct as f64 / n,
-        max_projection_accuracy: mp_stats.correct as f64 / n,
-        max_projection_object_accuracy: mp_stats.object_correct as f64 / n,
-        hmm_time_to_stable_s: stable(&hmm_stats),
-        max_projection_time_to_stable_s: stable(&mp_stats),
-        final_position_error_m: position_error_m(&tool, &goal),
-        final_orientation_error_rad: orientation_error_rad(&tool, &goal),
-        contact_ticks,
-        max_object_displacement_m: displacements.iter().copied().fold(0.0, f64::max),
-        objects_knocked: displacements.iter().filter(|d| **d > 0.005).count() as u32,
-    };
+    let record = metrics.record(
+        labels,
+        &setup.scene.name,
+        &tool,
+        &goal,
+        &world.object_displacements_m(),
+    );
     observer.observe_trial(&record)?;
     Ok(record)
 }

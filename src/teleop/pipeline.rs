@@ -74,9 +74,10 @@ impl TeleopConfig {
     }
 }
 
-/// Everything one tick computed, for traces.
+/// The increment stage's output: the master sample's clutch and increment, and the slave
+/// increment in the control frame and in the arm's base frame (what the recognisers see).
 #[derive(Debug, Clone, PartialEq)]
-pub struct TickTrace {
+pub struct IncrementTrace {
     /// The clutch state of the master sample.
     pub clutch: bool,
     /// `V_m`: the master increment (eqs 8-15), device base frame, metres and radians.
@@ -85,14 +86,19 @@ pub struct TickTrace {
     pub v_s: Twist,
     /// `V_s` expressed in the arm's base frame (what the recognisers see).
     pub v_s_base: Twist,
+    /// The tool pose the increment applies to (base frame).
+    pub tool: Pose,
+}
+
+/// The command stage's output: the scaled increment and the joint command.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CommandTrace {
     /// `V_s'`: the scaled increment (eqs 29, 39), or `V_s` when not assisted.
     pub v_s_scaled: Twist,
     /// Whether assistance was on (a target was given).
     pub assisted: bool,
     /// The directions towards the target, in the control frame, when assisted.
     pub directions: Option<DesiredDirections>,
-    /// The tool pose at the input joint positions (base frame).
-    pub tool: Pose,
     /// The joint increment.
     pub dq: Vec<f64>,
     /// The joint targets for the next interval, `q + dq`.
@@ -101,7 +107,18 @@ pub struct TickTrace {
     pub ik: IkReport,
 }
 
-/// The per-tick pipeline. It is told the target (or none) and never chooses it.
+/// Everything one tick computed, for traces: both stages.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TickTrace {
+    /// Master sample to slave increment.
+    pub increment: IncrementTrace,
+    /// Scaling and IK.
+    pub command: CommandTrace,
+}
+
+/// The per-tick pipeline in two stages: [`TeleopPipeline::increment`] (master pose and clutch
+/// to `V_m` and `V_s`) and [`TeleopPipeline::command`] (scaling towards a target or none, then
+/// IK). It is told the target (or none) and never chooses it.
 #[derive(Debug, Clone)]
 pub struct TeleopPipeline {
     config: TeleopConfig,
@@ -126,23 +143,27 @@ impl TeleopPipeline {
             tracker: IncrementTracker::new(),
             ik,
             trace: TickTrace {
-                clutch: false,
-                v_m: Twist::zeros(),
-                v_s: Twist::zeros(),
-                v_s_base: Twist::zeros(),
-                v_s_scaled: Twist::zeros(),
-                assisted: false,
-                directions: None,
-                tool: Pose::identity(),
-                dq: vec![0.0; n],
-                q_target: vec![0.0; n],
-                ik: IkReport {
+                increment: IncrementTrace {
+                    clutch: false,
+                    v_m: Twist::zeros(),
+                    v_s: Twist::zeros(),
+                    v_s_base: Twist::zeros(),
                     tool: Pose::identity(),
-                    manipulability: 0.0,
-                    manipulability_weighted: None,
-                    damping_lab: 0.0,
-                    step_scale: 1.0,
-                    locked_joints: 0,
+                },
+                command: CommandTrace {
+                    v_s_scaled: Twist::zeros(),
+                    assisted: false,
+                    directions: None,
+                    dq: vec![0.0; n],
+                    q_target: vec![0.0; n],
+                    ik: IkReport {
+                        tool: Pose::identity(),
+                        manipulability: 0.0,
+                        manipulability_weighted: None,
+                        damping_lab: 0.0,
+                        step_scale: 1.0,
+                        locked_joints: 0,
+                    },
                 },
             },
             chain,
@@ -171,9 +192,10 @@ impl TeleopPipeline {
         self.ik.reset();
     }
 
-    /// One tick: the master stylus pose (device base frame) and clutch, the arm's measured
-    /// joint positions `q`, and the target grasp pose in the arm's base frame (`None`: no
-    /// assistance). Returns the joint targets for the next interval and the trace.
+    /// One whole tick: the master stylus pose (device base frame) and clutch, the arm's
+    /// measured joint positions `q`, and the target grasp pose in the arm's base frame
+    /// (`None`: no assistance). The tool pose comes from `q`'s forward kinematics. Returns the
+    /// joint targets for the next interval and the trace.
     pub fn tick(
         &mut self,
         master_pose: &Pose,
@@ -181,31 +203,32 @@ impl TeleopPipeline {
         q: &[f64],
         target: Option<&Pose>,
     ) -> Result<&TickTrace, TeleopError> {
-        let target = target.copied();
-        self.tick_with(master_pose, clutch, q, |_, _| target)
+        self.chain.check_q(q)?;
+        let tool = self.chain.forward(q, &mut self.ws);
+        self.increment(master_pose, clutch, &tool)?;
+        self.command(q, target)?;
+        Ok(&self.trace)
     }
 
-    /// One tick, with the target chosen once the increment is known: `choose` is given the tool
-    /// pose and `V_s` expressed in the arm's base frame (whatever the control frame), and
-    /// returns the target grasp pose to scale towards, or `None`.
-    pub fn tick_with(
+    /// The increment stage: the master stylus pose (device base frame) and clutch, and the
+    /// tool pose (arm base frame) at the measured joints, to `V_m`, `V_s` and `V_s` in the
+    /// base frame (whatever the control frame).
+    pub fn increment(
         &mut self,
         master_pose: &Pose,
         clutch: bool,
-        q: &[f64],
-        choose: impl FnOnce(&Pose, &Twist) -> Option<Pose>,
-    ) -> Result<&TickTrace, TeleopError> {
+        tool: &Pose,
+    ) -> Result<&IncrementTrace, TeleopError> {
         if !master_pose.is_finite() {
             return Err(TeleopError::NonFinite {
                 what: "the master pose",
             });
         }
-        self.chain.check_q(q)?;
-        let t = &mut self.trace;
+        let t = &mut self.trace.increment;
         t.clutch = clutch;
         t.v_m = self.tracker.update(master_pose, clutch);
         t.v_s = self.mapping.map(&t.v_m);
-        t.tool = self.chain.forward(q, &mut self.ws);
+        t.tool = *tool;
         t.v_s_base = match self.config.frame {
             ControlFrame::Base => t.v_s,
             ControlFrame::Tool => {
@@ -215,24 +238,42 @@ impl TeleopPipeline {
                 Twist::new(v.x, v.y, v.z, w.x, w.y, w.z)
             }
         };
-        let target = choose(&t.tool, &t.v_s_base);
+        Ok(&self.trace.increment)
+    }
+
+    /// The increment stage's output of the last tick.
+    pub fn last_increment(&self) -> &IncrementTrace {
+        &self.trace.increment
+    }
+
+    /// The command stage, after [`TeleopPipeline::increment`]: `V_s` scaled towards the target
+    /// grasp pose (arm base frame; `None`: not assisted), then the IK at the measured joints
+    /// `q`. Returns the joint targets for the next interval.
+    pub fn command(
+        &mut self,
+        q: &[f64],
+        target: Option<&Pose>,
+    ) -> Result<&CommandTrace, TeleopError> {
+        self.chain.check_q(q)?;
         if target.is_some_and(|t| !t.is_finite()) {
             return Err(TeleopError::NonFinite {
                 what: "the target pose",
             });
         }
+        let inc = &self.trace.increment;
+        let t = &mut self.trace.command;
         match target {
             Some(goal) => {
-                let mut dirs = desired_directions(&t.tool, &goal);
+                let mut dirs = desired_directions(&inc.tool, goal);
                 if self.config.frame == ControlFrame::Tool {
-                    dirs = dirs.rotated(&t.tool.rotation.inverse());
+                    dirs = dirs.rotated(&inc.tool.rotation.inverse());
                 }
-                t.v_s_scaled = scale_twist(&t.v_s, &dirs, &self.config.gains);
+                t.v_s_scaled = scale_twist(&inc.v_s, &dirs, &self.config.gains);
                 t.directions = Some(dirs);
                 t.assisted = true;
             }
             None => {
-                t.v_s_scaled = t.v_s;
+                t.v_s_scaled = inc.v_s;
                 t.directions = None;
                 t.assisted = false;
             }
@@ -243,6 +284,6 @@ impl TeleopPipeline {
         for ((qt, qi), d) in t.q_target.iter_mut().zip(q).zip(&t.dq) {
             *qt = qi + d;
         }
-        Ok(&self.trace)
+        Ok(&self.trace.command)
     }
 }

@@ -10,6 +10,7 @@ use intent_teleop::operator::{
     InputSource, MasterSample, OperatorStats, OperatorView, SubjectProfile, SyntheticOperator,
 };
 use intent_teleop::scene::Scene;
+use intent_teleop::study::HoldTimer;
 use intent_teleop::teleop::{FrameMapping, OmniConfig, TeleopConfig, TeleopPipeline};
 
 /// The trial's criterion (SPEC section 11): within 10 mm and 5 degrees for 0.5 s.
@@ -99,7 +100,7 @@ impl<'a> Trial<'a> {
             final_error_mm: f64::NAN,
             final_error_deg: f64::NAN,
         };
-        let mut inside_since: Option<f64> = None;
+        let mut hold = HoldTimer::new(DONE_HOLD_S);
         let mut k = 0u64;
         loop {
             let t = k as f64 * dt;
@@ -111,13 +112,9 @@ impl<'a> Trial<'a> {
             let e_deg = orientation_error_rad(&tool, &target).to_degrees();
             run.final_error_mm = e_mm;
             run.final_error_deg = e_deg;
-            if e_mm <= DONE_MM && e_deg <= DONE_DEG {
-                let since = *inside_since.get_or_insert(t);
-                if run.completion_s.is_none() && t - since >= DONE_HOLD_S - 1e-9 {
-                    run.completion_s = Some(t);
-                }
-            } else {
-                inside_since = None;
+            let held = hold.update(t, e_mm <= DONE_MM && e_deg <= DONE_DEG);
+            if held && run.completion_s.is_none() {
+                run.completion_s = Some(t);
             }
             if let Some(c) = run.completion_s {
                 if t - c >= self.run_on_s {
@@ -132,15 +129,13 @@ impl<'a> Trial<'a> {
             let Some(sample) = op.next_sample(&view) else {
                 break;
             };
-            let trace = pipeline
-                .tick(
-                    &sample.pose,
-                    sample.buttons.clutch(),
-                    &q,
-                    self.assisted.then_some(&target),
-                )
+            pipeline
+                .increment(&sample.pose, sample.buttons.clutch(), &tool)
                 .unwrap();
-            q.clone_from(&trace.q_target);
+            let command = pipeline
+                .command(&q, self.assisted.then_some(&target))
+                .unwrap();
+            q.clone_from(&command.q_target);
             run.samples.push(sample);
             run.tools.push(tool);
             k += 1;

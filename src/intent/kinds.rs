@@ -1,0 +1,62 @@
+//! Every recogniser a trial runs, listed once: each runs in every trial on the same motion, and
+//! answers are kept in [`RecognizerKind::ALL`] order.
+
+use super::{
+    HmmRecognizer, HmmRecognizerConfig, IntentError, MaxProjection, ModelBank, Recognizer,
+};
+use crate::scene::Scene;
+
+/// A recogniser of the trial.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum RecognizerKind {
+    /// The per-shape HMM bank (SPEC section 7).
+    Hmm,
+    /// The maximum-projection baseline (SPEC section 8).
+    MaxProjection,
+}
+
+impl RecognizerKind {
+    /// Every recogniser, in the order a trial keeps their answers.
+    pub const ALL: [RecognizerKind; 2] = [RecognizerKind::Hmm, RecognizerKind::MaxProjection];
+
+    /// Its position in [`RecognizerKind::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The name used in files (`hmm`, `max-projection`).
+    pub fn name(self) -> &'static str {
+        match self {
+            RecognizerKind::Hmm => "hmm",
+            RecognizerKind::MaxProjection => "max-projection",
+        }
+    }
+
+    /// A new recogniser of this kind for `scene`, with the model bank's models and feature
+    /// thresholds and the default settings.
+    pub fn build(
+        self,
+        bank: &ModelBank,
+        scene: &Scene,
+    ) -> Result<Box<dyn Recognizer + Send>, IntentError> {
+        Ok(match self {
+            RecognizerKind::Hmm => Box::new(HmmRecognizer::new(
+                bank,
+                scene,
+                HmmRecognizerConfig::default(),
+            )?),
+            RecognizerKind::MaxProjection => Box::new(MaxProjection::new(*bank.features(), scene)?),
+        })
+    }
+}
+
+/// Every recogniser of [`RecognizerKind::ALL`] for `scene`, in that order.
+pub fn build_recognizers(
+    bank: &ModelBank,
+    scene: &Scene,
+) -> Result<Vec<Box<dyn Recognizer + Send>>, IntentError> {
+    RecognizerKind::ALL
+        .iter()
+        .map(|k| k.build(bank, scene))
+        .collect()
+}

@@ -1,0 +1,277 @@
+//! A study and everything it names (scenes, their arms' URDFs, subjects, the model), loaded and
+//! checked before any trial starts; and the building and running of one trial of it. The
+//! command line, the benchmarks and the tests all run trials through here.
+
+use std::path::{Path, PathBuf};
+
+use super::files::{read_text, relative_to, FileError};
+use super::plan::{fnv1a64, Study, TrialSpec};
+use super::record::{TrialObserver, TrialRecord};
+use super::trial::{run_trial, TrialError, TrialLabels, TrialSetup};
+use crate::intent::{build_recognizers, FeatureExtractor, ModelBank};
+use crate::kinematics::Chain;
+use crate::operator::{InputSource, SubjectProfile, SyntheticOperator};
+use crate::scene::{Scene, Target};
+use crate::teleop::FrameMapping;
+
+/// A scene with its arm: the parsed file, the URDF text, the chain from base to tip and the
+/// scene's targets in order.
+#[derive(Debug, Clone)]
+pub struct LoadedScene {
+    /// The scene.
+    pub scene: Scene,
+    /// Its arm's URDF.
+    pub urdf_text: String,
+    /// The arm's chain, base link to tip link.
+    pub chain: Chain,
+    /// Every grasp of every object, in order.
+    pub targets: Vec<Target>,
+}
+
+impl LoadedScene {
+    /// Reads a scene file and its arm's URDF (relative to the scene file).
+    pub fn load(path: &Path) -> Result<Self, FileError> {
+        let text = read_text(path, "scene")?;
+        let scene =
+            Scene::from_toml_str(&text).map_err(|e| FileError::invalid("scene", path, e))?;
+        let urdf_path = relative_to(path, &scene.arm.urdf);
+        // The error names both files: the URDF, and the scene that names it.
+        let urdf_text = read_text(&urdf_path, "arm's URDF named by arm.urdf")
+            .map_err(|e| FileError::invalid("scene", path, e))?;
+        Self::from_parts(scene, urdf_text).map_err(|e| FileError::invalid("scene", path, e))
+    }
+
+    /// A scene file's text and its arm's URDF text (the benchmarks' bundled files).
+    pub fn from_strs(scene_toml: &str, urdf_text: &str) -> Result<Self, SceneLoadError> {
+        let scene = Scene::from_toml_str(scene_toml)?;
+        Self::from_parts(scene, urdf_text.to_string())
+    }
+
+    fn from_parts(scene: Scene, urdf_text: String) -> Result<Self, SceneLoadError> {
+        let chain = Chain::from_urdf_str(&urdf_text, &scene.arm.base_link, &scene.arm.tip_link)?;
+        scene.check_arm(&chain)?;
+        Ok(Self {
+            targets: scene.targets(),
+            scene,
+            urdf_text,
+            chain,
+        })
+    }
+}
+
+/// Why a scene and its arm do not go together.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SceneLoadError {
+    /// The scene file is not valid, or does not fit the arm.
+    #[error(transparent)]
+    Scene(#[from] crate::scene::SceneError),
+    /// The arm's chain could not be built from the URDF.
+    #[error("building the arm from its URDF")]
+    Arm(#[from] crate::kinematics::KinematicsError),
+}
+
+/// A study with everything it names, checked.
+#[derive(Debug, Clone)]
+pub struct LoadedStudy {
+    /// The study.
+    pub study: Study,
+    /// Its file.
+    pub path: PathBuf,
+    /// Its scenes, in order.
+    pub scenes: Vec<LoadedScene>,
+    /// Its subjects, in order.
+    pub subjects: Vec<SubjectProfile>,
+    /// The model bank, checked against each scene (one per scene).
+    pub models: Vec<ModelBank>,
+    /// What the recognisers observe, per scene: its targets with the model's thresholds.
+    pub features: Vec<FeatureExtractor>,
+    /// Fingerprint of the study file and every file it names.
+    pub hash: u64,
+}
+
+impl LoadedStudy {
+    /// Reads a study file and every file it names (relative to it), and checks its plan.
+    pub fn load(path: &Path) -> Result<Self, FileError> {
+        let text = read_text(path, "study")?;
+        let study =
+            Study::from_toml_str(&text).map_err(|e| FileError::invalid("study", path, e))?;
+        let mut fingerprint = text.into_bytes();
+        let mut scenes = Vec::new();
+        for s in &study.scenes {
+            let p = relative_to(path, s);
+            fingerprint.extend(read_text(&p, "scene")?.bytes());
+            scenes.push(LoadedScene::load(&p)?);
+        }
+        let mut subjects = Vec::new();
+        for s in &study.subjects {
+            let p = relative_to(path, s);
+            let text = read_text(&p, "subject")?;
+            fingerprint.extend(text.bytes());
+            subjects.push(
+                SubjectProfile::from_toml_str(&text)
+                    .map_err(|e| FileError::invalid("subject", &p, e))?,
+            );
+        }
+        // Every recogniser runs in every mode, so every study needs the HMM's model.
+        let Some(m) = &study.model else {
+            return Err(FileError::invalid(
+                "study",
+                path,
+                "it names no model: give `model = \"...\"` (train one with `intent-teleop train`)",
+            ));
+        };
+        let p = relative_to(path, m);
+        let text = read_text(&p, "model")?;
+        fingerprint.extend(text.bytes());
+        let models = scenes
+            .iter()
+            .map(|s| {
+                ModelBank::from_json_str_for_scene(&text, &s.scene).map_err(|e| {
+                    FileError::invalid("model", &p, ModelMismatch(s.scene.name.clone(), e))
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Self::new(study, path, scenes, subjects, models, fnv1a64(&fingerprint))
+            .map_err(|e| FileError::invalid("study", path, e))
+    }
+
+    /// A study from parts already loaded: `models` holds one bank per scene.
+    pub fn new(
+        study: Study,
+        path: &Path,
+        scenes: Vec<LoadedScene>,
+        subjects: Vec<SubjectProfile>,
+        models: Vec<ModelBank>,
+        hash: u64,
+    ) -> Result<Self, TrialError> {
+        if models.len() != scenes.len() {
+            return Err(TrialError::ModelCount {
+                scenes: scenes.len(),
+                models: models.len(),
+            });
+        }
+        let features = scenes
+            .iter()
+            .zip(&models)
+            .map(|(s, m)| FeatureExtractor::new(*m.features(), &s.targets))
+            .collect::<Result<Vec<_>, _>>()?;
+        let loaded = Self {
+            study,
+            path: path.to_path_buf(),
+            scenes,
+            subjects,
+            models,
+            features,
+            hash,
+        };
+        loaded.study.plan(&loaded.target_labels())?;
+        Ok(loaded)
+    }
+
+    /// Every scene's target labels, in order.
+    pub fn target_labels(&self) -> Vec<Vec<String>> {
+        self.scenes
+            .iter()
+            .map(|s| s.targets.iter().map(|t| t.label.clone()).collect())
+            .collect()
+    }
+
+    /// The study's trials, in id order.
+    pub fn plan(&self) -> Vec<TrialSpec> {
+        // Checked when the study was loaded.
+        self.study.plan(&self.target_labels()).unwrap_or_default()
+    }
+
+    /// What the trial `spec` is, for its records.
+    pub fn labels(&self, spec: &TrialSpec) -> TrialLabels {
+        let subject = self.subjects.get(spec.subject);
+        TrialLabels {
+            trial_id: spec.id,
+            subject: subject.map_or(String::new(), |s| s.id.clone()),
+            skill: subject.map_or("", |s| s.skill.name()).to_string(),
+            target: spec.target.clone(),
+            mode: spec.mode,
+            repetition: spec.repetition,
+            seed: spec.seed,
+        }
+    }
+
+    /// Everything the trials of scene `scene` share.
+    pub fn setup(&self, scene: usize) -> Result<TrialSetup<'_>, TrialError> {
+        let (Some(s), Some(features)) = (self.scenes.get(scene), self.features.get(scene)) else {
+            return Err(TrialError::NoScene(scene));
+        };
+        Ok(TrialSetup {
+            scene: &s.scene,
+            urdf: &s.urdf_text,
+            chain: &s.chain,
+            targets: &s.targets,
+            features,
+            teleop: self.study.teleop,
+            physics: self.study.physics,
+            task: self.study.task,
+        })
+    }
+
+    /// Runs the trial `spec` with its synthetic subject; the observer receives every tick.
+    pub fn run_trial(
+        &self,
+        spec: &TrialSpec,
+        observer: &mut dyn TrialObserver,
+    ) -> Result<TrialRecord, TrialError> {
+        self.run_trial_in(&self.setup(spec.scene)?, spec, observer)
+    }
+
+    /// [`LoadedStudy::run_trial`] in a setup of the trial's scene changed from
+    /// [`LoadedStudy::setup`]'s (another task criterion, say).
+    pub fn run_trial_in(
+        &self,
+        setup: &TrialSetup,
+        spec: &TrialSpec,
+        observer: &mut dyn TrialObserver,
+    ) -> Result<TrialRecord, TrialError> {
+        let subject = self
+            .subjects
+            .get(spec.subject)
+            .ok_or(TrialError::NoSubject(spec.subject))?;
+        let teleop = &self.study.teleop;
+        let mapping = FrameMapping::new(teleop.frame)
+            .with_scale(teleop.translation_scale, teleop.rotation_scale);
+        let mut operator = SyntheticOperator::new(subject, &mapping, &teleop.omni, spec.seed)?;
+        self.run_input_in(setup, spec, &self.labels(spec), &mut operator, observer)
+    }
+
+    /// Runs the trial `spec` with any source of master motion (a recording, say) in the
+    /// subject's place, under `labels`.
+    pub fn run_input(
+        &self,
+        spec: &TrialSpec,
+        labels: &TrialLabels,
+        input: &mut dyn InputSource,
+        observer: &mut dyn TrialObserver,
+    ) -> Result<TrialRecord, TrialError> {
+        self.run_input_in(&self.setup(spec.scene)?, spec, labels, input, observer)
+    }
+
+    fn run_input_in(
+        &self,
+        setup: &TrialSetup,
+        spec: &TrialSpec,
+        labels: &TrialLabels,
+        input: &mut dyn InputSource,
+        observer: &mut dyn TrialObserver,
+    ) -> Result<TrialRecord, TrialError> {
+        let bank = self
+            .models
+            .get(spec.scene)
+            .ok_or(TrialError::NoScene(spec.scene))?;
+        let mut recognizers = build_recognizers(bank, setup.scene)?;
+        run_trial(setup, labels, input, &mut recognizers, observer)
+    }
+}
+
+/// A model that does not fit a scene.
+#[derive(Debug, thiserror::Error)]
+#[error("it does not fit the scene `{0}`")]
+struct ModelMismatch(String, #[source] crate::intent::IntentError);
