@@ -174,46 +174,8 @@ pub mod closed_loop;
 pub mod ros2;
 
 /// A scene with one cylinder (grasps top, side-60, side0, side+60) and one sphere (top, side),
-/// in that order; the arm URDF path is not read.
-pub const CYLINDER_SPHERE_SCENE: &str = r#"
-name = "cylinder-sphere"
-description = "one cylinder with four grasps, one sphere with two"
-
-[arm]
-urdf = "robots/wmra7.urdf"
-base_link = "base_link"
-tip_link = "tool"
-home_deg = [184.2, 40.0, 62.8, -95.1, -0.5, 61.5, -18.7]
-mount = { xyz = [0.0, 0.0, 0.95], rpy_deg = [0.0, 0.0, 0.0] }
-
-[table]
-centre = [0.658, 0.469]
-height = 0.601
-size = [0.453, 0.616, 0.04]
-
-[grasps]
-standoff_m = 0.04
-cylinder_side_deg = [-60.0, 0.0, 60.0]
-side_tilt_deg = 30.0
-box_faces = ["front", "right"]
-
-[[objects]]
-id = "C1"
-shape = "cylinder"
-radius = 0.035
-height = 0.14
-position = [0.582, 0.311]
-yaw_deg = -17.8
-mass = 0.30
-
-[[objects]]
-id = "B1"
-shape = "sphere"
-radius = 0.045
-position = [0.582, 0.438]
-yaw_deg = -27.8
-mass = 0.25
-"#;
+/// in that order (`tests/fixtures/scenes/cylinder-sphere.toml`).
+pub const CYLINDER_SPHERE_SCENE: &str = include_str!("../fixtures/scenes/cylinder-sphere.toml");
 
 /// The cylinder-and-sphere scene.
 pub fn cylinder_sphere_scene() -> intent_teleop::scene::Scene {

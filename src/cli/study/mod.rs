@@ -1,0 +1,149 @@
+//! `plan`, `run`, `merge`, `trial`, `replay`, `train`: studies from the command line, one
+//! file per command; what they share is here.
+//!
+//! A run writes into `results/<study>/.partial/` one pair of chunk files (ticks and trials) per
+//! chunk of trials, each renamed into place when complete; when every chunk is done they are
+//! joined into `trials.csv` and `ticks.csv` and `manifest.json` is written last. An interrupted
+//! run leaves only `.partial/`, which `--resume` continues (refusing if the study changed).
+
+mod merge;
+mod plan;
+mod replay;
+mod run;
+mod train;
+mod trial;
+
+pub use merge::{merge, MergeArgs};
+pub use plan::{plan, PlanArgs};
+pub use replay::{replay, ReplayArgs};
+pub use run::{run, run_study_into, RunArgs};
+pub use train::{train, train_model, TrainArgs};
+pub use trial::{trial, TrialArgs};
+
+use std::io::Write;
+use std::path::Path;
+
+use anyhow::{bail, Context};
+use intent_teleop::intent::ModelBank;
+use intent_teleop::operator::SubjectProfile;
+use intent_teleop::study::{
+    read_text, tick_header, CsvObserver, LoadedScene, LoadedStudy, Mode, Shard, Study, TrialSpec,
+    TRIAL_HEADER,
+};
+
+use super::output::write_atomic;
+
+/// Reads a subject file.
+pub fn load_subject(path: &Path) -> anyhow::Result<SubjectProfile> {
+    let text = read_text(path, "subject")?;
+    SubjectProfile::from_toml_str(&text)
+        .with_context(|| format!("in the subject {}", path.display()))
+}
+
+/// Reads a model file and checks it against a scene.
+pub fn load_model(path: &Path, scene: &LoadedScene) -> anyhow::Result<ModelBank> {
+    let text = read_text(path, "model")?;
+    ModelBank::from_json_str_for_scene(&text, &scene.scene).with_context(|| {
+        format!(
+            "the model {} does not fit the scene `{}`",
+            path.display(),
+            scene.scene.name
+        )
+    })
+}
+
+pub fn load_study(path: &Path) -> anyhow::Result<LoadedStudy> {
+    Ok(LoadedStudy::load(path)?)
+}
+
+/// Runs one trial; returns its tick rows and its trial row as CSV bytes.
+fn run_one(loaded: &LoadedStudy, spec: &TrialSpec) -> anyhow::Result<(Vec<u8>, Vec<u8>)> {
+    let mut obs = CsvObserver {
+        ticks: Vec::new(),
+        trials: Vec::new(),
+    };
+    loaded.run_trial(spec, &mut obs).with_context(|| {
+        let subject = loaded
+            .subjects
+            .get(spec.subject)
+            .map_or("?", |s| s.id.as_str());
+        format!(
+            "trial {} ({} / {} / {})",
+            spec.id, subject, spec.target, spec.mode
+        )
+    })?;
+    Ok((obs.ticks, obs.trials))
+}
+
+fn parse_shard(arg: Option<&str>) -> anyhow::Result<Shard> {
+    if let Some(s) = arg {
+        return s.parse::<Shard>().context("--shard");
+    }
+    // A Slurm job array gives the shard through its environment.
+    match (
+        std::env::var("SLURM_ARRAY_TASK_ID"),
+        std::env::var("SLURM_ARRAY_TASK_COUNT"),
+    ) {
+        (Ok(i), Ok(n)) => format!("{i}/{n}")
+            .parse::<Shard>()
+            .context("SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT"),
+        _ => Ok(Shard::ALL),
+    }
+}
+
+fn parse_mode(text: &str) -> anyhow::Result<Mode> {
+    text.parse()
+        .map_err(|e: String| anyhow::anyhow!(e))
+        .context("--mode")
+}
+
+/// Refuses a `--target` the scene does not have, naming those it has.
+fn check_target(scene: &LoadedScene, path: &Path, label: &str) -> anyhow::Result<()> {
+    if !scene.targets.iter().any(|t| t.label == label) {
+        let all: Vec<&str> = scene.targets.iter().map(|t| t.label.as_str()).collect();
+        bail!(
+            "--target {label}: the scene {} has {}",
+            path.display(),
+            all.join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// Writes one trial's rows under headers into `dir` and prints its summary.
+fn write_single(dir: &Path, n_joints: usize, ticks: &[u8], trial: &[u8]) -> anyhow::Result<()> {
+    write_atomic(&dir.join("ticks.csv"), |w| {
+        writeln!(w, "{}", tick_header(n_joints))?;
+        Ok(w.write_all(ticks)?)
+    })?;
+    write_atomic(&dir.join("trials.csv"), |w| {
+        writeln!(w, "{TRIAL_HEADER}")?;
+        Ok(w.write_all(trial)?)
+    })?;
+    let row = String::from_utf8_lossy(trial);
+    let mut out = std::io::stdout().lock();
+    for (k, v) in TRIAL_HEADER.split(',').zip(row.trim_end().split(',')) {
+        writeln!(out, "{k:>32}  {v}")?;
+    }
+    writeln!(out, "\nticks and trial: {}", dir.display())?;
+    Ok(())
+}
+
+/// A one-trial study with default settings, for `trial` and `replay`.
+fn single_study(
+    scene: &Path,
+    subject: &Path,
+    model: &Path,
+    target: &str,
+    mode: Mode,
+    seed: u64,
+) -> anyhow::Result<Study> {
+    let text = format!(
+        "name = \"trial\"\nseed = {seed}\nscenes = [{:?}]\nsubjects = [{:?}]\ntargets = [{target:?}]\nmodes = [{:?}]\nmodel = {:?}\n",
+        scene.display().to_string(),
+        subject.display().to_string(),
+        mode.name(),
+        model.display().to_string()
+    );
+    Ok(Study::from_toml_str(&text)?)
+}

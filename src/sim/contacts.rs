@@ -1,0 +1,106 @@
+//! What the arm touches: contacts read after a step, and intersections of the arm at rest.
+
+use rapier3d::prelude::*;
+
+use super::*;
+
+/// What touched what during the last step.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ContactReport {
+    /// The arm or gripper touches at least one object.
+    pub arm_object: bool,
+    /// The arm or gripper touches the table.
+    pub arm_table: bool,
+    /// Which objects the arm touches (indices into the scene's objects).
+    pub objects_touched: Vec<usize>,
+}
+
+/// Two shapes closer than this count as touching, m (contact reports, contact ticks).
+pub const TOUCH_DISTANCE_M: f32 = 1e-3;
+
+/// The collision group of the arm's colliders. The arm's self-contacts are off, so a pair of
+/// two of its colliders is dropped by the narrow phase every step; outside the group's filter,
+/// the broad phase never makes such a pair.
+pub(super) const ARM_GROUP: Group = Group::GROUP_1;
+
+impl SimWorld {
+    pub(super) fn update_contacts(&mut self) {
+        let mut report = ContactReport::default();
+        for pair in self.world.narrow_phase.contact_pairs() {
+            // Rapier keeps speculative contact points a little apart (within its prediction
+            // distance, which grows with speed); only points within TOUCH_DISTANCE_M count.
+            let touching = pair.has_any_active_contact()
+                && pair
+                    .manifolds()
+                    .iter()
+                    .any(|m| m.points.iter().any(|p| p.dist <= TOUCH_DISTANCE_M));
+            if !touching {
+                continue;
+            }
+            let (a, b) = (pair.collider1, pair.collider2);
+            let arm_a = self.arm_colliders.contains(&a);
+            let arm_b = self.arm_colliders.contains(&b);
+            if arm_a == arm_b {
+                continue;
+            }
+            let other = if arm_a { b } else { a };
+            if other == self.table_collider {
+                report.arm_table = true;
+            } else if let Some(&(_, i)) = self.object_colliders.iter().find(|(c, _)| *c == other) {
+                report.arm_object = true;
+                if !report.objects_touched.contains(&i) {
+                    report.objects_touched.push(i);
+                }
+            }
+        }
+        report.objects_touched.sort_unstable();
+        self.contacts = report;
+    }
+
+    /// The contacts of the last step.
+    pub fn contacts(&self) -> &ContactReport {
+        &self.contacts
+    }
+
+    /// Whether the arm (links and gripper) at its current pose intersects the table or an
+    /// object, by exact shape queries; returns what it touches.
+    pub fn arm_intersections(&self) -> ContactReport {
+        let mut report = ContactReport::default();
+        let colliders = &self.world.colliders;
+        let bodies = &self.world.bodies;
+        let world_pose = |h: ColliderHandle| -> Option<(rapier3d::math::Pose, &dyn rapier3d::parry::shape::Shape)> {
+            let c = colliders.get(h)?;
+            let parent = c.parent().and_then(|p| bodies.get(p))?;
+            let local = c.position_wrt_parent().copied().unwrap_or(rapier3d::math::Pose::IDENTITY);
+            Some((*parent.position() * local, c.shape()))
+        };
+        let table = world_pose(self.table_collider);
+        for &arm in &self.arm_colliders {
+            let Some((pa, sa)) = world_pose(arm) else {
+                continue;
+            };
+            if let Some((pt, st)) = table {
+                if rapier3d::parry::query::intersection_test(&pa, sa, &pt, st)
+                    .is_ok_and(|r| r.intersecting)
+                {
+                    report.arm_table = true;
+                }
+            }
+            for &(oc, i) in &self.object_colliders {
+                let Some((po, so)) = world_pose(oc) else {
+                    continue;
+                };
+                if rapier3d::parry::query::intersection_test(&pa, sa, &po, so)
+                    .is_ok_and(|r| r.intersecting)
+                {
+                    report.arm_object = true;
+                    if !report.objects_touched.contains(&i) {
+                        report.objects_touched.push(i);
+                    }
+                }
+            }
+        }
+        report.objects_touched.sort_unstable();
+        report
+    }
+}
