@@ -159,3 +159,79 @@ fn urdf_command_prints_the_shipped_file() {
         std::fs::read_to_string(common::path("scenes/robots/wmra7.urdf")).unwrap()
     );
 }
+
+/// The modified-DH (Craig) forward kinematics of the fixture's table, computed here: every
+/// frame's pose in the base frame, `T(i-1, i) = RotX(alpha) TransX(a) RotZ(q) TransZ(d)`.
+fn mdh_frames(fx: &serde_json::Value, q: &[f64]) -> Vec<nalgebra::Matrix4<f64>> {
+    let (alpha, a, d) = (
+        common::f64s(&fx["alpha_rad"]),
+        common::f64s(&fx["a_m"]),
+        common::f64s(&fx["d_m"]),
+    );
+    let mut t = nalgebra::Matrix4::identity();
+    let mut frames = Vec::new();
+    for i in 0..q.len() {
+        let (sa, ca) = alpha[i].sin_cos();
+        let (st, ct) = q[i].sin_cos();
+        #[rustfmt::skip]
+        let link = nalgebra::Matrix4::new(
+            ct, -st, 0.0, a[i],
+            st * ca, ct * ca, -sa, -sa * d[i],
+            st * sa, ct * sa, ca, ca * d[i],
+            0.0, 0.0, 0.0, 1.0,
+        );
+        t *= link;
+        frames.push(t);
+    }
+    frames
+}
+
+#[test]
+fn joint_values_may_start_with_a_minus() {
+    let (code, stdout, stderr) = kin(&["jacobian", "--dh", "--q", "-0.1,0.2,0,1.2,0,0.5,0"]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let matrix = |key: &str| -> Vec<Vec<f64>> {
+        v[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(common::f64s)
+            .collect()
+    };
+
+    // The same numbers by hand: the tool pose, then each revolute joint's column
+    // [z_i x (p_tool - p_i); z_i] in the base frame, and rotated into the tool frame.
+    let fx = common::json("tests/fixtures/kinematics/wmra7_mdh.json");
+    let frames = mdh_frames(&fx, &[-0.1, 0.2, 0.0, 1.2, 0.0, 0.5, 0.0]);
+    let tool = frames[frames.len() - 1];
+    let p_tool = tool.fixed_view::<3, 1>(0, 3).into_owned();
+    let r_tool = tool.fixed_view::<3, 3>(0, 0).into_owned();
+    let mut j0 = vec![vec![0.0; frames.len()]; 6];
+    let mut je = vec![vec![0.0; frames.len()]; 6];
+    for (i, f) in frames.iter().enumerate() {
+        let z = f.fixed_view::<3, 1>(0, 2).into_owned();
+        let p = f.fixed_view::<3, 1>(0, 3).into_owned();
+        let lin = z.cross(&(p_tool - p));
+        let (lin_e, z_e) = (r_tool.transpose() * lin, r_tool.transpose() * z);
+        for k in 0..3 {
+            j0[k][i] = lin[k];
+            j0[k + 3][i] = z[k];
+            je[k][i] = lin_e[k];
+            je[k + 3][i] = z_e[k];
+        }
+    }
+    let t: Vec<Vec<f64>> = (0..4)
+        .map(|r| (0..4).map(|c| tool[(r, c)]).collect())
+        .collect();
+    for (key, want) in [("T", t), ("J0", j0), ("Je", je)] {
+        let got = matrix(key);
+        assert_eq!(got.len(), want.len(), "{key} rows");
+        for (gr, wr) in got.iter().zip(&want) {
+            assert_eq!(gr.len(), wr.len(), "{key} columns");
+            for (g, w) in gr.iter().zip(wr) {
+                assert!((g - w).abs() < 1e-12, "{key}: {g} vs {w}");
+            }
+        }
+    }
+}

@@ -16,10 +16,15 @@ pub struct BenchArgs {
     #[arg(long)]
     json: bool,
     /// Time spent on each hot path, seconds.
-    #[arg(long, default_value_t = 1.0, value_name = "S")]
+    #[arg(
+        long,
+        default_value_t = 1.0,
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
     seconds: f64,
     /// Seed of the benchmark inputs.
-    #[arg(long, default_value_t = 7)]
+    #[arg(long, default_value_t = 7, allow_negative_numbers = true)]
     seed: u64,
     /// Only the hot paths whose names contain this (e.g. `tick`, `study`).
     #[arg(long, value_name = "TEXT")]

@@ -27,7 +27,7 @@ pub struct DemoArgs {
     #[arg(long, default_value = "studies/demo.toml", value_name = "FILE")]
     study: PathBuf,
     /// Worker threads (default: all cores).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     threads: Option<usize>,
 }
 

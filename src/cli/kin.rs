@@ -49,7 +49,7 @@ pub struct ChainArgs {
         long,
         value_name = "Q1,Q2,...",
         value_delimiter = ',',
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         required = true
     )]
     q: Vec<f64>,

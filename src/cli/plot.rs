@@ -37,10 +37,15 @@ pub struct PlotArgs {
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// The trial whose recognition timeline (and subject and target's tool paths) to draw.
-    #[arg(long, value_name = "ID")]
+    #[arg(long, value_name = "ID", allow_negative_numbers = true)]
     trial: Option<u64>,
     /// Bins of normalised time in the accuracy figure.
-    #[arg(long, default_value_t = 20, value_name = "N")]
+    #[arg(
+        long,
+        default_value_t = 20,
+        value_name = "N",
+        allow_negative_numbers = true
+    )]
     bins: usize,
 }
 

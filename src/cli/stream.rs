@@ -82,7 +82,7 @@ pub struct InputArgs {
     #[arg(long, value_name = "LINK", requires = "urdf")]
     tip: Option<String>,
     /// The sample rate of the USF increment text, which has no timestamps, Hz [default: 100].
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     rate: Option<f64>,
     /// Refuse a cut last line (or a cut MCAP file) instead of skipping it with a warning.
     #[arg(long)]
