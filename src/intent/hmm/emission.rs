@@ -1,0 +1,110 @@
+//! The emission-model traits and the checks every observation goes through.
+
+use super::{HmmError, ObservationError};
+
+/// An emission model: the log-likelihood `ln p(x | z = state)` of one observation per state.
+///
+/// The observation type is unsized so that vectors can be passed as `&[f64]`. A model whose
+/// observations are independent per dimension should also implement [`PerDimension`] and read a
+/// NaN dimension as missing (contributing 0).
+pub trait Emission {
+    /// One observation (`usize` for a symbol, `[f64]` for a vector).
+    type Obs: ?Sized;
+
+    /// The number of hidden states the model describes.
+    fn n_states(&self) -> usize;
+
+    /// `ln p(obs | state)`: a log-probability or log-density, `-inf` where it is zero. Never NaN
+    /// for an observation that [`Emission::check_observation`] accepts; for an unknown state it
+    /// returns `-inf` (never panics).
+    fn log_likelihood(&self, state: usize, obs: &Self::Obs) -> f64;
+
+    /// Checks that an observation fits the model (a symbol in range, a vector of the right length
+    /// with values in the support). The algorithms call this before using an observation.
+    fn check_observation(&self, obs: &Self::Obs) -> Result<(), ObservationError> {
+        let _ = obs;
+        Ok(())
+    }
+
+    /// The parameter's name for error messages (`emissionprob`, `rates`).
+    fn parameter_name(&self) -> &'static str {
+        "emission"
+    }
+}
+
+/// An emission model that is a product of independent one-dimensional densities.
+///
+/// A missing dimension (NaN in the observation, or `false` in an explicit mask) contributes
+/// `ln 1 = 0`: the observation is scored as if that dimension were not in the model.
+pub trait PerDimension {
+    /// The number of dimensions of an observation.
+    fn n_dims(&self) -> usize;
+
+    /// The support `[lower, upper]` of every dimension's density.
+    fn support(&self) -> (f64, f64);
+
+    /// `ln p_d(x | state)` of dimension `dim`; `-inf` outside the support or for an unknown state
+    /// or dimension.
+    fn log_density(&self, state: usize, dim: usize, x: f64) -> f64;
+
+    /// `sum_d ln p_d(x_d | state)` over the dimensions that are present: `present[d]` is true
+    /// and `values[d]` is not NaN. Entries beyond the shorter of the two slices are ignored.
+    fn log_likelihood_masked(&self, state: usize, values: &[f64], present: &[bool]) -> f64 {
+        let mut sum = 0.0;
+        for (d, (&x, &p)) in values.iter().zip(present).enumerate() {
+            if p && !x.is_nan() {
+                sum += self.log_density(state, d, x);
+            }
+        }
+        sum
+    }
+}
+
+pub(super) fn per_dimension_log_likelihood<P: PerDimension + ?Sized>(
+    p: &P,
+    state: usize,
+    obs: &[f64],
+) -> f64 {
+    let mut sum = 0.0;
+    for (d, &x) in obs.iter().enumerate() {
+        if !x.is_nan() {
+            sum += p.log_density(state, d, x);
+        }
+    }
+    sum
+}
+
+pub(super) fn check_per_dimension<P: PerDimension + ?Sized>(
+    p: &P,
+    obs: &[f64],
+) -> Result<(), ObservationError> {
+    if obs.len() != p.n_dims() {
+        return Err(ObservationError::Length {
+            expected: p.n_dims(),
+            got: obs.len(),
+        });
+    }
+    let (lower, upper) = p.support();
+    for (dim, &value) in obs.iter().enumerate() {
+        if value.is_nan() {
+            continue;
+        }
+        if !(value.is_finite() && value >= lower && value <= upper) {
+            return Err(ObservationError::OutOfSupport {
+                dim,
+                value,
+                lower,
+                upper,
+            });
+        }
+    }
+    Ok(())
+}
+
+pub(super) fn check_log_likelihood(t: usize, state: usize, value: f64) -> Result<(), HmmError> {
+    if value.is_nan() || value == f64::INFINITY {
+        Err(HmmError::InvalidLogLikelihood { t, state, value })
+    } else {
+        Ok(())
+    }
+}
