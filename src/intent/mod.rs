@@ -25,10 +25,10 @@ pub mod train;
 pub use error::IntentError;
 pub use features::{Cosines, FeatureConfig, FeatureExtractor, FeatureMap};
 pub use hmm::{
-    baum_welch, truncated_exponential_log_normaliser, BaumWelchConfig, BaumWelchFit, Categorical,
-    Emission, Evaluation, Exponential, Hmm, HmmError, Location, Memory, ObservationError,
-    OnlineForward, OnlineViterbi, PerDimension, TruncatedExponential, ViterbiPath,
-    ROW_SUM_TOLERANCE,
+    baum_welch, fill_log_emissions, truncated_exponential_log_normaliser, BaumWelchConfig,
+    BaumWelchFit, Categorical, Emission, Evaluation, Exponential, Hmm, HmmError, Location, Memory,
+    ObservationError, OnlineForward, OnlineViterbi, PerDimension, TruncatedExponential,
+    ViterbiPath, ROW_SUM_TOLERANCE,
 };
 pub use model::{ModelBank, ModelFile, ShapeModel, ShapeModelFile, MODEL_FORMAT_VERSION};
 pub use recognizer::{

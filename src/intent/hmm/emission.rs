@@ -1,4 +1,5 @@
-//! The emission-model traits and the checks every observation goes through.
+//! The emission-model traits, the checks every observation goes through, and the fill of one
+//! observation's per-state log-emissions.
 
 use super::{HmmError, ObservationError};
 
@@ -106,5 +107,48 @@ pub(super) fn check_log_likelihood(t: usize, state: usize, value: f64) -> Result
         Err(HmmError::InvalidLogLikelihood { t, state, value })
     } else {
         Ok(())
+    }
+}
+
+/// Checks observation `t` against `emission` and writes its log-emissions `ln p(obs | s)`, one
+/// per state, into `out` (state `s` in `out[s]`; `out` holds one slot per state of the model).
+///
+/// This is what every algorithm does with an observation before using it: the batch ones for
+/// each observation of a sequence, the online ones for each update. Errors:
+/// [`HmmError::Observation`] (at index `t`) if the model refuses the observation
+/// ([`Emission::check_observation`]), [`HmmError::InvalidLogLikelihood`] if a state's
+/// log-likelihood is NaN or `+inf`. After an error `out` may be partly written.
+pub fn fill_log_emissions<E: Emission + ?Sized>(
+    emission: &E,
+    t: usize,
+    obs: &E::Obs,
+    out: &mut [f64],
+) -> Result<(), HmmError> {
+    emission
+        .check_observation(obs)
+        .map_err(|error| HmmError::Observation { t, error })?;
+    for (s, slot) in out.iter_mut().enumerate() {
+        let v = emission.log_likelihood(s, obs);
+        check_log_likelihood(t, s, v)?;
+        *slot = v;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::Categorical;
+    use super::*;
+
+    #[test]
+    fn fills_every_state_and_names_the_observation_it_refuses() {
+        let e = Categorical::new(&[[0.5, 0.5], [0.25, 0.75]]).unwrap();
+        let mut row = [0.0; 2];
+        fill_log_emissions(&e, 3, &1, &mut row).unwrap();
+        assert_eq!(row, [0.5f64.ln(), 0.75f64.ln()]);
+        assert!(matches!(
+            fill_log_emissions(&e, 3, &2, &mut row),
+            Err(HmmError::Observation { t: 3, .. })
+        ));
     }
 }

@@ -35,7 +35,8 @@
 //! # Files
 //! - `error.rs`: [`HmmError`], [`ObservationError`] and [`Location`];
 //! - `params.rs`: the checks of probability rows, matrices and rates, and their flat storage;
-//! - `emission.rs`: the [`Emission`] and [`PerDimension`] traits and the observation checks;
+//! - `emission.rs`: the [`Emission`] and [`PerDimension`] traits and [`fill_log_emissions`],
+//!   the check and log-emission fill of one observation that every algorithm uses;
 //! - `categorical.rs`, `exponential.rs`, `truncated_exponential.rs`: the emission models;
 //! - `model.rs`: [`Hmm`], its parameters and the log-emissions of a whole sequence;
 //! - `recursion.rs`: the per-step forward and Viterbi recursions;
@@ -59,7 +60,7 @@ mod viterbi;
 
 pub use baum_welch::{baum_welch, BaumWelchConfig, BaumWelchFit};
 pub use categorical::Categorical;
-pub use emission::{Emission, PerDimension};
+pub use emission::{fill_log_emissions, Emission, PerDimension};
 pub use error::{HmmError, Location, ObservationError};
 pub use exponential::Exponential;
 pub use forward_backward::Evaluation;

@@ -2,9 +2,8 @@
 
 use std::borrow::Borrow;
 
-use super::emission::check_log_likelihood;
 use super::params::{check_probabilities, flat_index, flatten, rows_of};
-use super::{Emission, HmmError, Location};
+use super::{fill_log_emissions, Emission, HmmError, Location};
 
 /// A hidden Markov model: initial distribution, transition matrix and an emission model.
 #[derive(Debug, Clone, PartialEq)]
@@ -125,17 +124,9 @@ impl<E: Emission> Hmm<E> {
             return Err(HmmError::EmptySequence);
         }
         let k = self.n_states;
-        let mut values = Vec::with_capacity(seq.len().saturating_mul(k));
-        for (t, o) in seq.iter().enumerate() {
-            let obs = o.borrow();
-            self.emission
-                .check_observation(obs)
-                .map_err(|error| HmmError::Observation { t, error })?;
-            for s in 0..k {
-                let v = self.emission.log_likelihood(s, obs);
-                check_log_likelihood(t, s, v)?;
-                values.push(v);
-            }
+        let mut values = vec![0.0; seq.len().saturating_mul(k)];
+        for (t, (o, row)) in seq.iter().zip(values.chunks_exact_mut(k)).enumerate() {
+            fill_log_emissions(&self.emission, t, o.borrow(), row)?;
         }
         Ok(Table { k, values })
     }

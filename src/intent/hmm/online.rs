@@ -3,7 +3,7 @@
 
 use super::emission::check_log_likelihood;
 use super::recursion::{first_argmax, forward_first, forward_next, viterbi_first, viterbi_next};
-use super::{Emission, Hmm, HmmError, Location};
+use super::{fill_log_emissions, Emission, Hmm, HmmError, Location};
 
 /// How much of the past the online forward filter's score remembers.
 ///
@@ -138,30 +138,11 @@ impl OnlineForward {
         self.ring_neg_inf = 0;
     }
 
-    fn check_model<E: Emission>(&self, hmm: &Hmm<E>) -> Result<(), HmmError> {
-        if hmm.n_states() != self.k {
-            return Err(HmmError::StateCount {
-                what: "online filter",
-                expected: self.k,
-                got: hmm.n_states(),
-            });
-        }
-        Ok(())
-    }
-
     /// Adds one observation; returns its predictive log-likelihood `ln P(x_t | x_1..t-1)`
     /// (`-inf` if it is impossible). On an error nothing changes.
     pub fn update<E: Emission>(&mut self, hmm: &Hmm<E>, obs: &E::Obs) -> Result<f64, HmmError> {
-        self.check_model(hmm)?;
-        let t = self.ticks;
-        hmm.emission
-            .check_observation(obs)
-            .map_err(|error| HmmError::Observation { t, error })?;
-        for (s, slot) in self.log_em.iter_mut().enumerate() {
-            let v = hmm.emission.log_likelihood(s, obs);
-            check_log_likelihood(t, s, v)?;
-            *slot = v;
-        }
+        check_states(hmm, self.k, "online filter")?;
+        fill_log_emissions(&hmm.emission, self.ticks, obs, &mut self.log_em)?;
         Ok(self.advance(hmm))
     }
 
@@ -171,19 +152,8 @@ impl OnlineForward {
         hmm: &Hmm<E>,
         log_emissions: &[f64],
     ) -> Result<f64, HmmError> {
-        self.check_model(hmm)?;
-        if log_emissions.len() != self.k {
-            return Err(HmmError::WrongLength {
-                at: Location::field("log_emissions"),
-                what: "entries",
-                expected: self.k,
-                got: log_emissions.len(),
-            });
-        }
-        for (s, &v) in log_emissions.iter().enumerate() {
-            check_log_likelihood(self.ticks, s, v)?;
-        }
-        self.log_em.copy_from_slice(log_emissions);
+        check_states(hmm, self.k, "online filter")?;
+        take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
         Ok(self.advance(hmm))
     }
 
@@ -352,29 +322,10 @@ impl OnlineViterbi {
         self.impossible = false;
     }
 
-    fn check_model<E: Emission>(&self, hmm: &Hmm<E>) -> Result<(), HmmError> {
-        if hmm.n_states() != self.k {
-            return Err(HmmError::StateCount {
-                what: "online Viterbi decoder",
-                expected: self.k,
-                got: hmm.n_states(),
-            });
-        }
-        Ok(())
-    }
-
     /// Adds one observation; returns the current best end state. On an error nothing changes.
     pub fn update<E: Emission>(&mut self, hmm: &Hmm<E>, obs: &E::Obs) -> Result<usize, HmmError> {
-        self.check_model(hmm)?;
-        let t = self.ticks;
-        hmm.emission
-            .check_observation(obs)
-            .map_err(|error| HmmError::Observation { t, error })?;
-        for (s, slot) in self.log_em.iter_mut().enumerate() {
-            let v = hmm.emission.log_likelihood(s, obs);
-            check_log_likelihood(t, s, v)?;
-            *slot = v;
-        }
+        check_states(hmm, self.k, "online Viterbi decoder")?;
+        fill_log_emissions(&hmm.emission, self.ticks, obs, &mut self.log_em)?;
         Ok(self.advance(hmm))
     }
 
@@ -384,19 +335,8 @@ impl OnlineViterbi {
         hmm: &Hmm<E>,
         log_emissions: &[f64],
     ) -> Result<usize, HmmError> {
-        self.check_model(hmm)?;
-        if log_emissions.len() != self.k {
-            return Err(HmmError::WrongLength {
-                at: Location::field("log_emissions"),
-                what: "entries",
-                expected: self.k,
-                got: log_emissions.len(),
-            });
-        }
-        for (s, &v) in log_emissions.iter().enumerate() {
-            check_log_likelihood(self.ticks, s, v)?;
-        }
-        self.log_em.copy_from_slice(log_emissions);
+        check_states(hmm, self.k, "online Viterbi decoder")?;
+        take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
         Ok(self.advance(hmm))
     }
 
@@ -443,4 +383,34 @@ impl OnlineViterbi {
     pub fn ticks(&self) -> usize {
         self.ticks
     }
+}
+
+/// Checks that `hmm` has the `k` states an online `what` was set up for.
+fn check_states<E: Emission>(hmm: &Hmm<E>, k: usize, what: &'static str) -> Result<(), HmmError> {
+    if hmm.n_states() != k {
+        return Err(HmmError::StateCount {
+            what,
+            expected: k,
+            got: hmm.n_states(),
+        });
+    }
+    Ok(())
+}
+
+/// Checks observation `t`'s log-emissions as given (one per state, none NaN or `+inf`) and
+/// copies them into `slots`.
+fn take_log_emissions(t: usize, given: &[f64], slots: &mut [f64]) -> Result<(), HmmError> {
+    if given.len() != slots.len() {
+        return Err(HmmError::WrongLength {
+            at: Location::field("log_emissions"),
+            what: "entries",
+            expected: slots.len(),
+            got: given.len(),
+        });
+    }
+    for (s, &v) in given.iter().enumerate() {
+        check_log_likelihood(t, s, v)?;
+    }
+    slots.copy_from_slice(given);
+    Ok(())
 }
