@@ -5,9 +5,11 @@
 mod file;
 mod footprint;
 mod grasp;
+mod outline;
 
 pub use file::SceneError;
 pub use grasp::{default_grasps, BoxFace, Grasp, GraspSettings};
+pub(crate) use outline::silhouette;
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};

@@ -16,19 +16,33 @@
 //! with them). Text is drawn in DejaVu Sans, bundled and registered once as `sans-serif`; no
 //! system font is ever looked up. Files are written under a temporary name and renamed, so a
 //! figure on disk is always whole.
+//!
+//! Each figure is a struct holding its data and implementing `Figure`, so the same code draws
+//! the SVG and the PNG; its numbers come from [`data`]. The files:
+//! - `data.rs`: the figures' numbers, gathered in one pass over `ticks.csv`;
+//! - `style.rs`: the bundled font, the palette, text sizes and tick labels;
+//! - `layout.rs`: the frame (title, legend, notes), panel captions, axes and interval marks;
+//! - `render.rs`: drawing a figure on a backend and writing it;
+//! - `timeline.rs`, `completion.rs`, `fluctuations.rs`, `accuracy.rs`, `tool_path.rs`: one
+//!   figure each (the objects' outlines in the tool-path figure come from `scene`).
 
+mod accuracy;
+mod completion;
 pub mod data;
-mod draw;
+mod fluctuations;
+mod layout;
+mod render;
+mod style;
+mod timeline;
+mod tool_path;
 
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
-
-use plotters::coord::Shift;
-use plotters::prelude::*;
-
-use crate::study::Mode;
 
 use super::{ReportError, Results, TickRow, TrialRow};
+
+use render::io_error;
+pub(crate) use render::{write_figure, Figure};
+pub use style::{mode_colour, mode_label, register_font, HMM_COLOUR, MAX_PROJECTION_COLOUR};
 
 pub use data::{
     accuracy_curve, completion_summary, default_timeline_trials, fluctuation_summary, thin_path,
@@ -36,49 +50,6 @@ pub use data::{
     CompletionPoint, FluctuationGroup, PathSelection, PathSet, Timeline, ToolPath,
     TrialAccuracyBins,
 };
-
-/// DejaVu Sans (Debian's fonts-dejavu-core; licence in `assets/fonts/LICENSE-DejaVu.txt`).
-static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
-
-/// Registers the bundled font as `sans-serif`, once; later calls return the first outcome.
-pub fn register_font() -> Result<(), ReportError> {
-    static DONE: OnceLock<Result<(), String>> = OnceLock::new();
-    DONE.get_or_init(|| {
-        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
-            .map_err(|_| "the bundled DejaVu Sans font could not be read".to_string())
-    })
-    .clone()
-    .map_err(|message| ReportError::Plot {
-        path: PathBuf::from("assets/fonts/DejaVuSans.ttf"),
-        message,
-    })
-}
-
-/// The colour of a mode, the same in every figure (Okabe-Ito colours, safe for colour-blind
-/// readers): unassisted grey, maximum projection vermilion, HMM blue, oracle bluish green.
-pub fn mode_colour(mode: Mode) -> RGBColor {
-    match mode {
-        Mode::Unassisted => RGBColor(0x6e, 0x6e, 0x6e),
-        Mode::MaxProjection => MAX_PROJECTION_COLOUR,
-        Mode::Hmm => HMM_COLOUR,
-        Mode::Oracle => RGBColor(0x00, 0x9e, 0x73),
-    }
-}
-
-/// The HMM recogniser's colour (that of the `hmm` mode).
-pub const HMM_COLOUR: RGBColor = RGBColor(0x00, 0x72, 0xb2);
-/// The maximum-projection recogniser's colour (that of the `max-projection` mode).
-pub const MAX_PROJECTION_COLOUR: RGBColor = RGBColor(0xd5, 0x5e, 0x00);
-
-/// A mode's name on figures.
-pub fn mode_label(mode: Mode) -> &'static str {
-    match mode {
-        Mode::Unassisted => "unassisted",
-        Mode::MaxProjection => "max-projection assisted",
-        Mode::Hmm => "HMM assisted",
-        Mode::Oracle => "oracle assisted",
-    }
-}
 
 /// What to draw.
 #[derive(Debug, Clone, PartialEq)]
@@ -243,13 +214,13 @@ pub fn plot_all_visiting(
     let mut written: Vec<FigureFiles> = Vec::new();
 
     for timeline in timeline_acc.finish(results)? {
-        let fig = draw::TimelineFigure::new(&timeline);
+        let fig = timeline::TimelineFigure::new(&timeline);
         let name = format!("recognition-trial-{}", timeline.trial.trial_id);
         let files = write_figure(out_dir, &name, &fig, progress)?;
         written.push(FigureFiles::new(name, fig.caption(), fig.notes(), files));
     }
     let completion = completion_summary(results);
-    let fig = draw::CompletionFigure::new(results, &completion);
+    let fig = completion::CompletionFigure::new(results, &completion);
     let files = write_figure(out_dir, "completion-time", &fig, progress)?;
     written.push(FigureFiles::new(
         "completion-time",
@@ -259,7 +230,7 @@ pub fn plot_all_visiting(
     ));
 
     let fluctuations = fluctuation_summary(results);
-    let fig = draw::FluctuationFigure::new(&fluctuations);
+    let fig = fluctuations::FluctuationFigure::new(&fluctuations);
     let files = write_figure(out_dir, "fluctuations", &fig, progress)?;
     written.push(FigureFiles::new(
         "fluctuations",
@@ -270,7 +241,7 @@ pub fn plot_all_visiting(
 
     match accuracy_acc.finish() {
         Ok(curve) => {
-            let fig = draw::AccuracyFigure::new(&curve);
+            let fig = accuracy::AccuracyFigure::new(&curve);
             let files = write_figure(out_dir, "accuracy", &fig, progress)?;
             written.push(FigureFiles::new(
                 "accuracy",
@@ -283,7 +254,7 @@ pub fn plot_all_visiting(
     }
     match path_acc.finish() {
         Ok(paths) => {
-            let fig = draw::PathFigure::new(&paths);
+            let fig = tool_path::PathFigure::new(&paths);
             let files = write_figure(out_dir, "tool-path", &fig, progress)?;
             written.push(FigureFiles::new(
                 "tool-path",
@@ -325,126 +296,4 @@ fn remove_stale_figures(out_dir: &Path) -> Result<(), ReportError> {
         }
     }
     Ok(())
-}
-
-/// A figure that can draw itself on any plotters backend.
-pub(crate) trait Figure {
-    /// Canvas size in pixels (the SVG's too).
-    fn size(&self) -> (u32, u32);
-    /// Draws the whole figure on `root`.
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
-}
-
-fn plot_error(path: &Path, message: impl std::fmt::Display) -> ReportError {
-    ReportError::Plot {
-        path: path.to_path_buf(),
-        message: message.to_string(),
-    }
-}
-
-fn io_error(path: &Path, cause: std::io::Error) -> ReportError {
-    ReportError::Io {
-        path: path.to_path_buf(),
-        cause,
-    }
-}
-
-/// Writes `fig` as `out_dir/name.svg` and `out_dir/name.png`, each under a temporary name
-/// first, and returns the two paths.
-pub(crate) fn write_figure(
-    out_dir: &Path,
-    name: &str,
-    fig: &impl Figure,
-    progress: &mut dyn FnMut(PlotEvent<'_>),
-) -> Result<(PathBuf, PathBuf), ReportError> {
-    register_font()?;
-    let size = fig.size();
-    let svg_path = out_dir.join(format!("{name}.svg"));
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        fig.draw(&root).map_err(|m| plot_error(&svg_path, m))?;
-        root.present().map_err(|e| plot_error(&svg_path, e))?;
-    }
-    let pid = std::process::id();
-    let svg_tmp = out_dir.join(format!(".{name}.{pid}.partial.svg"));
-    let written = std::fs::write(&svg_tmp, svg.as_bytes())
-        .map_err(|e| io_error(&svg_tmp, e))
-        .and_then(|_| std::fs::rename(&svg_tmp, &svg_path).map_err(|e| io_error(&svg_path, e)));
-    if let Err(e) = written {
-        let _ = std::fs::remove_file(&svg_tmp);
-        return Err(e);
-    }
-    progress(PlotEvent::Written(&svg_path));
-
-    let png_path = out_dir.join(format!("{name}.png"));
-    // The bitmap encoder picks the format from the extension, so the temporary name ends in
-    // `.png` too.
-    let png_tmp = out_dir.join(format!(".{name}.{pid}.partial.png"));
-    let drawn = (|| {
-        let root = BitMapBackend::new(&png_tmp, size).into_drawing_area();
-        fig.draw(&root)?;
-        root.present().map_err(|e| e.to_string())
-    })();
-    if let Err(m) = drawn {
-        let _ = std::fs::remove_file(&png_tmp);
-        return Err(plot_error(&png_path, m));
-    }
-    if let Err(e) = std::fs::rename(&png_tmp, &png_path) {
-        let _ = std::fs::remove_file(&png_tmp);
-        return Err(io_error(&png_path, e));
-    }
-    progress(PlotEvent::Written(&png_path));
-    Ok((svg_path, png_path))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Draws `fig` into an RGB buffer.
-    pub(crate) fn rgb(fig: &impl Figure) -> Vec<u8> {
-        register_font().unwrap();
-        let (w, h) = fig.size();
-        let mut buf = vec![0u8; (w * h * 3) as usize];
-        {
-            let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-            fig.draw(&root).unwrap();
-            root.present().unwrap();
-        }
-        buf
-    }
-
-    #[test]
-    fn the_bundled_font_registers_and_draws_text() {
-        struct Hello;
-        impl Figure for Hello {
-            fn size(&self) -> (u32, u32) {
-                (200, 60)
-            }
-            fn draw<DB: DrawingBackend>(
-                &self,
-                root: &DrawingArea<DB, Shift>,
-            ) -> Result<(), String> {
-                root.fill(&WHITE).map_err(|e| e.to_string())?;
-                root.draw(&Text::new("Hello", (10, 10), ("sans-serif", 30)))
-                    .map_err(|e| e.to_string())
-            }
-        }
-        let buf = rgb(&Hello);
-        let dark = buf.chunks(3).filter(|p| p[0] < 128).count();
-        assert!(dark > 100, "only {dark} dark pixels: no text drawn");
-    }
-
-    #[test]
-    fn modes_and_recognisers_have_distinct_colours() {
-        let colours: Vec<RGBColor> = Mode::ALL.iter().map(|m| mode_colour(*m)).collect();
-        for i in 0..colours.len() {
-            for j in i + 1..colours.len() {
-                assert_ne!(colours[i], colours[j]);
-            }
-        }
-        assert_eq!(mode_colour(Mode::Hmm), HMM_COLOUR);
-        assert_ne!(HMM_COLOUR, MAX_PROJECTION_COLOUR);
-    }
 }

@@ -1,0 +1,169 @@
+//! Figure 3: changes of the recognised target per trial, per mode, both recognisers, skilled
+//! and unskilled subjects apart.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::study::Mode;
+
+use super::data::FluctuationGroup;
+use super::layout::{
+    category_labels, frame, mean_with_bar, mesh, nice_max, panel_caption, spread, Glyph, OrText, R,
+};
+use super::style::{HMM_COLOUR, MARGIN, MAX_PROJECTION_COLOUR, MID};
+use super::Figure;
+
+/// Figure 3: recognition fluctuations per mode, both recognisers, per skill level.
+pub(crate) struct FluctuationFigure<'a> {
+    groups: &'a [FluctuationGroup],
+    skills: Vec<String>,
+    modes: Vec<Mode>,
+}
+
+impl<'a> FluctuationFigure<'a> {
+    pub(crate) fn new(groups: &'a [FluctuationGroup]) -> Self {
+        let mut skills: Vec<String> = Vec::new();
+        for g in groups {
+            if !skills.contains(&g.skill) {
+                skills.push(g.skill.clone());
+            }
+        }
+        let modes = Mode::ALL
+            .into_iter()
+            .filter(|m| groups.iter().any(|g| g.mode == *m))
+            .collect();
+        Self {
+            groups,
+            skills,
+            modes,
+        }
+    }
+
+    pub(crate) fn caption(&self) -> String {
+        "Recognition fluctuations (changes of the recognised target per trial) per assistance mode, HMM and maximum projection on the same motion, skilled and unskilled subjects apart: mean with its 95% confidence interval and each trial as a point.".into()
+    }
+
+    pub(crate) fn notes(&self) -> Vec<String> {
+        let single = self.groups.iter().filter(|g| g.hmm.n < 2).count();
+        if single > 0 {
+            vec![format!(
+                "{single} group(s) with a single trial: mean drawn, no interval."
+            )]
+        } else {
+            Vec::new()
+        }
+    }
+
+    fn panel<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        area: &DrawingArea<DB, Shift>,
+        skill: &str,
+        y_max: f64,
+    ) -> R {
+        let groups: Vec<&FluctuationGroup> =
+            self.groups.iter().filter(|g| g.skill == skill).collect();
+        let per_mode = groups.first().map_or(0, |g| g.hmm.n);
+        let same = groups.iter().all(|g| g.hmm.n == per_mode);
+        let caption = if same {
+            format!("{skill} subjects ({per_mode} trials per mode)")
+        } else {
+            format!("{skill} subjects")
+        };
+        let area = panel_caption(area, &caption)?;
+        let nm = self.modes.len();
+        let mut chart = ChartBuilder::on(&area)
+            .margin(MARGIN)
+            .x_label_area_size(80)
+            .y_label_area_size(100)
+            .build_cartesian_2d(-0.5..(nm as f64 - 0.5), 0.0..y_max)
+            .s()?;
+        mesh(
+            &mut chart,
+            "assistance mode",
+            "changes of recognised target per trial",
+            false,
+            true,
+        )?;
+        let labels: Vec<String> = self
+            .modes
+            .iter()
+            .map(|m| match m {
+                Mode::Unassisted => "unassisted".to_string(),
+                Mode::MaxProjection => "max. projection".to_string(),
+                Mode::Hmm => "HMM".to_string(),
+                Mode::Oracle => "oracle".to_string(),
+            })
+            .collect();
+        category_labels(root, &chart, &labels)?;
+        for g in groups {
+            let Some(mi) = self.modes.iter().position(|m| *m == g.mode) else {
+                continue;
+            };
+            for (dx, values, m, col) in [
+                (-0.19, &g.hmm_values, &g.hmm, HMM_COLOUR),
+                (
+                    0.19,
+                    &g.max_projection_values,
+                    &g.max_projection,
+                    MAX_PROJECTION_COLOUR,
+                ),
+            ] {
+                let x0 = mi as f64 + dx;
+                let n = values.len();
+                for (j, v) in values.iter().enumerate() {
+                    let pos = chart.backend_coord(&(x0 - 0.07 + spread(j, n, 0.05), *v));
+                    root.draw(&Circle::new(pos, 5, col.mix(0.7).stroke_width(2)))
+                        .s()?;
+                }
+                mean_with_bar(root, &chart, x0 + 0.05, m, col)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Figure for FluctuationFigure<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1700, 900)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> R {
+        let legend = [
+            (
+                "HMM recogniser: mean, 95% CI".to_string(),
+                Glyph::MeanBar(HMM_COLOUR),
+            ),
+            (
+                "maximum projection: mean, 95% CI".to_string(),
+                Glyph::MeanBar(MAX_PROJECTION_COLOUR),
+            ),
+            ("one trial".to_string(), Glyph::Hollow(MID)),
+        ];
+        let body = frame(
+            root,
+            "Recognition fluctuations per assistance mode",
+            &legend,
+            &self.notes(),
+        )?;
+        let y_max = nice_max(
+            self.groups
+                .iter()
+                .flat_map(|g| {
+                    g.hmm_values
+                        .iter()
+                        .chain(&g.max_projection_values)
+                        .copied()
+                        .chain([g.hmm.high, g.max_projection.high])
+                })
+                .filter(|v| v.is_finite())
+                .fold(0.0, f64::max),
+        );
+        let k = self.skills.len().max(1);
+        let panels = body.split_evenly((1, k));
+        for (panel, skill) in panels.iter().zip(&self.skills) {
+            self.panel(root, panel, skill, y_max)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,263 @@
+//! Figure 1: the recognised target over time in one trial, HMM and maximum projection side by
+//! side, the true target shaded.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
+
+use super::data::{object_of, AnswerRun, Timeline};
+use super::layout::{frame, mesh, panel_caption, Glyph, OrText, R};
+use super::style::{aligned, HMM_COLOUR, MARGIN, MAX_PROJECTION_COLOUR, MID, TICK, TRUTH};
+use super::Figure;
+
+fn changes(n: u32) -> String {
+    if n == 1 {
+        "1 change of answer".into()
+    } else {
+        format!("{n} changes of answer")
+    }
+}
+
+/// Figure 1: the recognised target over time in one trial.
+pub(crate) struct TimelineFigure<'a> {
+    data: &'a Timeline,
+}
+
+impl<'a> TimelineFigure<'a> {
+    pub(crate) fn new(data: &'a Timeline) -> Self {
+        Self { data }
+    }
+
+    fn outcome(&self) -> String {
+        let t = &self.data.trial;
+        if t.success {
+            format!("done in {:.1} s", t.completion_time_s)
+        } else {
+            format!("timed out at {:.0} s", t.completion_time_s)
+        }
+    }
+
+    pub(crate) fn caption(&self) -> String {
+        let t = &self.data.trial;
+        format!(
+            "Recognised target over time in trial {} ({}, {} mode, true target {}, {}): HMM left, maximum projection right; the true target's row is shaded.",
+            t.trial_id, t.subject, t.mode, t.target, self.outcome()
+        )
+    }
+
+    pub(crate) fn notes(&self) -> Vec<String> {
+        let mut notes = Vec::new();
+        for (name, runs) in [
+            ("The HMM", &self.data.hmm),
+            ("Maximum projection", &self.data.max_projection),
+        ] {
+            if runs.is_empty() {
+                notes.push(format!("{name} gave no answer in this trial."));
+            }
+        }
+        notes
+    }
+
+    fn panel<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        area: &DrawingArea<DB, Shift>,
+        caption: &str,
+        runs: &[AnswerRun],
+        colour: RGBColor,
+        y_labels: bool,
+    ) -> R {
+        let d = self.data;
+        let n = d.targets.len();
+        let row = |i: usize| (n - 1 - i) as f64;
+        let end = d.end_s.max(d.trial.completion_time_s).max(1e-3);
+        let area = panel_caption(area, caption)?;
+        let mut chart = ChartBuilder::on(&area)
+            .margin(MARGIN)
+            .x_label_area_size(70)
+            .y_label_area_size(if y_labels { 175 } else { 10 })
+            .build_cartesian_2d(0.0..end, -0.6..(n as f64 - 0.4))
+            .s()?;
+        mesh(
+            &mut chart,
+            "time (s)",
+            if y_labels {
+                "target (object/grasp)"
+            } else {
+                ""
+            },
+            true,
+            false,
+        )?;
+        // The true target's row, and lines between objects.
+        let y = row(d.true_target);
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(0.0, y - 0.45), (end, y + 0.45)],
+                TRUTH.mix(0.55).filled(),
+            )))
+            .s()?;
+        for i in 1..n {
+            if object_of(&d.targets[i]) != object_of(&d.targets[i - 1]) {
+                let y = row(i) + 0.5;
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![(0.0, y), (end, y)],
+                        MID.mix(0.5).stroke_width(1),
+                    )))
+                    .s()?;
+            }
+        }
+        // Jumps between answers, faint, then the answers.
+        chart
+            .draw_series(
+                runs.windows(2)
+                    .filter(|w| w[0].end_s == w[1].start_s)
+                    .map(|w| {
+                        PathElement::new(
+                            vec![
+                                (w[1].start_s, row(w[0].target)),
+                                (w[1].start_s, row(w[1].target)),
+                            ],
+                            colour.mix(0.22).stroke_width(1),
+                        )
+                    }),
+            )
+            .s()?;
+        chart
+            .draw_series(runs.iter().map(|r| {
+                PathElement::new(
+                    vec![
+                        (r.start_s, row(r.target)),
+                        (r.end_s.max(r.start_s + 0.002 * end), row(r.target)),
+                    ],
+                    colour.stroke_width(5),
+                )
+            }))
+            .s()?;
+        if y_labels {
+            for (i, label) in d.targets.iter().enumerate() {
+                let (px, py) = chart.backend_coord(&(0.0, row(i)));
+                root.draw(&Text::new(
+                    label.clone(),
+                    (px - 10, py),
+                    aligned(TICK, HPos::Right, VPos::Center),
+                ))
+                .s()?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Figure for TimelineFigure<'_> {
+    fn size(&self) -> (u32, u32) {
+        let rows = self.data.targets.len().max(8) as u32;
+        (1800, 330 + 34 * rows)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> R {
+        let t = &self.data.trial;
+        let title = format!(
+            "Recognised target, trial {}: {}, {} mode, true target {} ({})",
+            t.trial_id,
+            t.subject,
+            t.mode,
+            t.target,
+            self.outcome()
+        );
+        let legend = [
+            ("HMM answer".to_string(), Glyph::Line(HMM_COLOUR)),
+            (
+                "maximum-projection answer".to_string(),
+                Glyph::Line(MAX_PROJECTION_COLOUR),
+            ),
+            ("true target".to_string(), Glyph::Band(TRUTH)),
+        ];
+        let body = frame(root, &title, &legend, &self.notes())?;
+        let (w, _) = body.dim_in_pixel();
+        let plot_w = (w as i32 - 175 - 10 - 4 * MARGIN as i32) / 2;
+        let (left, right) = body.split_horizontally(175 + 2 * MARGIN as i32 + plot_w);
+        self.panel(
+            root,
+            &left,
+            &format!("HMM ({})", changes(t.hmm_fluctuations)),
+            &self.data.hmm,
+            HMM_COLOUR,
+            true,
+        )?;
+        self.panel(
+            root,
+            &right,
+            &format!(
+                "Maximum projection ({})",
+                changes(t.max_projection_fluctuations)
+            ),
+            &self.data.max_projection,
+            MAX_PROJECTION_COLOUR,
+            false,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::render::testing::{inspect, rgb};
+    use super::*;
+    use crate::report::TrialRow;
+    use crate::study::Mode;
+
+    fn trial() -> TrialRow {
+        TrialRow {
+            trial_id: 7,
+            scene: "default".into(),
+            subject: "s1".into(),
+            skill: "skilled".into(),
+            target: "B1/top".into(),
+            mode: Mode::Hmm,
+            repetition: 0,
+            success: true,
+            completion_time_s: 10.0,
+            master_path_m: 0.0,
+            slave_path_m: 0.0,
+            clutches: 0,
+            hmm_fluctuations: 1,
+            max_projection_fluctuations: 3,
+            hmm_accuracy: 0.5,
+            hmm_object_accuracy: 0.5,
+            max_projection_accuracy: 0.2,
+            max_projection_object_accuracy: 0.2,
+            hmm_time_to_stable_s: 5.0,
+            max_projection_time_to_stable_s: 8.0,
+            final_position_error_m: 0.0,
+            contact_ticks: 0,
+            objects_knocked: 0,
+        }
+    }
+
+    #[test]
+    fn the_timeline_draws_both_recognisers_in_their_colours() {
+        let run = |a: f64, b: f64, t: usize| AnswerRun {
+            start_s: a,
+            end_s: b,
+            target: t,
+        };
+        let data = Timeline {
+            trial: trial(),
+            targets: vec!["C1/top".into(), "B1/top".into(), "B1/side".into()],
+            true_target: 1,
+            hmm: vec![run(0.0, 5.0, 0), run(5.0, 10.0, 1)],
+            max_projection: vec![run(0.0, 2.0, 2), run(2.0, 4.0, 0), run(4.0, 10.0, 1)],
+            end_s: 10.0,
+        };
+        let buf = rgb(&TimelineFigure::new(&data));
+        let (colours, ink, hmm) = inspect(&buf, HMM_COLOUR);
+        assert!(colours > 50, "{colours} colours");
+        assert!(ink > 0.03, "{ink} of the pixels drawn");
+        assert!(hmm, "no pixel in the HMM colour");
+        assert!(
+            inspect(&buf, MAX_PROJECTION_COLOUR).2,
+            "no maximum-projection pixel"
+        );
+    }
+}
