@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use intent_teleop::report::plot::{
-    accuracy_curve, completion_summary, default_timeline_trials, fluctuation_summary, plot_all,
-    timelines, tool_paths, PathSelection, PlotOptions,
+    accuracy_curve, completion_summary, default_timeline_trials, draw_all, fluctuation_summary,
+    is_figure_file, timelines, tool_paths, PathSelection, PlotOptions,
 };
 use intent_teleop::report::stats::MeanInterval;
 use intent_teleop::report::{ReportError, Results};
@@ -298,12 +298,11 @@ fn png_size(bytes: &[u8]) -> (u32, u32) {
 }
 
 #[test]
-fn plot_all_writes_whole_svg_and_png_figures() {
+fn draw_all_draws_every_figure_as_svg_and_png() {
     let dir = fixture("figures");
     let results = Results::load(&dir).unwrap();
-    let out = dir.join("figures");
-    let summary = plot_all(&results, &out, &PlotOptions::default()).unwrap();
-    let names: Vec<&str> = summary.figures.iter().map(|f| f.name.as_str()).collect();
+    let figures = draw_all(&results, &PlotOptions::default()).unwrap();
+    let names: Vec<&str> = figures.drawn().map(|f| f.name.as_str()).collect();
     assert_eq!(
         names,
         vec![
@@ -315,8 +314,14 @@ fn plot_all_writes_whole_svg_and_png_figures() {
             "tool-path"
         ]
     );
-    assert!(summary.skipped.is_empty());
-    let svg = |name: &str| fs::read_to_string(out.join(format!("{name}.svg"))).unwrap();
+    assert_eq!(figures.skipped().count(), 0);
+    let svg = |name: &str| {
+        figures
+            .drawn()
+            .find(|f| f.name == name)
+            .map(|f| f.svg.clone())
+            .unwrap()
+    };
     let timeline = svg("recognition-trial-2");
     for text in [
         "time (s)",
@@ -374,54 +379,45 @@ fn plot_all_writes_whole_svg_and_png_figures() {
     for text in ["x (m)", "y (m)", "z (m)", "start", "C1/top", "from above"] {
         assert!(path.contains(text), "the tool-path figure lacks `{text}`");
     }
-    for f in &summary.figures {
-        let bytes = fs::read(&f.png).unwrap();
-        let (w, h) = png_size(&bytes);
-        assert!(w >= 1000 && h >= 550, "{}: {w}x{h}", f.png.display());
-        // A blank canvas of this size compresses to a few kilobytes.
+    for f in figures.drawn() {
         assert!(
-            bytes.len() > 30_000,
-            "{}: {} bytes",
-            f.png.display(),
-            bytes.len()
+            f.svg.trim_end().ends_with("</svg>"),
+            "{}: a cut SVG",
+            f.name
         );
+        let (w, h) = png_size(&f.png);
+        assert!(w >= 1000 && h >= 550, "{}: {w}x{h}", f.name);
+        // A blank canvas of this size compresses to a few kilobytes.
+        assert!(f.png.len() > 30_000, "{}: {} bytes", f.name, f.png.len());
+        assert!(is_figure_file(&f.svg_file_name()) && is_figure_file(&f.png_file_name()));
     }
-    // No temporary file is left behind.
-    let leftovers: Vec<String> = fs::read_dir(&out)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.contains("partial"))
-        .collect();
-    assert!(leftovers.is_empty(), "{leftovers:?}");
-    assert_eq!(summary.paths().len(), 12);
 }
 
 #[test]
 fn a_chosen_trial_is_drawn_and_an_unknown_one_is_an_error() {
     let dir = fixture("trial");
     let results = Results::load(&dir).unwrap();
-    let out = dir.join("figures");
     let options = PlotOptions {
         trial: Some(5),
         ..PlotOptions::default()
     };
-    let summary = plot_all(&results, &out, &options).unwrap();
-    assert_eq!(summary.figures[0].name, "recognition-trial-5");
-    assert!(out.join("recognition-trial-5.png").exists());
-    let path = fs::read_to_string(out.join("tool-path.svg")).unwrap();
-    assert!(path.contains("s2 towards P1/top"));
+    let figures = draw_all(&results, &options).unwrap();
+    let first = figures.drawn().next().unwrap();
+    assert_eq!(first.name, "recognition-trial-5");
+    assert_eq!(first.png_file_name(), "recognition-trial-5.png");
+    let path = figures.drawn().find(|f| f.name == "tool-path").unwrap();
+    assert!(path.svg.contains("s2 towards P1/top"));
 
     let options = PlotOptions {
         trial: Some(99),
         ..PlotOptions::default()
     };
-    let err = plot_all(&results, &dir.join("none"), &options).unwrap_err();
+    let err = draw_all(&results, &options).unwrap_err();
     let text = err.to_string();
     assert!(
         text.contains("trial 99") && text.contains("trials.csv"),
         "{text}"
     );
-    assert!(!dir.join("none").exists(), "an error left a figures folder");
 }
 
 #[test]
@@ -453,7 +449,7 @@ fn bad_results_name_the_file() {
     let text = fs::read_to_string(dir.join("ticks.csv")).unwrap();
     fs::write(dir.join("ticks.csv"), text.replacen("C1/side", "Z9/top", 1)).unwrap();
     let results = Results::load(&dir).unwrap();
-    let err = plot_all(&results, &dir.join("figures"), &PlotOptions::default()).unwrap_err();
+    let err = draw_all(&results, &PlotOptions::default()).unwrap_err();
     assert!(err.to_string().contains("Z9/top"), "{err}");
 }
 
@@ -462,6 +458,10 @@ fn the_command_prints_each_figure_and_fails_clearly() {
     let exe = env!("CARGO_BIN_EXE_intent-teleop");
     let dir = fixture("cli");
     let out = dir.join("out");
+    // A figure of an earlier run goes; a file of someone else's stays.
+    fs::create_dir_all(&out).unwrap();
+    fs::write(out.join("recognition-trial-999.svg"), "<svg/>").unwrap();
+    fs::write(out.join("notes.txt"), "mine").unwrap();
     let run = Command::new(exe)
         .args([
             "plot",
@@ -488,6 +488,30 @@ fn the_command_prints_each_figure_and_fails_clearly() {
         );
     }
 
+    let mut files: Vec<String> = fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    assert!(!files.iter().any(|n| n.contains("partial")), "{files:?}");
+    assert!(!files.contains(&"recognition-trial-999.svg".to_string()));
+    assert!(files.contains(&"notes.txt".to_string()), "{files:?}");
+    let figures: Vec<&String> = files.iter().filter(|n| is_figure_file(n)).collect();
+    assert_eq!(figures.len(), 12, "{files:?}");
+    for name in figures {
+        assert!(stdout.contains(&out.join(name).display().to_string()));
+        let bytes = fs::read(out.join(name)).unwrap();
+        if name.ends_with(".png") {
+            png_size(&bytes);
+        } else {
+            assert!(String::from_utf8(bytes)
+                .unwrap()
+                .trim_end()
+                .ends_with("</svg>"));
+        }
+    }
+    assert!(stdout.contains("6 figures (12 files)"), "{stdout}");
+
     let missing = dir.join("does-not-exist");
     let run = Command::new(exe)
         .args(["plot", missing.to_str().unwrap()])
@@ -504,6 +528,10 @@ fn the_command_prints_each_figure_and_fails_clearly() {
     assert!(!run.status.success());
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(stderr.contains("trial 1234"), "{stderr}");
+    assert!(
+        !dir.join("figures").exists(),
+        "an error left a figures folder"
+    );
 
     let help = Command::new(exe).args(["plot", "--help"]).output().unwrap();
     let help = String::from_utf8_lossy(&help.stdout);
@@ -521,18 +549,14 @@ fn without_a_layout_the_tool_path_says_the_objects_are_missing() {
     manifest.as_object_mut().unwrap().remove("layout");
     fs::write(dir.join("manifest.json"), manifest.to_string()).unwrap();
     let results = Results::load(&dir).unwrap();
-    let summary = plot_all(&results, &dir.join("figures"), &PlotOptions::default()).unwrap();
-    let path = summary
-        .figures
-        .iter()
-        .find(|f| f.name == "tool-path")
-        .unwrap();
+    let figures = draw_all(&results, &PlotOptions::default()).unwrap();
+    let path = figures.drawn().find(|f| f.name == "tool-path").unwrap();
     assert!(
         path.notes.iter().any(|n| n.contains("no scene layout")),
         "{:?}",
         path.notes
     );
-    let svg = fs::read_to_string(&path.svg).unwrap();
+    let svg = &path.svg;
     assert!(svg.contains("no scene layout"));
     assert!(
         !svg.contains("other targets"),

@@ -112,7 +112,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<ExitCode> {
     writeln!(
         out,
         "  figures/       {} figures, SVG and PNG: recognised target over time, completion time, fluctuations, accuracy, tool path",
-        figures.map_or(0, |f| f.figures.len())
+        figures.map_or(0, |f| f.drawn().count())
     )?;
     writeln!(
         out,

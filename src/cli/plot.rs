@@ -1,13 +1,15 @@
 //! `intent-teleop plot RESULTS`: the study's figures, SVG and PNG, from a results folder.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Args;
-use intent_teleop::report::plot::{plot_all_with, PlotEvent, PlotOptions};
+use intent_teleop::report::plot::{draw_all, is_figure_file, FigureOutcome, Figures, PlotOptions};
 use intent_teleop::report::Results;
+
+use super::output::write_atomic;
 
 /// `plot --help`: what the figures are and which trials they show by default.
 pub const LONG_ABOUT: &str = "Draw the study's figures from a results folder (manifest.json, \
@@ -63,12 +65,14 @@ pub fn run(args: PlotArgs) -> anyhow::Result<ExitCode> {
         trial: args.trial,
         accuracy_bins: args.bins,
     };
+    let figures = draw_all(&results, &options)
+        .with_context(|| format!("drawing the figures of {}", args.results.display()))?;
     let mut stdout = std::io::stdout().lock();
     let mut failed_write: Option<std::io::Error> = None;
-    let summary = plot_all_with(&results, &out, &options, &mut |event| {
+    write_figures(&out, &figures, &mut |event| {
         let line = match event {
-            PlotEvent::Written(path) => writeln!(stdout, "{}", path.display()),
-            PlotEvent::Skipped { figure, reason } => {
+            Written::File(path) => writeln!(stdout, "{}", path.display()),
+            Written::Skipped { figure, reason } => {
                 writeln!(stdout, "skipped {figure}: {reason}")
             }
         };
@@ -76,11 +80,12 @@ pub fn run(args: PlotArgs) -> anyhow::Result<ExitCode> {
             failed_write.get_or_insert(e);
         }
     })
-    .with_context(|| format!("drawing the figures of {}", args.results.display()))?;
+    .with_context(|| format!("writing the figures of {}", args.results.display()))?;
     if let Some(e) = failed_write {
         return Err(e).context("writing to standard output");
     }
-    for f in &summary.figures {
+    let drawn = figures.drawn().count();
+    for f in figures.drawn() {
         for note in &f.notes {
             writeln!(stdout, "note on {}: {note}", f.name)?;
         }
@@ -88,9 +93,68 @@ pub fn run(args: PlotArgs) -> anyhow::Result<ExitCode> {
     writeln!(
         stdout,
         "{} figures ({} files) in {}",
-        summary.figures.len(),
-        summary.paths().len(),
+        drawn,
+        2 * drawn,
         out.display()
     )?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// What [`write_figures`] did, figure by figure.
+#[derive(Debug, Clone, Copy)]
+pub enum Written<'a> {
+    /// A file was written.
+    File(&'a Path),
+    /// A figure was not drawn, and why.
+    Skipped {
+        /// The figure.
+        figure: &'a str,
+        /// Why.
+        reason: &'a str,
+    },
+}
+
+/// Writes every drawn figure into `dir` (created if missing) as `<name>.svg` and
+/// `<name>.png`, each atomically, telling `progress` of every file written and figure skipped,
+/// in order. First it removes the figure files an earlier run wrote there, so that a figure not
+/// drawn this time (another trial, data now missing) cannot pass for one of these results;
+/// other files are left alone.
+pub fn write_figures(
+    dir: &Path,
+    figures: &Figures,
+    progress: &mut dyn FnMut(Written<'_>),
+) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    remove_stale_figures(dir)?;
+    for outcome in &figures.outcomes {
+        match outcome {
+            FigureOutcome::Drawn(f) => {
+                for (name, bytes) in [
+                    (f.svg_file_name(), f.svg.as_bytes()),
+                    (f.png_file_name(), f.png.as_slice()),
+                ] {
+                    let path = dir.join(name);
+                    write_atomic(&path, |w| Ok(w.write_all(bytes)?))?;
+                    progress(Written::File(&path));
+                }
+            }
+            FigureOutcome::Skipped { figure, reason } => {
+                progress(Written::Skipped { figure, reason })
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Removes the figure files in `dir` ([`is_figure_file`]).
+fn remove_stale_figures(dir: &Path) -> anyhow::Result<()> {
+    let entries = std::fs::read_dir(dir).with_context(|| format!("reading {}", dir.display()))?;
+    for entry in entries {
+        let entry = entry.with_context(|| format!("reading {}", dir.display()))?;
+        if is_figure_file(&entry.file_name().to_string_lossy()) {
+            let path = entry.path();
+            std::fs::remove_file(&path).with_context(|| format!("removing {}", path.display()))?;
+        }
+    }
+    Ok(())
 }

@@ -7,10 +7,11 @@ use anyhow::Context;
 use clap::Args;
 use intent_teleop::report::check::{check as run_checks, Baseline, METRICS};
 use intent_teleop::report::markdown::{render, Figure, PhaseCollector, ReportInputs};
-use intent_teleop::report::plot::{plot_all_visiting, PlotOptions, PlotSummary};
+use intent_teleop::report::plot::{draw_all_visiting, Figures, PlotOptions};
 use intent_teleop::report::Results;
 
 use super::output::write_atomic;
+use super::plot::write_figures;
 
 /// `intent-teleop report RESULTS`.
 #[derive(Debug, Args)]
@@ -37,10 +38,10 @@ pub fn report(args: ReportArgs) -> anyhow::Result<ExitCode> {
     if let Some(f) = figures {
         println!(
             "figures: {} in {}",
-            f.figures.len(),
+            f.drawn().count(),
             results.dir.join("figures").display()
         );
-        for (figure, reason) in &f.skipped {
+        for (figure, reason) in f.skipped() {
             println!("  skipped {figure}: {reason}");
         }
     }
@@ -53,50 +54,44 @@ pub fn report(args: ReportArgs) -> anyhow::Result<ExitCode> {
 pub fn figures_and_report(
     results: &Results,
     draw: bool,
-) -> anyhow::Result<(Option<PlotSummary>, PathBuf)> {
-    let (summary, phases) = if draw {
+) -> anyhow::Result<(Option<Figures>, PathBuf)> {
+    let (figures, phases) = if draw {
         let mut phases = PhaseCollector::new(results);
-        let summary = plot_all_visiting(
-            results,
-            &results.dir.join("figures"),
-            &PlotOptions::default(),
-            &mut |_| {},
-            &mut |t, ticks| phases.visit(t, ticks),
-        )
+        let figures = draw_all_visiting(results, &PlotOptions::default(), &mut |t, ticks| {
+            phases.visit(t, ticks)
+        })
         .with_context(|| format!("drawing the figures of {}", results.dir.display()))?;
-        (Some(summary), Some(phases.finish()))
+        write_figures(&results.dir.join("figures"), &figures, &mut |_| {})
+            .with_context(|| format!("writing the figures of {}", results.dir.display()))?;
+        (Some(figures), Some(phases.finish()))
     } else {
         (None, None)
     };
-    let figures = summary
+    let embedded = figures
         .iter()
-        .flat_map(|s| &s.figures)
+        .flat_map(|f| f.drawn())
         .map(|f| Figure {
-            path: format!(
-                "figures/{}",
-                f.png
-                    .file_name()
-                    .map_or_else(|| f.name.clone(), |n| n.to_string_lossy().into_owned())
-            ),
+            path: format!("figures/{}", f.png_file_name()),
             caption: f.caption.clone(),
         })
         .collect();
     let mut inputs = match phases {
-        Some(phases) => ReportInputs::with_phases(results, phases, figures),
-        None => ReportInputs::new(results, figures)
+        Some(phases) => ReportInputs::with_phases(results, phases, embedded),
+        None => ReportInputs::new(results, embedded)
             .with_context(|| format!("reading {}", results.ticks_path().display()))?,
     };
-    inputs.skipped = summary
-        .as_ref()
-        .map(|s| s.skipped.clone())
-        .unwrap_or_default();
+    inputs.skipped = figures
+        .iter()
+        .flat_map(|f| f.skipped())
+        .map(|(figure, reason)| (figure.to_string(), reason.to_string()))
+        .collect();
     let text = render(&inputs)?;
     let out = results.dir.join("report.md");
     write_atomic(&out, |w| {
         w.write_all(text.as_bytes())?;
         Ok(())
     })?;
-    Ok((summary, out))
+    Ok((figures, out))
 }
 
 /// `intent-teleop check RESULTS --baseline FILE`.

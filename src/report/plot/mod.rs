@@ -14,15 +14,15 @@
 //! Every figure uses one palette: a colour per mode ([`mode_colour`]) and a colour per
 //! recogniser ([`HMM_COLOUR`], [`MAX_PROJECTION_COLOUR`], the colours of the modes that assist
 //! with them). Text is drawn in DejaVu Sans, bundled and registered once as `sans-serif`; no
-//! system font is ever looked up. Files are written under a temporary name and renamed, so a
-//! figure on disk is always whole.
+//! system font is ever looked up. Nothing here writes a file: [`draw_all`] returns each
+//! figure's SVG text and PNG bytes, and the binary writes them.
 //!
 //! Each figure is a struct holding its data and implementing `Figure`, so the same code draws
 //! the SVG and the PNG; its numbers come from [`data`]. The files:
 //! - `data.rs`: the figures' numbers, gathered in one pass over `ticks.csv`;
 //! - `style.rs`: the bundled font, the palette, text sizes and tick labels;
 //! - `layout.rs`: the frame (title, legend, notes), panel captions, axes and interval marks;
-//! - `render.rs`: drawing a figure on a backend and writing it;
+//! - `render.rs`: drawing a figure as an SVG document and as PNG bytes;
 //! - `timeline.rs`, `completion.rs`, `fluctuations.rs`, `accuracy.rs`, `tool_path.rs`: one
 //!   figure each (the objects' outlines in the tool-path figure come from `scene`).
 
@@ -36,12 +36,9 @@ mod style;
 mod timeline;
 mod tool_path;
 
-use std::path::{Path, PathBuf};
-
 use super::{ReportError, Results, TickRow, TrialRow};
 
-use render::io_error;
-pub(crate) use render::{write_figure, Figure};
+pub(crate) use render::Figure;
 pub use style::{mode_colour, mode_label, register_font, HMM_COLOUR, MAX_PROJECTION_COLOUR};
 
 pub use data::{
@@ -71,100 +68,112 @@ impl Default for PlotOptions {
     }
 }
 
-/// One figure as written.
+/// One figure, drawn: its SVG document and its PNG file's bytes, ready to be written.
 #[derive(Debug, Clone, PartialEq)]
-pub struct FigureFiles {
-    /// File stem (`completion-time`).
+pub struct DrawnFigure {
+    /// File stem (`completion-time`): the figure's files are `<name>.svg` and `<name>.png`.
     pub name: String,
     /// A one-sentence caption for reports.
     pub caption: String,
-    /// The SVG file.
-    pub svg: PathBuf,
-    /// The PNG file.
-    pub png: PathBuf,
     /// What the figure says about data it could not draw (also printed on the figure).
     pub notes: Vec<String>,
+    /// The SVG document.
+    pub svg: String,
+    /// The PNG file.
+    pub png: Vec<u8>,
 }
 
-impl FigureFiles {
-    fn new(
-        name: impl Into<String>,
-        caption: String,
-        notes: Vec<String>,
-        (svg, png): (PathBuf, PathBuf),
-    ) -> Self {
-        Self {
-            name: name.into(),
-            caption,
-            svg,
-            png,
-            notes,
-        }
+impl DrawnFigure {
+    /// `<name>.svg`.
+    pub fn svg_file_name(&self) -> String {
+        format!("{}.svg", self.name)
+    }
+
+    /// `<name>.png`.
+    pub fn png_file_name(&self) -> String {
+        format!("{}.png", self.name)
     }
 }
 
-/// What `plot_all` made.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct PlotSummary {
-    /// The figures written, in order.
-    pub figures: Vec<FigureFiles>,
-    /// Figures not drawn, with the reason.
-    pub skipped: Vec<(String, String)>,
-}
-
-impl PlotSummary {
-    /// Every file written (SVG then PNG, figure by figure).
-    pub fn paths(&self) -> Vec<PathBuf> {
-        self.figures
-            .iter()
-            .flat_map(|f| [f.svg.clone(), f.png.clone()])
-            .collect()
-    }
-}
-
-/// Progress of `plot_all_with`.
-#[derive(Debug, Clone, Copy)]
-pub enum PlotEvent<'a> {
-    /// A file was written.
-    Written(&'a Path),
-    /// A figure was not drawn, and why.
+/// One figure of [`draw_all`]: drawn, or left out and why.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FigureOutcome {
+    /// The figure was drawn.
+    Drawn(DrawnFigure),
+    /// The figure was not drawn.
     Skipped {
-        /// The figure.
-        figure: &'a str,
+        /// The figure's file stem.
+        figure: String,
         /// Why.
-        reason: &'a str,
+        reason: String,
     },
 }
 
-/// Draws every figure of `results` into `out_dir` (created if missing). See the module
-/// documentation for the figures.
-pub fn plot_all(
-    results: &Results,
-    out_dir: &Path,
-    options: &PlotOptions,
-) -> Result<PlotSummary, ReportError> {
-    plot_all_with(results, out_dir, options, &mut |_| {})
+/// What [`draw_all`] made.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Figures {
+    /// Every figure, drawn or skipped, in the order of the module documentation.
+    pub outcomes: Vec<FigureOutcome>,
 }
 
-/// [`plot_all`], telling `progress` of every file written and figure skipped.
-pub fn plot_all_with(
-    results: &Results,
-    out_dir: &Path,
-    options: &PlotOptions,
-    progress: &mut dyn FnMut(PlotEvent<'_>),
-) -> Result<PlotSummary, ReportError> {
-    plot_all_visiting(results, out_dir, options, progress, &mut |_, _| {})
+impl Figures {
+    /// The figures drawn, in order.
+    pub fn drawn(&self) -> impl Iterator<Item = &DrawnFigure> {
+        self.outcomes.iter().filter_map(|o| match o {
+            FigureOutcome::Drawn(f) => Some(f),
+            FigureOutcome::Skipped { .. } => None,
+        })
+    }
+
+    /// The figures not drawn, with the reason, in order.
+    pub fn skipped(&self) -> impl Iterator<Item = (&str, &str)> {
+        self.outcomes.iter().filter_map(|o| match o {
+            FigureOutcome::Skipped { figure, reason } => Some((figure.as_str(), reason.as_str())),
+            FigureOutcome::Drawn(_) => None,
+        })
+    }
+
+    /// Draws `fig` and adds it as `name`.
+    fn draw(
+        &mut self,
+        name: impl Into<String>,
+        caption: String,
+        notes: Vec<String>,
+        fig: &impl Figure,
+    ) -> Result<(), ReportError> {
+        let name = name.into();
+        let (svg, png) = render::render(&name, fig)?;
+        self.outcomes.push(FigureOutcome::Drawn(DrawnFigure {
+            name,
+            caption,
+            notes,
+            svg,
+            png,
+        }));
+        Ok(())
+    }
+
+    fn skip(&mut self, figure: &str, reason: String) {
+        self.outcomes.push(FigureOutcome::Skipped {
+            figure: figure.to_string(),
+            reason,
+        });
+    }
 }
 
-/// [`plot_all_with`], also handing every trial's ticks to `also` in the same pass over
-/// `ticks.csv` (so a report drawn with the figures reads the ticks once).
-pub fn plot_all_visiting(
+/// Draws every figure of `results`, each as SVG and PNG. See the module documentation for the
+/// figures.
+pub fn draw_all(results: &Results, options: &PlotOptions) -> Result<Figures, ReportError> {
+    draw_all_visiting(results, options, &mut |_, _| {})
+}
+
+/// [`draw_all`], also handing every trial's ticks to `also` in the same pass over `ticks.csv`
+/// (so a report drawn with the figures reads the ticks once).
+pub fn draw_all_visiting(
     results: &Results,
-    out_dir: &Path,
     options: &PlotOptions,
-    progress: &mut dyn FnMut(PlotEvent<'_>),
     also: &mut dyn FnMut(&TrialRow, &[TickRow]),
-) -> Result<PlotSummary, ReportError> {
+) -> Result<Figures, ReportError> {
     register_font()?;
     let timeline_ids = match options.trial {
         Some(id) => {
@@ -193,107 +202,50 @@ pub fn plot_all_visiting(
             Ok(())
         },
     )?;
-    std::fs::create_dir_all(out_dir).map_err(|cause| ReportError::Io {
-        path: out_dir.to_path_buf(),
-        cause,
-    })?;
-    remove_stale_figures(out_dir)?;
-    let mut summary = PlotSummary::default();
-    fn skip(
-        summary: &mut PlotSummary,
-        progress: &mut dyn FnMut(PlotEvent<'_>),
-        figure: &str,
-        reason: String,
-    ) {
-        progress(PlotEvent::Skipped {
-            figure,
-            reason: &reason,
-        });
-        summary.skipped.push((figure.to_string(), reason));
-    }
-    let mut written: Vec<FigureFiles> = Vec::new();
-
+    let mut figures = Figures::default();
     for timeline in timeline_acc.finish(results)? {
         let fig = timeline::TimelineFigure::new(&timeline);
         let name = format!("recognition-trial-{}", timeline.trial.trial_id);
-        let files = write_figure(out_dir, &name, &fig, progress)?;
-        written.push(FigureFiles::new(name, fig.caption(), fig.notes(), files));
+        figures.draw(name, fig.caption(), fig.notes(), &fig)?;
     }
     let completion = completion_summary(results);
     let fig = completion::CompletionFigure::new(results, &completion);
-    let files = write_figure(out_dir, "completion-time", &fig, progress)?;
-    written.push(FigureFiles::new(
-        "completion-time",
-        fig.caption(),
-        fig.notes(),
-        files,
-    ));
-
+    figures.draw("completion-time", fig.caption(), fig.notes(), &fig)?;
     let fluctuations = fluctuation_summary(results);
     let fig = fluctuations::FluctuationFigure::new(&fluctuations);
-    let files = write_figure(out_dir, "fluctuations", &fig, progress)?;
-    written.push(FigureFiles::new(
-        "fluctuations",
-        fig.caption(),
-        fig.notes(),
-        files,
-    ));
-
+    figures.draw("fluctuations", fig.caption(), fig.notes(), &fig)?;
     match accuracy_acc.finish() {
         Ok(curve) => {
             let fig = accuracy::AccuracyFigure::new(&curve);
-            let files = write_figure(out_dir, "accuracy", &fig, progress)?;
-            written.push(FigureFiles::new(
-                "accuracy",
-                fig.caption(),
-                fig.notes(),
-                files,
-            ));
+            figures.draw("accuracy", fig.caption(), fig.notes(), &fig)?;
         }
-        Err(e) => skip(&mut summary, progress, "accuracy", e.to_string()),
+        Err(e) => figures.skip("accuracy", e.to_string()),
     }
     match path_acc.finish() {
         Ok(paths) => {
             let fig = tool_path::PathFigure::new(&paths);
-            let files = write_figure(out_dir, "tool-path", &fig, progress)?;
-            written.push(FigureFiles::new(
-                "tool-path",
-                fig.caption(),
-                fig.notes(),
-                files,
-            ));
+            figures.draw("tool-path", fig.caption(), fig.notes(), &fig)?;
         }
-        Err(e) => skip(&mut summary, progress, "tool-path", e.to_string()),
+        Err(e) => figures.skip("tool-path", e.to_string()),
     }
-    summary.figures = written;
-    Ok(summary)
+    Ok(figures)
 }
 
-/// The figures `plot_all` writes, by file stem (and `recognition-trial-<id>`).
+/// The figures [`draw_all`] draws, by file stem (and `recognition-trial-<id>`).
 const FIGURE_STEMS: [&str; 4] = ["completion-time", "fluctuations", "accuracy", "tool-path"];
 
-/// Removes the figure files an earlier `plot` wrote into `out_dir`, so a figure that is not
-/// drawn this time (another trial, data now missing) cannot pass for one of these results.
-/// Other files are left alone.
-fn remove_stale_figures(out_dir: &Path) -> Result<(), ReportError> {
-    let entries = std::fs::read_dir(out_dir).map_err(|e| io_error(out_dir, e))?;
-    for entry in entries {
-        let entry = entry.map_err(|e| io_error(out_dir, e))?;
-        let name = entry.file_name().to_string_lossy().into_owned();
-        let Some(stem) = name
-            .strip_suffix(".svg")
-            .or_else(|| name.strip_suffix(".png"))
-        else {
-            continue;
-        };
-        let ours = FIGURE_STEMS.contains(&stem)
-            || stem
-                .strip_prefix("recognition-trial-")
-                .is_some_and(|id| !id.is_empty() && id.bytes().all(|b| b.is_ascii_digit()));
-        if ours {
-            let path = entry.path();
-            std::fs::remove_file(&path).map_err(|e| io_error(&path, e))?;
-        }
-    }
-    Ok(())
+/// Whether `file_name` is the SVG or PNG file of one of the figures [`draw_all`] draws (of any
+/// trial), so that a writer can remove the figures of an earlier run before writing new ones
+/// and a figure not drawn this time cannot pass for one of these results.
+pub fn is_figure_file(file_name: &str) -> bool {
+    let Some(stem) = file_name
+        .strip_suffix(".svg")
+        .or_else(|| file_name.strip_suffix(".png"))
+    else {
+        return false;
+    };
+    FIGURE_STEMS.contains(&stem)
+        || stem
+            .strip_prefix("recognition-trial-")
+            .is_some_and(|id| !id.is_empty() && id.bytes().all(|b| b.is_ascii_digit()))
 }

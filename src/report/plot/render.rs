@@ -1,13 +1,15 @@
-//! Drawing a figure on a plotters backend and writing it as SVG and PNG.
+//! Drawing a figure on a plotters backend: as an SVG document and as the bytes of a PNG file.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
+use image::codecs::png::PngEncoder;
+use image::{ColorType, ImageEncoder};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::report::ReportError;
 
-use super::{register_font, PlotEvent};
+use super::register_font;
 
 /// A figure that can draw itself on any plotters backend.
 pub(crate) trait Figure {
@@ -24,60 +26,40 @@ fn plot_error(path: &Path, message: impl std::fmt::Display) -> ReportError {
     }
 }
 
-pub(super) fn io_error(path: &Path, cause: std::io::Error) -> ReportError {
-    ReportError::Io {
-        path: path.to_path_buf(),
-        cause,
+/// Draws `fig` into an RGB buffer, three bytes a pixel, row by row.
+pub(super) fn draw_rgb(fig: &impl Figure) -> Result<Vec<u8>, String> {
+    let (w, h) = fig.size();
+    let mut rgb = vec![0u8; w as usize * h as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        fig.draw(&root)?;
+        root.present().map_err(|e| e.to_string())?;
     }
+    Ok(rgb)
 }
 
-/// Writes `fig` as `out_dir/name.svg` and `out_dir/name.png`, each under a temporary name
-/// first, and returns the two paths.
-pub(crate) fn write_figure(
-    out_dir: &Path,
-    name: &str,
-    fig: &impl Figure,
-    progress: &mut dyn FnMut(PlotEvent<'_>),
-) -> Result<(PathBuf, PathBuf), ReportError> {
+/// Draws `fig` as an SVG document and as a PNG file's bytes (the bytes plotters' bitmap
+/// backend would save to `<name>.png`).
+pub(crate) fn render(name: &str, fig: &impl Figure) -> Result<(String, Vec<u8>), ReportError> {
     register_font()?;
     let size = fig.size();
-    let svg_path = out_dir.join(format!("{name}.svg"));
+    let svg_name = format!("{name}.svg");
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        fig.draw(&root).map_err(|m| plot_error(&svg_path, m))?;
-        root.present().map_err(|e| plot_error(&svg_path, e))?;
+        fig.draw(&root)
+            .map_err(|m| plot_error(Path::new(&svg_name), m))?;
+        root.present()
+            .map_err(|e| plot_error(Path::new(&svg_name), e))?;
     }
-    let pid = std::process::id();
-    let svg_tmp = out_dir.join(format!(".{name}.{pid}.partial.svg"));
-    let written = std::fs::write(&svg_tmp, svg.as_bytes())
-        .map_err(|e| io_error(&svg_tmp, e))
-        .and_then(|_| std::fs::rename(&svg_tmp, &svg_path).map_err(|e| io_error(&svg_path, e)));
-    if let Err(e) = written {
-        let _ = std::fs::remove_file(&svg_tmp);
-        return Err(e);
-    }
-    progress(PlotEvent::Written(&svg_path));
-
-    let png_path = out_dir.join(format!("{name}.png"));
-    // The bitmap encoder picks the format from the extension, so the temporary name ends in
-    // `.png` too.
-    let png_tmp = out_dir.join(format!(".{name}.{pid}.partial.png"));
-    let drawn = (|| {
-        let root = BitMapBackend::new(&png_tmp, size).into_drawing_area();
-        fig.draw(&root)?;
-        root.present().map_err(|e| e.to_string())
-    })();
-    if let Err(m) = drawn {
-        let _ = std::fs::remove_file(&png_tmp);
-        return Err(plot_error(&png_path, m));
-    }
-    if let Err(e) = std::fs::rename(&png_tmp, &png_path) {
-        let _ = std::fs::remove_file(&png_tmp);
-        return Err(io_error(&png_path, e));
-    }
-    progress(PlotEvent::Written(&png_path));
-    Ok((svg_path, png_path))
+    let png_name = format!("{name}.png");
+    let rgb = draw_rgb(fig).map_err(|m| plot_error(Path::new(&png_name), m))?;
+    let (w, h) = size;
+    let mut png = Vec::new();
+    PngEncoder::new(&mut png)
+        .write_image(&rgb, w, h, ColorType::Rgb8)
+        .map_err(|e| plot_error(Path::new(&png_name), e))?;
+    Ok((svg, png))
 }
 
 #[cfg(test)]
@@ -87,14 +69,7 @@ pub(super) mod testing {
     /// Draws `fig` into an RGB buffer.
     pub(crate) fn rgb(fig: &impl Figure) -> Vec<u8> {
         register_font().unwrap();
-        let (w, h) = fig.size();
-        let mut buf = vec![0u8; (w * h * 3) as usize];
-        {
-            let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-            fig.draw(&root).unwrap();
-            root.present().unwrap();
-        }
-        buf
+        draw_rgb(fig).unwrap()
     }
 
     /// Distinct colours, the fraction of non-white pixels, and whether `colour` occurs.
