@@ -7,7 +7,7 @@ use std::process::Command;
 
 use intent_teleop::report::plot::{
     accuracy_curve, completion_summary, default_timeline_trials, draw_all, fluctuation_summary,
-    is_figure_file, timelines, tool_paths, PathSelection, PlotOptions,
+    is_figure_file, timelines, tool_paths, PathSelection, PlotError, PlotOptions,
 };
 use intent_teleop::report::stats::MeanInterval;
 use intent_teleop::report::{ReportError, Results};
@@ -413,11 +413,34 @@ fn a_chosen_trial_is_drawn_and_an_unknown_one_is_an_error() {
         ..PlotOptions::default()
     };
     let err = draw_all(&results, &options).unwrap_err();
+    assert!(
+        matches!(err, PlotError::UnknownTrial { id: 99, .. }),
+        "{err:?}"
+    );
     let text = err.to_string();
     assert!(
         text.contains("trial 99") && text.contains("trials.csv"),
         "{text}"
     );
+}
+
+#[test]
+fn figures_without_their_data_say_what_is_missing() {
+    let dir = fixture("no-data");
+    let results = Results::load(&dir).unwrap();
+    assert!(matches!(
+        accuracy_curve(&results, 0),
+        Err(PlotError::NoTimeBins)
+    ));
+    let nobody = PathSelection {
+        scene: "default".into(),
+        subject: "nobody".into(),
+        target: "C1/top".into(),
+    };
+    match tool_paths(&results, &nobody) {
+        Err(PlotError::NoPathTrials { subject, .. }) => assert_eq!(subject, "nobody"),
+        other => panic!("{other:?}"),
+    }
 }
 
 #[test]
@@ -450,6 +473,10 @@ fn bad_results_name_the_file() {
     fs::write(dir.join("ticks.csv"), text.replacen("C1/side", "Z9/top", 1)).unwrap();
     let results = Results::load(&dir).unwrap();
     let err = draw_all(&results, &PlotOptions::default()).unwrap_err();
+    assert!(
+        matches!(err, PlotError::Results(ReportError::Field { .. })),
+        "{err:?}"
+    );
     assert!(err.to_string().contains("Z9/top"), "{err}");
 }
 

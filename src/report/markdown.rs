@@ -236,7 +236,7 @@ impl<'a> ReportInputs<'a> {
             |_| true,
             |trial, ticks| {
                 phases.visit(trial, ticks);
-                Ok(())
+                Ok::<(), ReportError>(())
             },
         )?;
         Ok(Self::with_phases(results, phases.finish(), figures))

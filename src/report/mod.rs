@@ -11,7 +11,7 @@ use std::path::PathBuf;
 
 pub use results::{Manifest, Results, TickRow, TrialRow};
 
-/// What can go wrong reading results or writing figures and reports.
+/// What can go wrong reading results, and what a table or check finds missing in them.
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
     /// A file could not be read or written.
@@ -67,14 +67,6 @@ pub enum ReportError {
         /// The 1-based line.
         line: usize,
         /// What is wrong.
-        message: String,
-    },
-    /// Drawing a figure failed.
-    #[error("drawing {}: {message}", path.display())]
-    Plot {
-        /// The figure file.
-        path: PathBuf,
-        /// What failed.
         message: String,
     },
 }

@@ -538,12 +538,13 @@ impl Results {
 
     /// Streams `ticks.csv`, calling `visit(trial, ticks)` once per trial whose id `wanted`
     /// accepts, with that trial's ticks in order. Checks that ticks come grouped by trial, in
-    /// tick order, and only for trials `trials.csv` has.
-    pub fn for_each_trial_ticks(
+    /// tick order, and only for trials `trials.csv` has. `visit`'s errors come back as they
+    /// are; reading errors as `E::from` a [`ReportError`].
+    pub fn for_each_trial_ticks<E: From<ReportError>>(
         &self,
         mut wanted: impl FnMut(&TrialRow) -> bool,
-        mut visit: impl FnMut(&TrialRow, &[TickRow]) -> Result<(), ReportError>,
-    ) -> Result<(), ReportError> {
+        mut visit: impl FnMut(&TrialRow, &[TickRow]) -> Result<(), E>,
+    ) -> Result<(), E> {
         let path = self.ticks_path();
         let mut reader = open_csv(&path)?;
         let header = reader.headers().map_err(|e| csv_error(&path, e))?.clone();
@@ -599,7 +600,8 @@ impl Results {
                             "trial {} appears again after other trials' ticks",
                             self.trials[i].trial_id
                         ),
-                    });
+                    }
+                    .into());
                 }
                 current = Some((i, wanted(&self.trials[i])));
                 labels = self.scene_targets(&self.trials[i].scene)?;
@@ -635,7 +637,8 @@ impl Results {
                                 "`{answer}` is not a target of scene `{}` in the manifest",
                                 self.trials[i].scene
                             ),
-                        });
+                        }
+                        .into());
                     }
                 }
                 if let Some(last) = buffer.last() {
@@ -648,7 +651,8 @@ impl Results {
                                 "tick {} follows tick {} of the same trial",
                                 row.tick, last.tick
                             ),
-                        });
+                        }
+                        .into());
                     }
                 }
                 buffer.push(row);
@@ -660,7 +664,8 @@ impl Results {
                 line: 0,
                 column: "trial_id".into(),
                 message: format!("trial {} has no ticks", self.trials[missing].trial_id),
-            });
+            }
+            .into());
         }
         Ok(())
     }

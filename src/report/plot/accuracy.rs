@@ -7,7 +7,7 @@ use plotters::prelude::*;
 use crate::report::stats::MeanInterval;
 
 use super::data::AccuracyCurve;
-use super::layout::{frame, mesh, panel_caption, Glyph, OrText, R};
+use super::layout::{frame, mesh, panel_caption, Glyph, R};
 use super::style::{HMM_COLOUR, MARGIN, MAX_PROJECTION_COLOUR};
 use super::Figure;
 
@@ -48,8 +48,7 @@ impl<'a> AccuracyFigure<'a> {
             .margin_right(2 * MARGIN)
             .x_label_area_size(70)
             .y_label_area_size(95)
-            .build_cartesian_2d(0.0..1.0, 0.0..1.0)
-            .s()?;
+            .build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
         mesh(&mut chart, "normalised time t / T", y_desc, true, true)?;
         let c = self.curve;
         for (bins, col) in series {
@@ -83,22 +82,16 @@ impl<'a> AccuracyFigure<'a> {
                 }))
                 .collect();
             if band.len() >= 3 {
-                chart
-                    .draw_series(std::iter::once(Polygon::new(band, col.mix(0.2).filled())))
-                    .s()?;
+                chart.draw_series(std::iter::once(Polygon::new(band, col.mix(0.2).filled())))?;
             }
-            chart
-                .draw_series(LineSeries::new(
-                    pts.iter().map(|(x, m)| (*x, m.mean)),
-                    col.stroke_width(3),
-                ))
-                .s()?;
-            chart
-                .draw_series(
-                    pts.iter()
-                        .map(|(x, m)| Circle::new((*x, m.mean), 4, col.filled())),
-                )
-                .s()?;
+            chart.draw_series(LineSeries::new(
+                pts.iter().map(|(x, m)| (*x, m.mean)),
+                col.stroke_width(3),
+            ))?;
+            chart.draw_series(
+                pts.iter()
+                    .map(|(x, m)| Circle::new((*x, m.mean), 4, col.filled())),
+            )?;
         }
         Ok(())
     }

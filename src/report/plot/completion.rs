@@ -10,9 +10,7 @@ use crate::report::Results;
 use crate::study::Mode;
 
 use super::data::CompletionGroup;
-use super::layout::{
-    category_labels, frame, mean_with_bar, mesh, nice_max, spread, Glyph, OrText, R,
-};
+use super::layout::{category_labels, frame, mean_with_bar, mesh, nice_max, spread, Glyph, R};
 use super::style::{aligned, mode_colour, mode_label, DARK, MARGIN, MID, TICK};
 use super::Figure;
 
@@ -127,36 +125,30 @@ impl Figure for CompletionFigure<'_> {
             .margin_right(110)
             .x_label_area_size(80)
             .y_label_area_size(100)
-            .build_cartesian_2d(-0.5..(ns as f64 - 0.5), 0.0..y_max)
-            .s()?;
+            .build_cartesian_2d(-0.5..(ns as f64 - 0.5), 0.0..y_max)?;
         mesh(&mut chart, "subject", "completion time (s)", false, true)?;
         category_labels(root, &chart, &self.subjects)?;
         for i in 1..ns {
             let x = i as f64 - 0.5;
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    vec![(x, 0.0), (x, y_max)],
-                    MID.mix(0.4).stroke_width(1),
-                )))
-                .s()?;
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![(x, 0.0), (x, y_max)],
+                MID.mix(0.4).stroke_width(1),
+            )))?;
         }
         if let Some(t) = self.timeout_s {
-            chart
-                .draw_series(std::iter::once(DashedPathElement::new(
-                    vec![(-0.5, t), (ns as f64 - 0.5, t)],
-                    8,
-                    6,
-                    MID.stroke_width(2),
-                )))
-                .s()?;
+            chart.draw_series(std::iter::once(DashedPathElement::new(
+                vec![(-0.5, t), (ns as f64 - 0.5, t)],
+                8,
+                6,
+                MID.stroke_width(2),
+            )))?;
             let (px, py) = chart.backend_coord(&(ns as f64 - 0.5, t));
             for (dy, text) in [(-13, "timeout".to_string()), (13, format!("({t:.0} s)"))] {
                 root.draw(&Text::new(
                     text,
                     (px + 8, py + dy),
                     aligned(TICK, HPos::Left, VPos::Center).color(&DARK),
-                ))
-                .s()?;
+                ))?;
             }
         }
         let m = self.modes.len().max(1) as f64;
@@ -175,10 +167,9 @@ impl Figure for CompletionFigure<'_> {
                 let x = centre - (0.18 * slot).min(0.045) + spread(j, n, (0.16 * slot).min(0.035));
                 let pos = chart.backend_coord(&(x, p.time_s));
                 if p.success {
-                    root.draw(&Circle::new(pos, 6, col.mix(0.85).filled()))
-                        .s()?;
+                    root.draw(&Circle::new(pos, 6, col.mix(0.85).filled()))?;
                 } else {
-                    root.draw(&Circle::new(pos, 6, col.stroke_width(2))).s()?;
+                    root.draw(&Circle::new(pos, 6, col.stroke_width(2)))?;
                 }
             }
             mean_with_bar(root, &chart, centre + (0.2 * slot).min(0.05), &g.all, col)?;
@@ -189,8 +180,7 @@ impl Figure for CompletionFigure<'_> {
                 format!("{ok}/{n}"),
                 (px, py + 6),
                 aligned(TICK * 0.85, HPos::Center, VPos::Top).color(&col),
-            ))
-            .s()?;
+            ))?;
         }
         Ok(())
     }

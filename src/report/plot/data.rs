@@ -7,7 +7,9 @@
 use std::collections::{BTreeSet, HashMap, HashSet};
 
 use crate::report::stats::MeanInterval;
-use crate::report::{ReportError, Results, TickRow, TrialRow};
+use crate::report::{Results, TickRow, TrialRow};
+
+use super::PlotError;
 use crate::study::{Mode, SceneLayout};
 
 /// The object part of a target label (`C2` of `C2/top`).
@@ -86,13 +88,15 @@ pub struct Timeline {
     pub end_s: f64,
 }
 
-fn target_index(targets: &[String], label: &str, trial: &TrialRow) -> Result<usize, ReportError> {
-    targets.iter().position(|t| t == label).ok_or_else(|| {
-        ReportError::Insufficient(format!(
-            "trial {}: target `{label}` is not among the manifest's targets of scene `{}`",
-            trial.trial_id, trial.scene
-        ))
-    })
+fn target_index(targets: &[String], label: &str, trial: &TrialRow) -> Result<usize, PlotError> {
+    targets
+        .iter()
+        .position(|t| t == label)
+        .ok_or_else(|| PlotError::UnknownTarget {
+            trial: trial.trial_id,
+            scene: trial.scene.clone(),
+            label: label.to_string(),
+        })
 }
 
 /// The runs of equal answers in `answers` (time, answer) in order.
@@ -126,10 +130,10 @@ pub fn timeline_of(
     results: &Results,
     trial: &TrialRow,
     ticks: &[TickRow],
-) -> Result<Timeline, ReportError> {
+) -> Result<Timeline, PlotError> {
     let targets = results.scene_targets(&trial.scene)?.to_vec();
     let true_target = target_index(&targets, &trial.target, trial)?;
-    let answers = |pick: fn(&TickRow) -> &str| -> Result<Vec<AnswerRun>, ReportError> {
+    let answers = |pick: fn(&TickRow) -> &str| -> Result<Vec<AnswerRun>, PlotError> {
         let mut list = Vec::with_capacity(ticks.len());
         for tick in ticks {
             let label = pick(tick);
@@ -186,7 +190,7 @@ pub fn default_timeline_trials(results: &Results) -> Vec<u64> {
 }
 
 /// The timelines of the trials `ids` (one pass over `ticks.csv`), in the order of `ids`.
-pub fn timelines(results: &Results, ids: &[u64]) -> Result<Vec<Timeline>, ReportError> {
+pub fn timelines(results: &Results, ids: &[u64]) -> Result<Vec<Timeline>, PlotError> {
     let mut acc = TimelineAccumulator::new(results, ids)?;
     results.for_each_trial_ticks(
         |t| ids.contains(&t.trial_id),
@@ -203,7 +207,7 @@ pub(crate) struct TimelineAccumulator {
 }
 
 impl TimelineAccumulator {
-    pub(crate) fn new(results: &Results, ids: &[u64]) -> Result<Self, ReportError> {
+    pub(crate) fn new(results: &Results, ids: &[u64]) -> Result<Self, PlotError> {
         for id in ids {
             if results.trial(*id).is_none() {
                 return Err(unknown_trial(results, *id));
@@ -219,22 +223,20 @@ impl TimelineAccumulator {
         results: &Results,
         t: &TrialRow,
         ticks: &[TickRow],
-    ) -> Result<(), ReportError> {
+    ) -> Result<(), PlotError> {
         if let Some(i) = self.ids.iter().position(|id| *id == t.trial_id) {
             self.found[i] = Some(timeline_of(results, t, ticks)?);
         }
         Ok(())
     }
-    pub(crate) fn finish(self, results: &Results) -> Result<Vec<Timeline>, ReportError> {
+    pub(crate) fn finish(self, results: &Results) -> Result<Vec<Timeline>, PlotError> {
         self.found
             .into_iter()
             .zip(&self.ids)
             .map(|(f, id)| {
-                f.ok_or_else(|| {
-                    ReportError::Insufficient(format!(
-                        "{}: trial {id} has no ticks",
-                        results.ticks_path().display()
-                    ))
+                f.ok_or_else(|| PlotError::NoTicks {
+                    ticks: results.ticks_path(),
+                    trial: *id,
                 })
             })
             .collect()
@@ -242,13 +244,13 @@ impl TimelineAccumulator {
 }
 
 /// The error for a `--trial` id that `trials.csv` lacks.
-pub fn unknown_trial(results: &Results, id: u64) -> ReportError {
-    let first = results.trials.first().map_or(0, |t| t.trial_id);
-    let last = results.trials.last().map_or(0, |t| t.trial_id);
-    ReportError::Insufficient(format!(
-        "trial {id} is not in {} (its trial ids run from {first} to {last})",
-        results.dir.join("trials.csv").display()
-    ))
+pub fn unknown_trial(results: &Results, id: u64) -> PlotError {
+    PlotError::UnknownTrial {
+        id,
+        trials: results.dir.join("trials.csv"),
+        first: results.trials.first().map_or(0, |t| t.trial_id),
+        last: results.trials.last().map_or(0, |t| t.trial_id),
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -467,7 +469,7 @@ impl AccuracyCurve {
 }
 
 /// The accuracy curve of every trial (one pass over `ticks.csv`).
-pub fn accuracy_curve(results: &Results, bins: usize) -> Result<AccuracyCurve, ReportError> {
+pub fn accuracy_curve(results: &Results, bins: usize) -> Result<AccuracyCurve, PlotError> {
     let mut acc = AccuracyAccumulator::new(bins)?;
     results.for_each_trial_ticks(|_| true, |t, ticks| acc.visit(results, t, ticks))?;
     acc.finish()
@@ -483,11 +485,9 @@ pub(crate) struct AccuracyAccumulator {
 }
 
 impl AccuracyAccumulator {
-    pub(crate) fn new(bins: usize) -> Result<Self, ReportError> {
+    pub(crate) fn new(bins: usize) -> Result<Self, PlotError> {
         if bins == 0 {
-            return Err(ReportError::Insufficient(
-                "the accuracy curve needs at least one time bin".into(),
-            ));
+            return Err(PlotError::NoTimeBins);
         }
         Ok(Self {
             bins,
@@ -500,7 +500,7 @@ impl AccuracyAccumulator {
         results: &Results,
         t: &TrialRow,
         ticks: &[TickRow],
-    ) -> Result<(), ReportError> {
+    ) -> Result<(), PlotError> {
         if !self.known.contains_key(&t.scene) {
             let labels = results.scene_targets(&t.scene)?.iter().cloned().collect();
             self.known.insert(t.scene.clone(), labels);
@@ -509,13 +509,13 @@ impl AccuracyAccumulator {
             for tick in ticks {
                 for label in [&tick.hmm_target, &tick.max_projection_target] {
                     if !label.is_empty() && !known.contains(label) {
-                        return Err(ReportError::Insufficient(format!(
-                            "{}: trial {} tick {}: answer `{label}` is not among the manifest's targets of scene `{}`",
-                            results.ticks_path().display(),
-                            t.trial_id,
-                            tick.tick,
-                            t.scene
-                        )));
+                        return Err(PlotError::UnknownAnswer {
+                            ticks: results.ticks_path(),
+                            trial: t.trial_id,
+                            tick: tick.tick,
+                            scene: t.scene.clone(),
+                            label: label.clone(),
+                        });
                     }
                 }
             }
@@ -525,11 +525,9 @@ impl AccuracyAccumulator {
         }
         Ok(())
     }
-    pub(crate) fn finish(self) -> Result<AccuracyCurve, ReportError> {
+    pub(crate) fn finish(self) -> Result<AccuracyCurve, PlotError> {
         if self.trials.is_empty() {
-            return Err(ReportError::Insufficient(
-                "no trial has ticks: no accuracy curve".into(),
-            ));
+            return Err(PlotError::NoAccuracyData);
         }
         let per_bin = |pick: fn(&TrialAccuracyBins) -> &Vec<Option<f64>>| -> Vec<MeanInterval> {
             (0..self.bins)
@@ -567,7 +565,7 @@ pub struct PathSelection {
 
 impl PathSelection {
     /// The trials of the same scene, subject and target as trial `id`.
-    pub fn like_trial(results: &Results, id: u64) -> Result<Self, ReportError> {
+    pub fn like_trial(results: &Results, id: u64) -> Result<Self, PlotError> {
         let t = results
             .trial(id)
             .ok_or_else(|| unknown_trial(results, id))?;
@@ -580,18 +578,18 @@ impl PathSelection {
 
     /// The default: the first skilled subject (the first subject if none is skilled) and the
     /// first target that subject has in `trials.csv`.
-    pub fn default_for(results: &Results) -> Result<Self, ReportError> {
+    pub fn default_for(results: &Results) -> Result<Self, PlotError> {
         let subjects = subject_order(results);
         let (subject, _) = subjects
             .iter()
             .find(|(_, s)| s == "skilled")
             .or(subjects.first())
-            .ok_or_else(|| ReportError::Insufficient("no trials: no tool paths".into()))?;
+            .ok_or(PlotError::NoTrials)?;
         let t = results
             .trials
             .iter()
             .find(|t| t.subject == *subject)
-            .ok_or_else(|| ReportError::Insufficient("no trials: no tool paths".into()))?;
+            .ok_or(PlotError::NoTrials)?;
         Ok(Self {
             scene: t.scene.clone(),
             subject: subject.clone(),
@@ -649,13 +647,13 @@ pub fn thin_path(ticks: &[TickRow], step_m: f64) -> Vec<[f64; 3]> {
 }
 
 /// The tool paths of `selection` (one pass over `ticks.csv`).
-pub fn tool_paths(results: &Results, selection: &PathSelection) -> Result<PathSet, ReportError> {
+pub fn tool_paths(results: &Results, selection: &PathSelection) -> Result<PathSet, PlotError> {
     let mut acc = PathAccumulator::new(results, selection.clone())?;
     results.for_each_trial_ticks(
         |t| selection.matches(t),
         |t, ticks| {
             acc.visit(t, ticks);
-            Ok(())
+            Ok::<(), PlotError>(())
         },
     )?;
     acc.finish()
@@ -668,12 +666,13 @@ pub(crate) struct PathAccumulator {
 }
 
 impl PathAccumulator {
-    pub(crate) fn new(results: &Results, selection: PathSelection) -> Result<Self, ReportError> {
+    pub(crate) fn new(results: &Results, selection: PathSelection) -> Result<Self, PlotError> {
         if !results.trials.iter().any(|t| selection.matches(t)) {
-            return Err(ReportError::Insufficient(format!(
-                "no trials of subject `{}` towards `{}` in scene `{}`",
-                selection.subject, selection.target, selection.scene
-            )));
+            return Err(PlotError::NoPathTrials {
+                subject: selection.subject,
+                target: selection.target,
+                scene: selection.scene,
+            });
         }
         Ok(Self {
             set: PathSet {
@@ -694,13 +693,13 @@ impl PathAccumulator {
             });
         }
     }
-    pub(crate) fn finish(mut self) -> Result<PathSet, ReportError> {
+    pub(crate) fn finish(mut self) -> Result<PathSet, PlotError> {
         self.set.paths.retain(|p| !p.points.is_empty());
         if self.set.paths.is_empty() {
-            return Err(ReportError::Insufficient(format!(
-                "the trials of subject `{}` towards `{}` have no tool positions",
-                self.set.selection.subject, self.set.selection.target
-            )));
+            return Err(PlotError::NoToolPositions {
+                subject: self.set.selection.subject,
+                target: self.set.selection.target,
+            });
         }
         Ok(self.set)
     }

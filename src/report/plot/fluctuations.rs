@@ -8,7 +8,7 @@ use crate::study::Mode;
 
 use super::data::FluctuationGroup;
 use super::layout::{
-    category_labels, frame, mean_with_bar, mesh, nice_max, panel_caption, spread, Glyph, OrText, R,
+    category_labels, frame, mean_with_bar, mesh, nice_max, panel_caption, spread, Glyph, R,
 };
 use super::style::{HMM_COLOUR, MARGIN, MAX_PROJECTION_COLOUR, MID};
 use super::Figure;
@@ -76,8 +76,7 @@ impl<'a> FluctuationFigure<'a> {
             .margin(MARGIN)
             .x_label_area_size(80)
             .y_label_area_size(100)
-            .build_cartesian_2d(-0.5..(nm as f64 - 0.5), 0.0..y_max)
-            .s()?;
+            .build_cartesian_2d(-0.5..(nm as f64 - 0.5), 0.0..y_max)?;
         mesh(
             &mut chart,
             "assistance mode",
@@ -113,8 +112,7 @@ impl<'a> FluctuationFigure<'a> {
                 let n = values.len();
                 for (j, v) in values.iter().enumerate() {
                     let pos = chart.backend_coord(&(x0 - 0.07 + spread(j, n, 0.05), *v));
-                    root.draw(&Circle::new(pos, 5, col.mix(0.7).stroke_width(2)))
-                        .s()?;
+                    root.draw(&Circle::new(pos, 5, col.mix(0.7).stroke_width(2)))?;
                 }
                 mean_with_bar(root, &chart, x0 + 0.05, m, col)?;
             }

@@ -8,21 +8,14 @@ use plotters::style::text_anchor::{HPos, VPos};
 
 use crate::report::stats::MeanInterval;
 
+use super::error::DrawError;
+
 use super::style::{
     aligned, font, format_tick, DARK, GRID, LABEL, LEGEND, MARGIN, NOTE, TICK, TITLE,
 };
 
-pub(super) type R<T = ()> = Result<T, String>;
-
-pub(super) trait OrText<T> {
-    fn s(self) -> R<T>;
-}
-
-impl<T, E: std::fmt::Display> OrText<T> for Result<T, E> {
-    fn s(self) -> R<T> {
-        self.map_err(|e| e.to_string())
-    }
-}
+/// What drawing a part of a figure returns.
+pub(super) type R<T = ()> = Result<T, DrawError>;
 
 pub(super) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
@@ -61,42 +54,46 @@ pub(super) fn draw_glyph<DB: DrawingBackend>(
     match g {
         Glyph::Line(col) => area
             .draw(&PathElement::new(vec![(l, y), (r, y)], col.stroke_width(5)))
-            .s(),
+            .map_err(DrawError::from),
         Glyph::LineBand(col) => {
             area.draw(&Rectangle::new(
                 [(l, y - 10), (r, y + 10)],
                 col.mix(0.22).filled(),
-            ))
-            .s()?;
+            ))?;
             area.draw(&PathElement::new(vec![(l, y), (r, y)], col.stroke_width(3)))
-                .s()
+                .map_err(DrawError::from)
         }
         Glyph::Band(col) => area
             .draw(&Rectangle::new(
                 [(l, y - 11), (r, y + 11)],
                 col.mix(0.55).filled(),
             ))
-            .s(),
-        Glyph::Dot(col) => area.draw(&Circle::new((c, y), 6, col.filled())).s(),
-        Glyph::Hollow(col) => area.draw(&Circle::new((c, y), 6, col.stroke_width(2))).s(),
+            .map_err(DrawError::from),
+        Glyph::Dot(col) => area
+            .draw(&Circle::new((c, y), 6, col.filled()))
+            .map_err(DrawError::from),
+        Glyph::Hollow(col) => area
+            .draw(&Circle::new((c, y), 6, col.stroke_width(2)))
+            .map_err(DrawError::from),
         Glyph::MeanBar(col) => {
             let st = col.stroke_width(3);
-            area.draw(&PathElement::new(vec![(c, y - 12), (c, y + 12)], st))
-                .s()?;
+            area.draw(&PathElement::new(vec![(c, y - 12), (c, y + 12)], st))?;
             area.draw(&PathElement::new(
                 vec![(c - 7, y - 12), (c + 7, y - 12)],
                 st,
-            ))
-            .s()?;
+            ))?;
             area.draw(&PathElement::new(
                 vec![(c - 7, y + 12), (c + 7, y + 12)],
                 st,
-            ))
-            .s()?;
+            ))?;
             mean_square(area, (c, y), col)
         }
-        Glyph::Triangle(col) => area.draw(&TriangleMarker::new((c, y), 9, col.filled())).s(),
-        Glyph::Cross(col, w) => area.draw(&Cross::new((c, y), 7, col.stroke_width(w))).s(),
+        Glyph::Triangle(col) => area
+            .draw(&TriangleMarker::new((c, y), 9, col.filled()))
+            .map_err(DrawError::from),
+        Glyph::Cross(col, w) => area
+            .draw(&Cross::new((c, y), 7, col.stroke_width(w)))
+            .map_err(DrawError::from),
         Glyph::Object => area
             .draw(&Rectangle::new(
                 [(l + 6, y - 10), (r - 6, y + 10)],
@@ -108,7 +105,7 @@ pub(super) fn draw_glyph<DB: DrawingBackend>(
                     DARK.stroke_width(1),
                 ))
             })
-            .s(),
+            .map_err(DrawError::from),
     }
 }
 
@@ -120,13 +117,12 @@ pub(super) fn mean_square<DB: DrawingBackend>(
     area.draw(&Rectangle::new(
         [(x - 6, y - 6), (x + 6, y + 6)],
         col.filled(),
-    ))
-    .s()?;
+    ))?;
     area.draw(&Rectangle::new(
         [(x - 6, y - 6), (x + 6, y + 6)],
         BLACK.stroke_width(1),
     ))
-    .s()
+    .map_err(DrawError::from)
 }
 
 /// Lays out a figure: white background, the title, a centred legend (wrapped to more rows when
@@ -137,15 +133,14 @@ pub(super) fn frame<DB: DrawingBackend>(
     legend: &[(String, Glyph)],
     notes: &[String],
 ) -> R<DrawingArea<DB, Shift>> {
-    root.fill(&WHITE).s()?;
+    root.fill(&WHITE)?;
     let (w, h) = root.dim_in_pixel();
     let title_h = (TITLE * 1.8) as u32;
     root.draw(&Text::new(
         title.to_string(),
         (w as i32 / 2, (title_h / 2) as i32),
         aligned(TITLE, HPos::Center, VPos::Center),
-    ))
-    .s()?;
+    ))?;
     // Legend rows.
     let style = aligned(LEGEND, HPos::Left, VPos::Center);
     let gap = 10;
@@ -154,7 +149,7 @@ pub(super) fn frame<DB: DrawingBackend>(
     let mut row_w = 0;
     let max_w = w as i32 - 80;
     for entry in legend {
-        let (tw, _) = root.estimate_text_size(&entry.0, &style).s()?;
+        let (tw, _) = root.estimate_text_size(&entry.0, &style)?;
         let ew = GLYPH_W + gap + tw as i32;
         if row_w > 0 && row_w + spacing + ew > max_w {
             rows.push(Vec::new());
@@ -185,8 +180,7 @@ pub(super) fn frame<DB: DrawingBackend>(
                 label.clone(),
                 (x + GLYPH_W + gap, y),
                 style.clone(),
-            ))
-            .s()?;
+            ))?;
             x += ew + spacing;
         }
     }
@@ -204,8 +198,7 @@ pub(super) fn frame<DB: DrawingBackend>(
                 h as i32 - notes_h + 4 + i as i32 * note_h + note_h / 2,
             ),
             aligned(NOTE, HPos::Left, VPos::Center).color(&DARK),
-        ))
-        .s()?;
+        ))?;
     }
     let top = title_h as i32 + legend_h + if legend.is_empty() { 0 } else { 10 };
     Ok(root.margin(top, notes_h, 0, 0))
@@ -222,8 +215,7 @@ pub(super) fn panel_caption<DB: DrawingBackend>(
         caption.to_string(),
         (w as i32 / 2, h as i32 / 2),
         aligned(LABEL, HPos::Center, VPos::Center),
-    ))
-    .s()?;
+    ))?;
     Ok(area.margin(h, 0, 0, 0))
 }
 
@@ -240,8 +232,7 @@ pub(super) fn category_labels<DB: DrawingBackend>(
             label.clone(),
             (px, py + 10),
             aligned(TICK, HPos::Center, VPos::Top),
-        ))
-        .s()?;
+        ))?;
     }
     Ok(())
 }
@@ -265,12 +256,10 @@ pub(super) fn mean_with_bar<DB: DrawingBackend>(
         let (px, bottom) = chart.backend_coord(&(x, low));
         let (_, top) = chart.backend_coord(&(x, high));
         let style = col.stroke_width(3);
-        root.draw(&PathElement::new(vec![(px, bottom), (px, top)], style))
-            .s()?;
+        root.draw(&PathElement::new(vec![(px, bottom), (px, top)], style))?;
         for (end, y) in [(m.low, bottom), (m.high, top)] {
             if (range.start..=range.end).contains(&end) {
-                root.draw(&PathElement::new(vec![(px - 8, y), (px + 8, y)], style))
-                    .s()?;
+                root.draw(&PathElement::new(vec![(px - 8, y), (px + 8, y)], style))?;
             }
         }
     }
@@ -301,7 +290,7 @@ pub(super) fn mesh<DB: DrawingBackend>(
     if !y_labels {
         m.disable_y_mesh().y_labels(0);
     }
-    m.draw().s()
+    m.draw().map_err(DrawError::from)
 }
 
 /// A deterministic spread of `n` points over `[-half, half]` (the `i`-th).

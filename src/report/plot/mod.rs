@@ -29,6 +29,7 @@
 mod accuracy;
 mod completion;
 pub mod data;
+mod error;
 mod fluctuations;
 mod layout;
 mod render;
@@ -36,8 +37,9 @@ mod style;
 mod timeline;
 mod tool_path;
 
-use super::{ReportError, Results, TickRow, TrialRow};
+use super::{Results, TickRow, TrialRow};
 
+pub use error::PlotError;
 pub(crate) use render::Figure;
 pub use style::{mode_colour, mode_label, register_font, HMM_COLOUR, MAX_PROJECTION_COLOUR};
 
@@ -140,7 +142,7 @@ impl Figures {
         caption: String,
         notes: Vec<String>,
         fig: &impl Figure,
-    ) -> Result<(), ReportError> {
+    ) -> Result<(), PlotError> {
         let name = name.into();
         let (svg, png) = render::render(&name, fig)?;
         self.outcomes.push(FigureOutcome::Drawn(DrawnFigure {
@@ -163,7 +165,7 @@ impl Figures {
 
 /// Draws every figure of `results`, each as SVG and PNG. See the module documentation for the
 /// figures.
-pub fn draw_all(results: &Results, options: &PlotOptions) -> Result<Figures, ReportError> {
+pub fn draw_all(results: &Results, options: &PlotOptions) -> Result<Figures, PlotError> {
     draw_all_visiting(results, options, &mut |_, _| {})
 }
 
@@ -173,7 +175,7 @@ pub fn draw_all_visiting(
     results: &Results,
     options: &PlotOptions,
     also: &mut dyn FnMut(&TrialRow, &[TickRow]),
-) -> Result<Figures, ReportError> {
+) -> Result<Figures, PlotError> {
     register_font()?;
     let timeline_ids = match options.trial {
         Some(id) => {
@@ -199,7 +201,7 @@ pub fn draw_all_visiting(
             accuracy_acc.visit(results, t, ticks)?;
             path_acc.visit(t, ticks);
             also(t, ticks);
-            Ok(())
+            Ok::<(), PlotError>(())
         },
     )?;
     let mut figures = Figures::default();

@@ -1,64 +1,59 @@
 //! Drawing a figure on a plotters backend: as an SVG document and as the bytes of a PNG file.
 
-use std::path::Path;
-
 use image::codecs::png::PngEncoder;
 use image::{ColorType, ImageEncoder};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::report::ReportError;
-
-use super::register_font;
+use super::error::DrawError;
+use super::{register_font, PlotError};
 
 /// A figure that can draw itself on any plotters backend.
 pub(crate) trait Figure {
     /// Canvas size in pixels (the SVG's too).
     fn size(&self) -> (u32, u32);
     /// Draws the whole figure on `root`.
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
-}
-
-fn plot_error(path: &Path, message: impl std::fmt::Display) -> ReportError {
-    ReportError::Plot {
-        path: path.to_path_buf(),
-        message: message.to_string(),
-    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DrawError>;
 }
 
 /// Draws `fig` into an RGB buffer, three bytes a pixel, row by row.
-pub(super) fn draw_rgb(fig: &impl Figure) -> Result<Vec<u8>, String> {
+pub(super) fn draw_rgb(fig: &impl Figure) -> Result<Vec<u8>, DrawError> {
     let (w, h) = fig.size();
     let mut rgb = vec![0u8; w as usize * h as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
         fig.draw(&root)?;
-        root.present().map_err(|e| e.to_string())?;
+        root.present()?;
     }
     Ok(rgb)
 }
 
 /// Draws `fig` as an SVG document and as a PNG file's bytes (the bytes plotters' bitmap
 /// backend would save to `<name>.png`).
-pub(crate) fn render(name: &str, fig: &impl Figure) -> Result<(String, Vec<u8>), ReportError> {
+pub(crate) fn render(name: &str, fig: &impl Figure) -> Result<(String, Vec<u8>), PlotError> {
     register_font()?;
-    let size = fig.size();
+    let failed = |file: &str| {
+        let file = file.to_string();
+        move |e: DrawError| PlotError::Backend { file, message: e.0 }
+    };
     let svg_name = format!("{name}.svg");
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, fig.size()).into_drawing_area();
         fig.draw(&root)
-            .map_err(|m| plot_error(Path::new(&svg_name), m))?;
-        root.present()
-            .map_err(|e| plot_error(Path::new(&svg_name), e))?;
+            .and_then(|()| Ok(root.present()?))
+            .map_err(failed(&svg_name))?;
     }
     let png_name = format!("{name}.png");
-    let rgb = draw_rgb(fig).map_err(|m| plot_error(Path::new(&png_name), m))?;
-    let (w, h) = size;
+    let rgb = draw_rgb(fig).map_err(failed(&png_name))?;
+    let (w, h) = fig.size();
     let mut png = Vec::new();
     PngEncoder::new(&mut png)
         .write_image(&rgb, w, h, ColorType::Rgb8)
-        .map_err(|e| plot_error(Path::new(&png_name), e))?;
+        .map_err(|e| PlotError::Encode {
+            file: png_name,
+            message: e.to_string(),
+        })?;
     Ok((svg, png))
 }
 

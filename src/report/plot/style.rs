@@ -1,30 +1,29 @@
 //! The style every figure shares: the bundled font, the palette (a colour per mode and per
 //! recogniser), text sizes, neutral colours and tick labels.
 
-use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::report::ReportError;
 use crate::study::Mode;
+
+use super::PlotError;
 
 /// DejaVu Sans (Debian's fonts-dejavu-core; licence in `assets/fonts/LICENSE-DejaVu.txt`).
 static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 
 /// Registers the bundled font as `sans-serif`, once; later calls return the first outcome.
-pub fn register_font() -> Result<(), ReportError> {
-    static DONE: OnceLock<Result<(), String>> = OnceLock::new();
-    DONE.get_or_init(|| {
-        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
-            .map_err(|_| "the bundled DejaVu Sans font could not be read".to_string())
-    })
-    .clone()
-    .map_err(|message| ReportError::Plot {
-        path: PathBuf::from("assets/fonts/DejaVuSans.ttf"),
-        message,
-    })
+pub fn register_font() -> Result<(), PlotError> {
+    static DONE: OnceLock<bool> = OnceLock::new();
+    let registered = *DONE.get_or_init(|| {
+        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).is_ok()
+    });
+    if registered {
+        Ok(())
+    } else {
+        Err(PlotError::Font)
+    }
 }
 
 /// The colour of a mode, the same in every figure (Okabe-Ito colours, safe for colour-blind
@@ -89,6 +88,7 @@ pub(super) fn format_tick(v: f64) -> String {
 
 #[cfg(test)]
 mod tests {
+    use super::super::error::DrawError;
     use super::super::render::testing::rgb;
     use super::super::Figure;
     use super::*;
@@ -104,10 +104,10 @@ mod tests {
             fn draw<DB: DrawingBackend>(
                 &self,
                 root: &DrawingArea<DB, Shift>,
-            ) -> Result<(), String> {
-                root.fill(&WHITE).map_err(|e| e.to_string())?;
-                root.draw(&Text::new("Hello", (10, 10), ("sans-serif", 30)))
-                    .map_err(|e| e.to_string())
+            ) -> Result<(), DrawError> {
+                root.fill(&WHITE)?;
+                root.draw(&Text::new("Hello", (10, 10), ("sans-serif", 30)))?;
+                Ok(())
             }
         }
         let buf = rgb(&Hello);

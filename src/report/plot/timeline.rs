@@ -6,7 +6,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
 use super::data::{object_of, AnswerRun, Timeline};
-use super::layout::{frame, mesh, panel_caption, Glyph, OrText, R};
+use super::layout::{frame, mesh, panel_caption, Glyph, R};
 use super::style::{aligned, HMM_COLOUR, MARGIN, MAX_PROJECTION_COLOUR, MID, TICK, TRUTH};
 use super::Figure;
 
@@ -76,8 +76,7 @@ impl<'a> TimelineFigure<'a> {
             .margin(MARGIN)
             .x_label_area_size(70)
             .y_label_area_size(if y_labels { 175 } else { 10 })
-            .build_cartesian_2d(0.0..end, -0.6..(n as f64 - 0.4))
-            .s()?;
+            .build_cartesian_2d(0.0..end, -0.6..(n as f64 - 0.4))?;
         mesh(
             &mut chart,
             "time (s)",
@@ -91,50 +90,42 @@ impl<'a> TimelineFigure<'a> {
         )?;
         // The true target's row, and lines between objects.
         let y = row(d.true_target);
-        chart
-            .draw_series(std::iter::once(Rectangle::new(
-                [(0.0, y - 0.45), (end, y + 0.45)],
-                TRUTH.mix(0.55).filled(),
-            )))
-            .s()?;
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(0.0, y - 0.45), (end, y + 0.45)],
+            TRUTH.mix(0.55).filled(),
+        )))?;
         for i in 1..n {
             if object_of(&d.targets[i]) != object_of(&d.targets[i - 1]) {
                 let y = row(i) + 0.5;
-                chart
-                    .draw_series(std::iter::once(PathElement::new(
-                        vec![(0.0, y), (end, y)],
-                        MID.mix(0.5).stroke_width(1),
-                    )))
-                    .s()?;
+                chart.draw_series(std::iter::once(PathElement::new(
+                    vec![(0.0, y), (end, y)],
+                    MID.mix(0.5).stroke_width(1),
+                )))?;
             }
         }
         // Jumps between answers, faint, then the answers.
-        chart
-            .draw_series(
-                runs.windows(2)
-                    .filter(|w| w[0].end_s == w[1].start_s)
-                    .map(|w| {
-                        PathElement::new(
-                            vec![
-                                (w[1].start_s, row(w[0].target)),
-                                (w[1].start_s, row(w[1].target)),
-                            ],
-                            colour.mix(0.22).stroke_width(1),
-                        )
-                    }),
+        chart.draw_series(
+            runs.windows(2)
+                .filter(|w| w[0].end_s == w[1].start_s)
+                .map(|w| {
+                    PathElement::new(
+                        vec![
+                            (w[1].start_s, row(w[0].target)),
+                            (w[1].start_s, row(w[1].target)),
+                        ],
+                        colour.mix(0.22).stroke_width(1),
+                    )
+                }),
+        )?;
+        chart.draw_series(runs.iter().map(|r| {
+            PathElement::new(
+                vec![
+                    (r.start_s, row(r.target)),
+                    (r.end_s.max(r.start_s + 0.002 * end), row(r.target)),
+                ],
+                colour.stroke_width(5),
             )
-            .s()?;
-        chart
-            .draw_series(runs.iter().map(|r| {
-                PathElement::new(
-                    vec![
-                        (r.start_s, row(r.target)),
-                        (r.end_s.max(r.start_s + 0.002 * end), row(r.target)),
-                    ],
-                    colour.stroke_width(5),
-                )
-            }))
-            .s()?;
+        }))?;
         if y_labels {
             for (i, label) in d.targets.iter().enumerate() {
                 let (px, py) = chart.backend_coord(&(0.0, row(i)));
@@ -142,8 +133,7 @@ impl<'a> TimelineFigure<'a> {
                     label.clone(),
                     (px - 10, py),
                     aligned(TICK, HPos::Right, VPos::Center),
-                ))
-                .s()?;
+                ))?;
             }
         }
         Ok(())

@@ -9,7 +9,7 @@ use crate::scene::silhouette;
 use crate::study::{Mode, SceneLayout};
 
 use super::data::{object_of, PathSet};
-use super::layout::{frame, mesh, panel_caption, Chart, Glyph, OrText, R};
+use super::layout::{frame, mesh, panel_caption, Chart, Glyph, R};
 use super::style::{aligned, mode_colour, mode_label, DARK, MARGIN, MID, TICK};
 use super::Figure;
 
@@ -179,8 +179,7 @@ impl<'a> PathFigure<'a> {
             .margin(MARGIN)
             .x_label_area_size(xl)
             .y_label_area_size(yl)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .s()?;
+            .build_cartesian_2d(x0..x1, y0..y1)?;
         mesh(
             &mut chart,
             &format!("{} (m)", AXIS_NAMES[axes.0]),
@@ -191,12 +190,10 @@ impl<'a> PathFigure<'a> {
         let truth = &self.set.selection.target;
         if let Some(l) = &self.set.layout {
             let [p, q] = table_outline(l, axes);
-            chart
-                .draw_series([
-                    Rectangle::new([p, q], RGBColor(0xf3, 0xf0, 0xe8).filled()),
-                    Rectangle::new([p, q], RGBColor(0xb8, 0xb0, 0xa0).stroke_width(1)),
-                ])
-                .s()?;
+            chart.draw_series([
+                Rectangle::new([p, q], RGBColor(0xf3, 0xf0, 0xe8).filled()),
+                Rectangle::new([p, q], RGBColor(0xb8, 0xb0, 0xa0).stroke_width(1)),
+            ])?;
             for o in &l.objects {
                 let outline = silhouette(&o.shape, o.position_m, o.quaternion_xyzw, axes);
                 let is_truth = object_of(truth) == o.id;
@@ -205,64 +202,53 @@ impl<'a> PathFigure<'a> {
                 } else {
                     RGBColor(0xd8, 0xd8, 0xd8)
                 };
-                chart
-                    .draw_series(std::iter::once(Polygon::new(
-                        outline.clone(),
-                        fill.filled(),
-                    )))
-                    .s()?;
+                chart.draw_series(std::iter::once(Polygon::new(
+                    outline.clone(),
+                    fill.filled(),
+                )))?;
                 let mut closed = outline;
                 if let Some(first) = closed.first().copied() {
                     closed.push(first);
                 }
-                chart
-                    .draw_series(std::iter::once(PathElement::new(
-                        closed,
-                        DARK.stroke_width(1),
-                    )))
-                    .s()?;
+                chart.draw_series(std::iter::once(PathElement::new(
+                    closed,
+                    DARK.stroke_width(1),
+                )))?;
             }
             // Other targets faint, the true one bold; object ids on the top view.
-            chart
-                .draw_series(l.targets.iter().filter(|t| t.label != *truth).map(|t| {
-                    Cross::new(
-                        (t.position_m[axes.0], t.position_m[axes.1]),
-                        4,
-                        MID.stroke_width(1),
-                    )
-                }))
-                .s()?;
+            chart.draw_series(l.targets.iter().filter(|t| t.label != *truth).map(|t| {
+                Cross::new(
+                    (t.position_m[axes.0], t.position_m[axes.1]),
+                    4,
+                    MID.stroke_width(1),
+                )
+            }))?;
         }
         for mode in self.modes() {
             let col = mode_colour(mode);
             for p in self.set.paths.iter().filter(|p| p.trial.mode == mode) {
-                chart
-                    .draw_series(LineSeries::new(
-                        p.points.iter().map(|q| (q[axes.0], q[axes.1])),
-                        col.mix(0.9).stroke_width(2),
-                    ))
-                    .s()?;
+                chart.draw_series(LineSeries::new(
+                    p.points.iter().map(|q| (q[axes.0], q[axes.1])),
+                    col.mix(0.9).stroke_width(2),
+                ))?;
             }
         }
         for p in &self.set.paths {
             if let Some(last) = p.points.last() {
                 let pos = chart.backend_coord(&(last[axes.0], last[axes.1]));
-                root.draw(&Circle::new(pos, 6, mode_colour(p.trial.mode).filled()))
-                    .s()?;
-                root.draw(&Circle::new(pos, 6, BLACK.stroke_width(1))).s()?;
+                root.draw(&Circle::new(pos, 6, mode_colour(p.trial.mode).filled()))?;
+                root.draw(&Circle::new(pos, 6, BLACK.stroke_width(1)))?;
             }
         }
         if let Some(first) = self.set.paths.first().and_then(|p| p.points.first()) {
             let pos = chart.backend_coord(&(first[axes.0], first[axes.1]));
-            root.draw(&TriangleMarker::new(pos, 10, BLACK.filled()))
-                .s()?;
+            root.draw(&TriangleMarker::new(pos, 10, BLACK.filled()))?;
             let (x, h) = beside(&chart, pos, 14);
             root.draw(&Text::new(
                 "start",
                 (x, pos.1),
                 aligned(TICK, h, VPos::Center),
-            ))
-            .s()?;
+            ))?;
         }
         if let Some(l) = &self.set.layout {
             for o in &l.objects {
@@ -272,20 +258,18 @@ impl<'a> PathFigure<'a> {
                         o.id.clone(),
                         (pos.0, pos.1),
                         aligned(TICK * 0.8, HPos::Center, VPos::Center).color(&DARK),
-                    ))
-                    .s()?;
+                    ))?;
                 }
             }
             if let Some(t) = l.targets.iter().find(|t| t.label == *truth) {
                 let pos = chart.backend_coord(&(t.position_m[axes.0], t.position_m[axes.1]));
-                root.draw(&Cross::new(pos, 9, BLACK.stroke_width(3))).s()?;
+                root.draw(&Cross::new(pos, 9, BLACK.stroke_width(3)))?;
                 let (x, h) = beside(&chart, pos, 14);
                 root.draw(&Text::new(
                     t.label.clone(),
                     (x, pos.1 - 14),
                     aligned(TICK, h, VPos::Bottom),
-                ))
-                .s()?;
+                ))?;
             }
         }
         Ok(())
