@@ -1,0 +1,58 @@
+//! Paired comparisons: trials of two modes matched on their design, and the mean difference
+//! with its interval and signed-rank test.
+
+use std::collections::BTreeMap;
+
+use crate::report::results::TrialRow;
+use crate::report::stats::{mean, wilcoxon_signed_rank, MeanInterval, Wilcoxon};
+use crate::study::Mode;
+
+/// A paired comparison of one metric between two conditions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Paired {
+    /// Mean of `a - b` with its 95% interval.
+    pub difference: MeanInterval,
+    /// Mean of `a`.
+    pub mean_a: f64,
+    /// Mean of `b`.
+    pub mean_b: f64,
+    /// The signed-rank test of the differences.
+    pub wilcoxon: Wilcoxon,
+}
+
+impl Paired {
+    /// Compares paired values.
+    pub fn of(a: &[f64], b: &[f64]) -> Self {
+        let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+        Self {
+            difference: MeanInterval::of(&d),
+            mean_a: mean(a),
+            mean_b: mean(b),
+            wilcoxon: wilcoxon_signed_rank(&d),
+        }
+    }
+}
+
+/// Trials of two modes matched on (scene, subject, target, repetition), in the order of the
+/// first mode's trials.
+pub fn pairs<'r>(trials: &'r [TrialRow], a: Mode, b: Mode) -> Vec<(&'r TrialRow, &'r TrialRow)> {
+    type Key<'k> = (&'k str, &'k str, &'k str, u32);
+    let key = |t: &'r TrialRow| -> Key<'r> {
+        (
+            t.scene.as_str(),
+            t.subject.as_str(),
+            t.target.as_str(),
+            t.repetition,
+        )
+    };
+    let of_b: BTreeMap<Key<'r>, &'r TrialRow> = trials
+        .iter()
+        .filter(|t| t.mode == b)
+        .map(|t| (key(t), t))
+        .collect();
+    trials
+        .iter()
+        .filter(|t| t.mode == a)
+        .filter_map(|t| of_b.get(&key(t)).map(|u| (t, *u)))
+        .collect()
+}

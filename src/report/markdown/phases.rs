@@ -1,0 +1,98 @@
+//! Each trial's recognition split into the coarse approach and fine positioning, from its
+//! ticks.
+
+use std::collections::BTreeMap;
+
+use crate::report::results::{Results, TickRow, TrialRow};
+
+/// Distance to the true target below which a tick counts as fine positioning and orienting, m.
+/// The excerpt separates a coarse approach from fine positioning without a number; 5 cm is
+/// about one object's width in the default scene.
+pub const FINE_PHASE_M: f64 = 0.05;
+
+/// Each trial's recognition split into the coarse approach and fine positioning (from ticks).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PhaseCounts {
+    /// Time spent farther than [`FINE_PHASE_M`] from the target, s.
+    pub coarse_s: f64,
+    /// Time spent within it, s.
+    pub fine_s: f64,
+    /// HMM changes of answer in the coarse phase.
+    pub hmm_coarse: u64,
+    /// HMM changes of answer in the fine phase.
+    pub hmm_fine: u64,
+    /// Maximum-projection changes of answer in the coarse phase.
+    pub mp_coarse: u64,
+    /// Maximum-projection changes of answer in the fine phase.
+    pub mp_fine: u64,
+}
+
+/// Counts one recogniser's changes of answer tick by tick: a change is a new answer that
+/// differs from the last non-empty one (SPEC.md section 11: an empty answer neither counts nor
+/// breaks a run). Returns whether this tick's answer is a change.
+fn is_change<'a>(last: &mut Option<&'a str>, answer: &'a str) -> bool {
+    if answer.is_empty() {
+        return false;
+    }
+    let changed = last.is_some_and(|l| l != answer);
+    *last = Some(answer);
+    changed
+}
+
+/// Splits a trial's ticks into phases and counts each recogniser's changes in each.
+pub fn phase_counts(ticks: &[TickRow]) -> PhaseCounts {
+    let mut c = PhaseCounts::default();
+    let (mut last_hmm, mut last_mp) = (None, None);
+    let mut t_prev = 0.0;
+    for t in ticks {
+        let fine = t.position_error_m < FINE_PHASE_M;
+        let h = is_change(&mut last_hmm, &t.hmm_target) as u64;
+        let m = is_change(&mut last_mp, &t.max_projection_target) as u64;
+        let dt = (t.t_s - t_prev).max(0.0);
+        t_prev = t.t_s;
+        if fine {
+            c.fine_s += dt;
+            c.hmm_fine += h;
+            c.mp_fine += m;
+        } else {
+            c.coarse_s += dt;
+            c.hmm_coarse += h;
+            c.mp_coarse += m;
+        }
+    }
+    c
+}
+
+/// Gathers every trial's [`PhaseCounts`] from a pass over `ticks.csv` (its own, or one shared
+/// with the figures).
+pub struct PhaseCollector {
+    index: BTreeMap<u64, usize>,
+    phases: Vec<PhaseCounts>,
+}
+
+impl PhaseCollector {
+    /// For the trials of `results`.
+    pub fn new(results: &Results) -> Self {
+        Self {
+            index: results
+                .trials
+                .iter()
+                .enumerate()
+                .map(|(i, t)| (t.trial_id, i))
+                .collect(),
+            phases: vec![PhaseCounts::default(); results.trials.len()],
+        }
+    }
+
+    /// Takes one trial's ticks.
+    pub fn visit(&mut self, trial: &TrialRow, ticks: &[TickRow]) {
+        if let Some(&i) = self.index.get(&trial.trial_id) {
+            self.phases[i] = phase_counts(ticks);
+        }
+    }
+
+    /// The phase counts, in `results.trials` order.
+    pub fn finish(self) -> Vec<PhaseCounts> {
+        self.phases
+    }
+}
