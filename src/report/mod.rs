@@ -14,7 +14,7 @@ pub use results::{Manifest, Results, TickRow, TrialRow};
 /// What can go wrong reading results, and what a table or check finds missing in them.
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
-    /// A file could not be read or written.
+    /// A file could not be read.
     #[error("{}: {cause}", path.display())]
     Io {
         /// The file.

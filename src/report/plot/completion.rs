@@ -10,7 +10,10 @@ use crate::report::Results;
 use crate::study::Mode;
 
 use super::data::CompletionGroup;
-use super::layout::{category_labels, frame, mean_with_bar, mesh, nice_max, spread, Glyph, R};
+use super::layout::{
+    categories, category_labels, frame, mean_with_bar, mesh, modes_shown, nice_max, spread, Glyph,
+    R,
+};
 use super::style::{aligned, mode_colour, mode_label, DARK, MARGIN, MID, TICK};
 use super::Figure;
 
@@ -24,20 +27,10 @@ pub(crate) struct CompletionFigure<'a> {
 
 impl<'a> CompletionFigure<'a> {
     pub(crate) fn new(results: &Results, groups: &'a [CompletionGroup]) -> Self {
-        let mut subjects: Vec<String> = Vec::new();
-        for g in groups {
-            if !subjects.contains(&g.subject) {
-                subjects.push(g.subject.clone());
-            }
-        }
-        let modes = Mode::ALL
-            .into_iter()
-            .filter(|m| groups.iter().any(|g| g.mode == *m))
-            .collect();
         Self {
             groups,
-            subjects,
-            modes,
+            subjects: categories(groups.iter().map(|g| &g.subject)),
+            modes: modes_shown(|m| groups.iter().any(|g| g.mode == m)),
             timeout_s: results.manifest.study["task"]["timeout_s"].as_f64(),
         }
     }

@@ -8,7 +8,8 @@ use crate::study::Mode;
 
 use super::data::FluctuationGroup;
 use super::layout::{
-    category_labels, frame, mean_with_bar, mesh, nice_max, panel_caption, spread, Glyph, R,
+    categories, category_labels, frame, mean_with_bar, mesh, modes_shown, nice_max, panel_caption,
+    spread, Glyph, R,
 };
 use super::style::{HMM_COLOUR, MARGIN, MAX_PROJECTION_COLOUR, MID};
 use super::Figure;
@@ -22,20 +23,10 @@ pub(crate) struct FluctuationFigure<'a> {
 
 impl<'a> FluctuationFigure<'a> {
     pub(crate) fn new(groups: &'a [FluctuationGroup]) -> Self {
-        let mut skills: Vec<String> = Vec::new();
-        for g in groups {
-            if !skills.contains(&g.skill) {
-                skills.push(g.skill.clone());
-            }
-        }
-        let modes = Mode::ALL
-            .into_iter()
-            .filter(|m| groups.iter().any(|g| g.mode == *m))
-            .collect();
         Self {
             groups,
-            skills,
-            modes,
+            skills: categories(groups.iter().map(|g| &g.skill)),
+            modes: modes_shown(|m| groups.iter().any(|g| g.mode == m)),
         }
     }
 

@@ -7,6 +7,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
 use crate::report::stats::MeanInterval;
+use crate::study::Mode;
 
 use super::error::DrawError;
 
@@ -307,4 +308,20 @@ pub(super) fn nice_max(v: f64) -> f64 {
         return 1.0;
     }
     v * 1.08
+}
+
+/// The modes that `has` holds, in `Mode::ALL` order: the modes a figure shows.
+pub(super) fn modes_shown(has: impl Fn(Mode) -> bool) -> Vec<Mode> {
+    Mode::ALL.into_iter().filter(|m| has(*m)).collect()
+}
+
+/// The distinct `values`, in the order they first come: a figure's categories.
+pub(super) fn categories<'v>(values: impl Iterator<Item = &'v String>) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for v in values {
+        if !out.contains(v) {
+            out.push(v.clone());
+        }
+    }
+    out
 }

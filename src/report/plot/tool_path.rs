@@ -9,7 +9,7 @@ use crate::scene::silhouette;
 use crate::study::{Mode, SceneLayout};
 
 use super::data::{object_of, PathSet};
-use super::layout::{frame, mesh, panel_caption, Chart, Glyph, R};
+use super::layout::{frame, mesh, modes_shown, panel_caption, Chart, Glyph, R};
 use super::style::{aligned, mode_colour, mode_label, DARK, MARGIN, MID, TICK};
 use super::Figure;
 
@@ -65,10 +65,7 @@ impl<'a> PathFigure<'a> {
     }
 
     fn modes(&self) -> Vec<Mode> {
-        Mode::ALL
-            .into_iter()
-            .filter(|m| self.set.paths.iter().any(|p| p.trial.mode == *m))
-            .collect()
+        modes_shown(|m| self.set.paths.iter().any(|p| p.trial.mode == m))
     }
 
     pub(crate) fn caption(&self) -> String {
