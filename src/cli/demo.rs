@@ -27,7 +27,7 @@ pub struct DemoArgs {
     #[arg(long, default_value = "studies/demo.toml", value_name = "FILE")]
     study: PathBuf,
     /// Worker threads (default: all cores).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     threads: Option<usize>,
 }
 
@@ -112,7 +112,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<ExitCode> {
     writeln!(
         out,
         "  figures/       {} figures, SVG and PNG: recognised target over time, completion time, fluctuations, accuracy, tool path",
-        figures.map_or(0, |f| f.figures.len())
+        figures.map_or(0, |f| f.drawn().count())
     )?;
     writeln!(
         out,
