@@ -91,8 +91,8 @@ impl Workload for IkTick {
     }
 }
 
-/// One teleoperation tick: clutched increment (eqs 8-14), mapping (eq. 16), directions to the
-/// target and scaling (eqs 18-39), and the IK step, on a seeded stylus random walk.
+/// One teleoperation tick: clutched increment (Eqs. 8-14), mapping (Eq. 16), directions to the
+/// target and scaling (Eqs. 18-39), and the IK step, on a seeded stylus random walk.
 pub struct PipelineTick {
     pipeline: TeleopPipeline,
     qs: Vec<[f64; 7]>,

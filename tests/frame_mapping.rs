@@ -1,5 +1,5 @@
-//! The master-to-slave mapping `V_s = M V_m` (eqs 3, 4, 16, 17) reproduces the lab code's
-//! base-frame mapping `(-dz, -dx, dy, -wz, -wx, wy)`, uses eq. 4's matrix in tool-frame mode,
+//! The master-to-slave mapping `V_s = M V_m` (Eqs. 3, 4, 16, 17) reproduces the lab code's
+//! base-frame mapping `(-dz, -dx, dy, -wz, -wx, wy)`, uses Eq. 4's matrix in tool-frame mode,
 //! maps with proper rotations, and applies the motion scales.
 
 use intent_teleop::kinematics::{ControlFrame, Twist};

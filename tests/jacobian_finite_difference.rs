@@ -1,6 +1,6 @@
 //! The geometric Jacobians equal central finite differences of forward kinematics: the
 //! translation rows the derivative of the tool position, the rotation rows the angular rate
-//! `(w(q+h) - w(q-h)) / 2h` read through eq. 14, for revolute and prismatic joints alike.
+//! `(w(q+h) - w(q-h)) / 2h` read through Eq. 14, for revolute and prismatic joints alike.
 
 mod common;
 

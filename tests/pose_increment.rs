@@ -1,6 +1,6 @@
-//! The pose increment of eqs 8-14: zero for equal poses, the translation exactly `p_f - p_i`,
+//! The pose increment of Eqs. 8-14: zero for equal poses, the translation exactly `p_f - p_i`,
 //! and for a small rotation by `theta` about a known axis the axis times the angle to second
-//! order (eq. 14 gives `sin(theta) k` exactly).
+//! order (Eq. 14 gives `sin(theta) k` exactly).
 
 mod common;
 

@@ -1,8 +1,8 @@
-//! Scaled teleoperation (eqs 18-39) has the excerpt's properties: moving towards the goal it
+//! Scaled teleoperation (Eqs. 18-39) has the excerpt's properties: moving towards the goal it
 //! equals the closed form `s_d v + (s_u - s_d)(v . v_k) v_k`; it does not depend on how
 //! `v_l, v_m` complete the triad; `s_u = s_d = 1` is the identity; moving away every component is
 //! scaled by `s_d`; degenerate inputs (zero increment, tool at the goal, a goal orientation half
-//! a turn away) give the documented finite answers; gains outside eqs 21-22 are rejected.
+//! a turn away) give the documented finite answers; gains outside Eqs. 21-22 are rejected.
 
 mod common;
 
@@ -117,7 +117,7 @@ fn degenerate_inputs_are_finite_and_documented() {
     let v = intent_teleop::kinematics::Twist::new(1e-3, -2e-3, 5e-4, 1e-2, 0.0, -1e-2);
     let scaled = scale_twist(&v, &dirs, &g);
     assert!((scaled - v * g.s_d).norm() < 1e-18);
-    // Half a turn away: eqs 11-13 give a zero vector; the direction is the rotation's axis.
+    // Half a turn away: Eqs. 11-13 give a zero vector; the direction is the rotation's axis.
     for axis in [
         Vector3::x_axis(),
         Vector3::y_axis(),

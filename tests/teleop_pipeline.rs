@@ -1,5 +1,5 @@
 //! The per-tick pipeline: increments flow only while the clutch is held and re-clutching does not
-//! jump the slave; without a target nothing is scaled; with one, `V_s'` is eqs 18-39 of `V_s`
+//! jump the slave; without a target nothing is scaled; with one, `V_s'` is Eqs. 18-39 of `V_s`
 //! about the directions to the target, in whichever control frame is configured; in closed loop
 //! an operator's motion towards the goal gets there faster with assistance, and deviations shrink.
 
@@ -33,7 +33,7 @@ fn increments_only_while_clutched_and_reclutching_does_not_jump() {
     let t = p.tick(&stylus(0.0, 0.0, 0.0), true, &q, None).unwrap();
     assert_eq!(t.increment.v_m.norm(), 0.0);
     assert!(t.command.dq.iter().all(|d| *d == 0.0));
-    // A 2 mm move along master -z is slave +x (eq. 3).
+    // A 2 mm move along master -z is slave +x (Eq. 3).
     let t = p.tick(&stylus(0.0, 0.0, -2.0), true, &q, None).unwrap();
     assert!(
         (t.increment.v_s[0] - 0.002).abs() < 1e-15
@@ -116,7 +116,7 @@ fn reach(assist: bool) -> (usize, f64) {
         if position_error_m(&tool, &goal) < 0.005 {
             return (tick, off);
         }
-        // Slave direction to goal, seen through the inverse of eq. 3 (master = R_ms^T slave).
+        // Slave direction to goal, seen through the inverse of Eq. 3 (master = R_ms^T slave).
         let to_goal = (goal.translation - tool.translation).normalize();
         let side = to_goal.cross(&Vector3::z()).normalize();
         let slave_step = to_goal * 0.001 + side * 0.0005;

@@ -1,5 +1,5 @@
 //! The USF increment text integrates into 567 stylus poses (its cut 568th line is dropped with
-//! a warning, or refused in strict mode), and eqs 8-14 applied to successive integrated poses
+//! a warning, or refused in strict mode), and Eqs. 8-14 applied to successive integrated poses
 //! give the file's increments back: the translation exactly up to float rounding, the rotation
 //! to second order in the angle.
 
@@ -100,7 +100,7 @@ fn increments_of_integrated_poses_are_the_files() {
             );
             worst_v = worst_v.max(err);
         }
-        // Rotation: eq. 14 gives sin|w| w/|w|, so |w_eq14 - w| <= |w|^3 / 6 (+ rounding).
+        // Rotation: Eq. 14 gives sin|w| w/|w|, so |w_eq14 - w| <= |w|^3 / 6 (+ rounding).
         let w = nalgebra::Vector3::new(d[3], d[4], d[5]).map(f64::to_radians);
         let got = nalgebra::Vector3::new(v[3], v[4], v[5]);
         let bound = w.norm().powi(3) / 6.0 + 1e-13;

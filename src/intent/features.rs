@@ -3,7 +3,7 @@
 //!
 //! For every scene target (object, grasp) the **reference vectors** are the unit translation
 //! direction from the tool position to the grasp's preshape position and the unit rotation
-//! vector from the tool orientation to the preshape's (eqs 11-13, with the 180-degree case
+//! vector from the tool orientation to the preshape's (Eqs. 11-13, with the 180-degree case
 //! handled: [`desired_directions`]). Each tick gives, per target, the cosine between the
 //! increment's translation and the reference translation, and between the increment's rotation
 //! vector and the reference rotation ([`Cosines`]). Both the increment and the tool pose are in
@@ -188,7 +188,7 @@ pub struct Observation {
     /// Per target: the unit direction from the tool position to the preshape's (`None` at it).
     pub translation_reference: Vec<Option<Unit<Vector3<f64>>>>,
     /// Per target: the unit rotation vector from the tool orientation to the preshape's
-    /// (eqs 11-13; `None` when aligned).
+    /// (Eqs. 11-13; `None` when aligned).
     pub rotation_reference: Vec<Option<Unit<Vector3<f64>>>>,
     /// Per target: the distance from the tool position to the preshape's, m.
     pub distance_m: Vec<f64>,
@@ -327,7 +327,7 @@ impl FeatureExtractor {
             out.distance_m[i] = dist;
             out.angle_rad[i] = orientation_error_rad(tool, pose);
             out.translation_reference[i] = (dist > AT_GOAL).then(|| Unit::new_unchecked(d / dist));
-            // Eqs 11-13's vector is the direction whenever it is clearly non-zero; near zero
+            // Eqs. 11-13's vector is the direction whenever it is clearly non-zero; near zero
             // (aligned, or turned 180 degrees) `desired_directions` decides.
             let r = rotation_increment(tool, pose);
             let rn = r.norm();

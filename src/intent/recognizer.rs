@@ -54,7 +54,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::{
-    Cosines, Emission, FeatureConfig, FeatureExtractor, IntentError, Memory, ModelBank,
+    fill_log_emissions, Cosines, FeatureConfig, FeatureExtractor, IntentError, Memory, ModelBank,
     Observation, OnlineForward, OnlineViterbi,
 };
 use crate::scene::Scene;
@@ -301,11 +301,11 @@ impl HmmRecognizer {
                     track.n_grasps.max(1) as f64,
                 ),
             };
-            if hmm.emission().check_observation(&track.obs).is_err() {
+            if fill_log_emissions(hmm.emission(), 0, &track.obs, &mut track.log_em).is_err() {
                 continue;
             }
-            for (s, slot) in track.log_em.iter_mut().enumerate() {
-                *slot = hmm.emission().log_likelihood(s, &track.obs) - shift;
+            for slot in track.log_em.iter_mut() {
+                *slot -= shift;
             }
             if track
                 .forward

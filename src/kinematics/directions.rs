@@ -1,9 +1,9 @@
 //! The desired directions from a tool pose towards a target pose: the unit translation
-//! direction and the unit rotation vector of eqs 11-13. Scaled teleoperation (eqs 18-39) scales
+//! direction and the unit rotation vector of Eqs. 11-13. Scaled teleoperation (Eqs. 18-39) scales
 //! about them, and the intention recogniser's reference vectors are the same directions.
 //!
 //! Degenerate inputs: at the goal position (or orientation) there is no direction (`None`); a
-//! goal orientation turned 180 degrees away, where the eqs 11-13 vector `sin(theta) k`
+//! goal orientation turned 180 degrees away, where the Eqs. 11-13 vector `sin(theta) k`
 //! vanishes, takes the axis of the relative rotation (either sign is as short; the one whose
 //! largest component is positive is used).
 
@@ -19,7 +19,7 @@ pub const AT_GOAL: f64 = 1e-9;
 pub struct DesiredDirections {
     /// Unit vector from the tool position to the target position (`None` at the goal).
     pub translation: Option<Unit<Vector3<f64>>>,
-    /// Unit rotation vector from the tool orientation to the target's (eqs 11-13; `None` when
+    /// Unit rotation vector from the tool orientation to the target's (Eqs. 11-13; `None` when
     /// aligned).
     pub rotation: Option<Unit<Vector3<f64>>>,
     /// Distance to the target position, metres.
@@ -45,7 +45,7 @@ impl DesiredDirections {
 }
 
 /// The desired translation and rotation directions from `tool` to `target` (both in the arm's
-/// base frame); the rotation direction is that of eqs 11-13's `w` (see the module docs at 180
+/// base frame); the rotation direction is that of Eqs. 11-13's `w` (see the module docs at 180
 /// degrees).
 pub fn desired_directions(tool: &Pose, target: &Pose) -> DesiredDirections {
     let d = target.translation - tool.translation;

@@ -27,10 +27,10 @@ use super::KinematicsError;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ControlFrame {
-    /// The arm's base frame (eq. 3's mapping); the base-frame Jacobian `J_0` is used.
+    /// The arm's base frame (Eq. 3's mapping); the base-frame Jacobian `J_0` is used.
     #[default]
     Base,
-    /// The tool (end-effector) frame (eq. 4's mapping); `J_e = blockdiag(R^T, R^T) J_0` is used.
+    /// The tool (end-effector) frame (Eq. 4's mapping); `J_e = blockdiag(R^T, R^T) J_0` is used.
     Tool,
 }
 

@@ -1,5 +1,5 @@
 //! Kinematics of serial arms: chains from URDF or modified DH, forward kinematics, geometric
-//! Jacobians in the base and tool frames, the pose increment of eqs 8-14, the desired directions towards a target (eqs 11-13), and the lab's
+//! Jacobians in the base and tool frames, the pose increment of Eqs. 8-14, the desired directions towards a target (Eqs. 11-13), and the lab's
 //! weighted-least-norm, singularity-robust velocity IK.
 
 mod chain;

@@ -1,4 +1,4 @@
-//! Rigid poses and the pose increment of the excerpt's eqs 8-14.
+//! Rigid poses and the pose increment of the excerpt's Eqs. 8-14.
 
 use nalgebra::{
     Isometry3, Matrix3, Matrix4, Rotation3, Translation3, UnitQuaternion, Vector3, Vector6,
@@ -6,7 +6,7 @@ use nalgebra::{
 
 /// A rigid pose: rotation (columns `n`, `o`, `a` in the excerpt's notation) and position, in metres.
 ///
-/// Kept as a rotation matrix because the excerpt's increment (eqs 11-13) and the chain's
+/// Kept as a rotation matrix because the excerpt's increment (Eqs. 11-13) and the chain's
 /// composition both work on the matrix directly.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {
@@ -132,16 +132,16 @@ impl Pose {
     }
 }
 
-/// A pose increment `V = [v; w]` (eq. 15): translation in metres, rotation vector in radians.
+/// A pose increment `V = [v; w]` (Eq. 15): translation in metres, rotation vector in radians.
 pub type Twist = Vector6<f64>;
 
-/// Eqs 8-10: the translation increment `v = p_f - p_i`, metres.
+/// Eqs. 8-10: the translation increment `v = p_f - p_i`, metres.
 #[inline]
 pub fn translation_increment(initial: &Pose, final_: &Pose) -> Vector3<f64> {
     final_.translation - initial.translation
 }
 
-/// Eq. 14 (eqs 11-13 written out): the rotation increment
+/// Eq. 14 (Eqs. 11-13 written out): the rotation increment
 /// `w = 0.5 (n_i x n_f + o_i x o_f + a_i x a_f)`, radians to first order.
 ///
 /// For a rotation of angle `theta` about the unit axis `k` (in the base frame) this is
@@ -157,7 +157,7 @@ pub fn rotation_increment(initial: &Pose, final_: &Pose) -> Vector3<f64> {
     0.5 * w
 }
 
-/// Eq. 15: the increment `V = [v; w]` from the pose `initial` to the pose `final_` (eqs 8-14).
+/// Eq. 15: the increment `V = [v; w]` from the pose `initial` to the pose `final_` (Eqs. 8-14).
 #[inline]
 pub fn pose_increment(initial: &Pose, final_: &Pose) -> Twist {
     let v = translation_increment(initial, final_);

@@ -3,7 +3,7 @@
 //!
 //! A source hands out [`MasterSample`]s: the stylus pose in the master device's base frame and
 //! the state of its two buttons. The teleoperation loop turns successive poses into increments
-//! (eqs 8-14) while the clutch is held.
+//! (Eqs. 8-14) while the clutch is held.
 
 pub mod streams;
 pub mod subject;

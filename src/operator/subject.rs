@@ -18,7 +18,27 @@ pub enum Skill {
     Unskilled,
 }
 
+impl std::fmt::Display for Skill {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Skill {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "skilled" => Ok(Skill::Skilled),
+            "unskilled" => Ok(Skill::Unskilled),
+            _ => Err(format!("unknown skill `{s}` (skilled, unskilled)")),
+        }
+    }
+}
+
 impl Skill {
+    /// Both skill levels, in the order results list them.
+    pub const ALL: [Skill; 2] = [Skill::Skilled, Skill::Unskilled];
+
     /// The name used in files (`skilled`, `unskilled`).
     pub fn name(self) -> &'static str {
         match self {

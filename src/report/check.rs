@@ -387,7 +387,7 @@ pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, Rep
             .trials
             .iter()
             .filter(|t| c.mode.is_none_or(|m| t.mode == m))
-            .filter(|t| c.skill.as_ref().is_none_or(|s| &t.skill == s))
+            .filter(|t| c.skill.as_ref().is_none_or(|s| t.skill.name() == s))
             .collect();
         // Names were checked when the baseline was read.
         let values_of = |name: &str| -> Vec<f64> {

@@ -7,64 +7,11 @@ use std::fs::File;
 use std::io::BufReader;
 use std::path::{Path, PathBuf};
 
-use serde::Deserialize;
-
+use crate::operator::subject::Skill;
+pub use crate::study::{Manifest, SubjectEntry};
 use crate::study::{Mode, SceneLayout};
 
 use super::ReportError;
-
-/// What the manifest says about the study (the fields figures and reports use; the whole study
-/// as run is kept as JSON in `study`).
-#[derive(Debug, Clone, Deserialize)]
-pub struct Manifest {
-    /// Manifest format.
-    pub format: u32,
-    /// Program version that wrote it.
-    #[serde(default)]
-    pub version: String,
-    /// Commit of the program's source, or `unknown`.
-    #[serde(default)]
-    pub git_commit: String,
-    /// The study file as given to `run`.
-    #[serde(default)]
-    pub study_file: String,
-    /// Fingerprint of the study file and what it names.
-    #[serde(default)]
-    pub study_hash: String,
-    /// The study as run (its TOML, resolved, as JSON).
-    pub study: serde_json::Value,
-    /// Number of trials.
-    pub trials: u64,
-    /// Every scene's targets in posterior order.
-    pub targets: Vec<Vec<String>>,
-    /// The subjects and their skill.
-    pub subjects: Vec<SubjectEntry>,
-    /// Every scene's table, objects and targets in the arm's base frame.
-    pub layout: Option<Vec<SceneLayout>>,
-    /// Whether every trial finished.
-    pub complete: bool,
-}
-
-/// A subject as the manifest lists it.
-#[derive(Debug, Clone, Deserialize)]
-pub struct SubjectEntry {
-    /// Subject id.
-    pub id: String,
-    /// `skilled` or `unskilled`.
-    pub skill: String,
-}
-
-impl Manifest {
-    /// The study's name.
-    pub fn name(&self) -> &str {
-        self.study["name"].as_str().unwrap_or("study")
-    }
-
-    /// The study's seed.
-    pub fn seed(&self) -> Option<u64> {
-        self.study["seed"].as_u64()
-    }
-}
 
 /// One row of `trials.csv`.
 #[derive(Debug, Clone, PartialEq)]
@@ -75,8 +22,8 @@ pub struct TrialRow {
     pub scene: String,
     /// Subject id.
     pub subject: String,
-    /// `skilled` or `unskilled`.
-    pub skill: String,
+    /// Skilled or unskilled.
+    pub skill: Skill,
     /// True target label.
     pub target: String,
     /// Mode.
@@ -415,7 +362,7 @@ impl Results {
                 trial_id: cols.parse(&rec, "trial_id", "a trial id")?,
                 scene: cols.raw(&rec, "scene")?.to_string(),
                 subject: cols.raw(&rec, "subject")?.to_string(),
-                skill: cols.raw(&rec, "skill")?.to_string(),
+                skill: cols.parse(&rec, "skill", "`skilled` or `unskilled`")?,
                 target: cols.raw(&rec, "target")?.to_string(),
                 mode,
                 repetition: cols.parse(&rec, "repetition", "a repetition number")?,

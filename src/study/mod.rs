@@ -3,6 +3,7 @@
 
 mod files;
 mod load;
+mod manifest;
 pub mod merge;
 mod plan;
 mod record;
@@ -11,6 +12,7 @@ pub mod trial;
 
 pub use files::{read_text, relative_to, FileError};
 pub use load::{LoadedScene, LoadedStudy, SceneLoadError};
+pub use manifest::{Manifest, SubjectEntry, MANIFEST_FORMAT};
 pub use plan::{
     fnv1a64, trial_seed, HoldTimer, Mode, Shard, Study, StudyError, TargetSelection, TaskCriterion,
     TrialSpec,

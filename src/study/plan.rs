@@ -189,31 +189,51 @@ fn one() -> Spanned<u32> {
     Spanned::new(0..0, 1)
 }
 
-/// A parsed study file.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// A parsed study file (also the study as a manifest records it).
+///
+/// Read from a manifest, every field but the name and seed may be missing (a hand-written or
+/// older manifest) and takes its default.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Study {
     /// The study's name: results go to `results/<name>/`.
     pub name: String,
     /// The study seed; each trial's seed derives from it and the trial id.
     pub seed: u64,
     /// Scene files, as written (relative to the study file).
+    #[serde(default)]
     pub scenes: Vec<String>,
     /// Subject files, as written (relative to the study file).
+    #[serde(default)]
     pub subjects: Vec<String>,
     /// The targets.
+    #[serde(default = "all_targets")]
     pub targets: TargetSelection,
     /// The modes.
+    #[serde(default)]
     pub modes: Vec<Mode>,
     /// Repetitions of each (scene, subject, target, mode).
+    #[serde(default = "one_repetition")]
     pub repetitions: u32,
     /// The trained model file, as written (relative to the study file), if given.
+    #[serde(default)]
     pub model: Option<String>,
     /// When a trial is done.
+    #[serde(default)]
     pub task: TaskCriterion,
     /// Teleoperation settings (frame, gains, device, IK).
+    #[serde(default)]
     pub teleop: crate::teleop::TeleopConfig,
     /// Physics settings.
+    #[serde(default)]
     pub physics: crate::sim::SimConfig,
+}
+
+fn all_targets() -> TargetSelection {
+    TargetSelection::All("all".into())
+}
+
+fn one_repetition() -> u32 {
+    1
 }
 
 /// A study file that cannot be used.

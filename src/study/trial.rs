@@ -138,6 +138,9 @@ impl AnswerStats {
     }
 }
 
+/// An object moved farther than this from where it started was knocked, m.
+pub const KNOCKED_M: f64 = 0.005;
+
 /// The per-trial metrics, accumulated from ticks: path lengths, clutches, contact ticks, every
 /// recogniser's fluctuations, accuracy and time to stable recognition, and the task's hold
 /// timer. Any consumer of a trial's ticks can keep one.
@@ -259,7 +262,7 @@ impl TrialMetrics {
             max_object_displacement_m: object_displacements_m.iter().copied().fold(0.0, f64::max),
             objects_knocked: object_displacements_m
                 .iter()
-                .filter(|d| **d > 0.005)
+                .filter(|d| **d > KNOCKED_M)
                 .count() as u32,
         }
     }

@@ -1,4 +1,4 @@
-//! The PHANToM Omni master: its workspace, rates, and clutched increments (eqs 8-14).
+//! The PHANToM Omni master: its workspace, rates, and clutched increments (Eqs. 8-14).
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -112,7 +112,7 @@ impl IncrementTracker {
         Self::default()
     }
 
-    /// The increment `V_m` (eqs 8-15) from the previous clutched sample to `pose`; zero when
+    /// The increment `V_m` (Eqs. 8-15) from the previous clutched sample to `pose`; zero when
     /// the clutch is open or was just closed.
     pub fn update(&mut self, pose: &Pose, clutch: bool) -> Twist {
         if !clutch {

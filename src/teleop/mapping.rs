@@ -1,4 +1,4 @@
-//! Master-to-slave frame mapping, eqs 3, 4, 16 and 17.
+//! Master-to-slave frame mapping, Eqs. 3, 4, 16 and 17.
 
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -11,7 +11,7 @@ pub const R_MS_BASE: [[f64; 3]; 3] = [[0.0, 0.0, -1.0], [-1.0, 0.0, 0.0], [0.0, 
 /// Eq. 4: `R_ms` for end-effector-frame control (the slave increment is in the tool frame).
 pub const R_MS_TOOL: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]];
 
-/// The mapping `V_s = M V_m` with `M = blockdiag(R_ms, R_ms)` (eqs 16-17), plus a motion scale.
+/// The mapping `V_s = M V_m` with `M = blockdiag(R_ms, R_ms)` (Eqs. 16-17), plus a motion scale.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FrameMapping {
     /// Which frame `V_s` is expressed in (and so which `R_ms`).
@@ -50,7 +50,7 @@ impl FrameMapping {
         &self.r_ms
     }
 
-    /// Eq. 16: `V_s = M V_m`, `M = blockdiag(R_ms, R_ms)` (eq. 17), times the motion scales.
+    /// Eq. 16: `V_s = M V_m`, `M = blockdiag(R_ms, R_ms)` (Eq. 17), times the motion scales.
     #[inline]
     pub fn map(&self, v_m: &Twist) -> Twist {
         let v = self.r_ms * Vector3::new(v_m[0], v_m[1], v_m[2]) * self.translation_scale;

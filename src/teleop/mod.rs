@@ -1,6 +1,6 @@
 //! Teleoperation, one tick at a time: the Omni master (workspace, clutch, increments), the
-//! master-to-slave frame mapping (eqs 3, 4, 16, 17), scaled teleoperation towards a target
-//! grasp (eqs 18-39), and the per-tick pipeline that turns a master sample into joint targets.
+//! master-to-slave frame mapping (Eqs. 3, 4, 16, 17), scaled teleoperation towards a target
+//! grasp (Eqs. 18-39), and the per-tick pipeline that turns a master sample into joint targets.
 //!
 //! Everything here is pure and allocation-free per tick; the pipeline is told the target (or
 //! none) and never chooses it.
@@ -24,7 +24,7 @@ use crate::kinematics::KinematicsError;
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum TeleopError {
-    /// Scaling gains outside eqs 21-22.
+    /// Scaling gains outside Eqs. 21-22.
     #[error("scaling gains s_u = {s_u}, s_d = {s_d}: {reason}")]
     InvalidGains {
         /// The scale-up factor.

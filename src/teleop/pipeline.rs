@@ -14,13 +14,13 @@ use crate::kinematics::{
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TeleopConfig {
-    /// Control in the arm's base frame (eq. 3) or its tool frame (eq. 4).
+    /// Control in the arm's base frame (Eq. 3) or its tool frame (Eq. 4).
     pub frame: ControlFrame,
     /// Master-to-slave translation scale (1 in the lab code).
     pub translation_scale: f64,
     /// Master-to-slave rotation scale (1 in the lab code).
     pub rotation_scale: f64,
-    /// Scaled-teleoperation gains (eqs 21-22).
+    /// Scaled-teleoperation gains (Eqs. 21-22).
     pub gains: ScalingGains,
     /// The master device.
     pub omni: OmniConfig,
@@ -80,9 +80,9 @@ impl TeleopConfig {
 pub struct IncrementTrace {
     /// The clutch state of the master sample.
     pub clutch: bool,
-    /// `V_m`: the master increment (eqs 8-15), device base frame, metres and radians.
+    /// `V_m`: the master increment (Eqs. 8-15), device base frame, metres and radians.
     pub v_m: Twist,
-    /// `V_s = M V_m` (eq. 16), in the control frame.
+    /// `V_s = M V_m` (Eq. 16), in the control frame.
     pub v_s: Twist,
     /// `V_s` expressed in the arm's base frame (what the recognisers see).
     pub v_s_base: Twist,
@@ -93,7 +93,7 @@ pub struct IncrementTrace {
 /// The command stage's output: the scaled increment and the joint command.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CommandTrace {
-    /// `V_s'`: the scaled increment (eqs 29, 39), or `V_s` when not assisted.
+    /// `V_s'`: the scaled increment (Eqs. 29, 39), or `V_s` when not assisted.
     pub v_s_scaled: Twist,
     /// Whether assistance was on (a target was given).
     pub assisted: bool,
@@ -176,7 +176,7 @@ impl TeleopPipeline {
         &self.config
     }
 
-    /// `R_ms` of the configured mapping (eq. 3 or 4).
+    /// `R_ms` of the configured mapping (Eq. 3 or 4).
     pub fn mapping_matrix(&self) -> &nalgebra::Matrix3<f64> {
         self.mapping.r_ms()
     }

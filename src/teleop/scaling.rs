@@ -1,7 +1,7 @@
-//! Scaled teleoperation, eqs 18-39: amplify the part of the slave increment along the desired
+//! Scaled teleoperation, Eqs. 18-39: amplify the part of the slave increment along the desired
 //! direction, damp the rest.
 //!
-//! Translation (eqs 18-29) and rotation (eqs 30-39) are the same operation on a 3-vector: with
+//! Translation (Eqs. 18-29) and rotation (Eqs. 30-39) are the same operation on a 3-vector: with
 //! `v_k` the unit desired direction and `v_l`, `v_m` completing an orthonormal triad, project
 //! `v_s` on each; if `v_s . v_k >= 0` scale the `v_k` part by `s_u` and the others by `s_d`, else
 //! scale all three by `s_d`; sum.
@@ -9,7 +9,7 @@
 //! Degenerate inputs, each with a defined, finite answer:
 //! - a zero increment gives zero;
 //! - no desired direction (the tool already at the goal position, or orientation) scales the
-//!   whole of that part by `s_d`: at the goal every motion moves away from it (eqs 26-28);
+//!   whole of that part by `s_d`: at the goal every motion moves away from it (Eqs. 26-28);
 //! - a goal orientation turned 180 degrees away: see [`desired_directions`] (in
 //!   [`crate::kinematics`], shared with the intention recogniser's reference vectors).
 
@@ -20,7 +20,7 @@ use super::TeleopError;
 use crate::kinematics::Twist;
 pub use crate::kinematics::{desired_directions, DesiredDirections};
 
-/// The scale-up and scale-down factors, eqs 21-22: `s_u >= 1`, `0 <= s_d <= 1`.
+/// The scale-up and scale-down factors, Eqs. 21-22: `s_u >= 1`, `0 <= s_d <= 1`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScalingGains {
@@ -38,21 +38,21 @@ impl Default for ScalingGains {
 }
 
 impl ScalingGains {
-    /// Gains checked against eqs 21-22.
+    /// Gains checked against Eqs. 21-22.
     pub fn new(s_u: f64, s_d: f64) -> Result<Self, TeleopError> {
         let g = Self { s_u, s_d };
         g.validate()?;
         Ok(g)
     }
 
-    /// Eqs 21-22: `s_u >= 1` and `1 >= s_d >= 0`, both finite.
+    /// Eqs. 21-22: `s_u >= 1` and `1 >= s_d >= 0`, both finite.
     pub fn validate(&self) -> Result<(), TeleopError> {
         let reason = if !self.s_u.is_finite() || !self.s_d.is_finite() {
             Some("both must be finite")
         } else if self.s_u < 1.0 {
-            Some("eq. 21 requires s_u >= 1")
+            Some("Eq. 21 requires s_u >= 1")
         } else if !(0.0..=1.0).contains(&self.s_d) {
-            Some("eq. 22 requires 0 <= s_d <= 1")
+            Some("Eq. 22 requires 0 <= s_d <= 1")
         } else {
             None
         };
@@ -91,7 +91,7 @@ pub fn orthonormal_completion(
     (l, m)
 }
 
-/// Eqs 18-29 (and 30-39 for rotation) with a given triad `v_k, v_l, v_m`.
+/// Eqs. 18-29 (and 30-39 for rotation) with a given triad `v_k, v_l, v_m`.
 #[inline]
 pub fn scale_vector_in_triad(
     v_s: &Vector3<f64>,
@@ -100,11 +100,11 @@ pub fn scale_vector_in_triad(
     v_m: &Vector3<f64>,
     gains: &ScalingGains,
 ) -> Vector3<f64> {
-    // Eqs 18-20: projections on the triad.
+    // Eqs. 18-20: projections on the triad.
     let t_k = v_k * v_s.dot(v_k);
     let t_l = v_l * v_s.dot(v_l);
     let t_m = v_m * v_s.dot(v_m);
-    // Eqs 23-25 when moving towards the goal, eqs 26-28 when moving away.
+    // Eqs. 23-25 when moving towards the goal, Eqs. 26-28 when moving away.
     let s_k = if v_s.dot(v_k) >= 0.0 {
         gains.s_u
     } else {
@@ -114,7 +114,7 @@ pub fn scale_vector_in_triad(
     t_k * s_k + t_l * gains.s_d + t_m * gains.s_d
 }
 
-/// Eqs 18-29 (translation) or 30-39 (rotation): `v_s` scaled about the desired direction `v_k`;
+/// Eqs. 18-29 (translation) or 30-39 (rotation): `v_s` scaled about the desired direction `v_k`;
 /// with no direction (at the goal) everything is scaled by `s_d`.
 #[inline]
 pub fn scale_vector(
@@ -131,7 +131,7 @@ pub fn scale_vector(
     }
 }
 
-/// The closed form of eqs 18-29: `s_d v + (s_u - s_d)(v . v_k) v_k` when `v . v_k >= 0`, else
+/// The closed form of Eqs. 18-29: `s_d v + (s_u - s_d)(v . v_k) v_k` when `v . v_k >= 0`, else
 /// `s_d v`.
 pub fn scale_vector_closed_form(
     v_s: &Vector3<f64>,
@@ -146,7 +146,7 @@ pub fn scale_vector_closed_form(
     }
 }
 
-/// Eqs 18-39 on a twist: translation about `dirs.translation`, rotation about `dirs.rotation`.
+/// Eqs. 18-39 on a twist: translation about `dirs.translation`, rotation about `dirs.rotation`.
 #[inline]
 pub fn scale_twist(v_s: &Twist, dirs: &DesiredDirections, gains: &ScalingGains) -> Twist {
     let v = scale_vector(

@@ -8,8 +8,7 @@ use std::process::ExitCode;
 use anyhow::{bail, Context};
 use clap::Args;
 use intent_teleop::study::merge::merge_csv;
-use intent_teleop::study::{read_text, Shard};
-use serde_json::json;
+use intent_teleop::study::{read_text, Manifest, Shard};
 
 use super::super::output::write_atomic;
 
@@ -27,26 +26,27 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<ExitCode> {
     let mut manifests = Vec::new();
     for s in &args.shards {
         let p = s.join("manifest.json");
-        let m: serde_json::Value = serde_json::from_str(&read_text(&p, "shard manifest")?)
+        let m: Manifest = serde_json::from_str(&read_text(&p, "shard manifest")?)
             .with_context(|| format!("{} is not a manifest", p.display()))?;
-        if m["complete"] != json!(true) {
+        if !m.complete {
             bail!("{} is not a finished shard", s.display());
         }
         manifests.push(m);
     }
-    let first = &manifests[0];
-    let count = first["shard"]["count"].as_u64().unwrap_or(0);
+    let Some(first) = manifests.first() else {
+        bail!("merge needs at least one shard");
+    };
+    let count = first.shard.count;
     let mut seen = vec![false; count as usize];
     for (m, s) in manifests.iter().zip(&args.shards) {
-        if m["study_hash"] != first["study_hash"] || m["shard"]["count"] != first["shard"]["count"]
-        {
+        if m.study_hash != first.study_hash || m.shard.count != first.shard.count {
             bail!(
                 "{} comes from another study or another sharding than {}",
                 s.display(),
                 args.shards[0].display()
             );
         }
-        let i = m["shard"]["index"].as_u64().unwrap_or(u64::MAX) as usize;
+        let i = m.shard.index as usize;
         match seen.get_mut(i) {
             Some(slot) if !*slot => *slot = true,
             _ => bail!(
@@ -76,18 +76,15 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<ExitCode> {
         })?;
     }
     let mut merged = first.clone();
-    merged["shard"] = json!(Shard::ALL);
-    let total: u64 = manifests
-        .iter()
-        .map(|m| m["trials"].as_u64().unwrap_or(0))
-        .sum();
-    merged["trials"] = json!(total);
-    merged["first_trial_id"] = json!(0);
-    merged["merged_from"] = json!(args
+    merged.shard = Shard::ALL;
+    let total: u64 = manifests.iter().map(|m| m.trials).sum();
+    merged.trials = total;
+    merged.first_trial_id = manifests.iter().filter_map(|m| m.first_trial_id).min();
+    merged.merged_from = args
         .shards
         .iter()
         .map(|s| s.display().to_string())
-        .collect::<Vec<_>>());
+        .collect();
     write_atomic(&args.out.join("manifest.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, &merged)?;
         writeln!(w)?;

@@ -16,7 +16,7 @@ pub struct PlanArgs {
     /// The study file (TOML).
     study: PathBuf,
     /// Only this shard's trials, `i/n`.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     shard: Option<String>,
 }
 

@@ -8,11 +8,8 @@ use std::process::ExitCode;
 use anyhow::{bail, Context};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use intent_teleop::study::{
-    read_text, tick_header, LoadedStudy, SceneLayout, Shard, TrialSpec, TRIAL_HEADER,
-};
+use intent_teleop::study::{read_text, tick_header, Manifest, Shard, TrialSpec, TRIAL_HEADER};
 use rayon::prelude::*;
-use serde_json::json;
 
 use super::super::output::write_atomic;
 use super::*;
@@ -31,10 +28,10 @@ pub struct RunArgs {
     /// The study file (TOML).
     study: PathBuf,
     /// Worker threads (default: all cores).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     threads: Option<usize>,
     /// Run only this shard, `i/n` (default from SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     shard: Option<String>,
     /// Continue an interrupted run, skipping finished trials.
     #[arg(long)]
@@ -63,30 +60,6 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         outcome.dir.display()
     );
     Ok(ExitCode::SUCCESS)
-}
-
-fn manifest(
-    loaded: &LoadedStudy,
-    shard: Shard,
-    trials: &[&TrialSpec],
-    complete: bool,
-) -> serde_json::Value {
-    json!({
-        "format": 1,
-        "program": "intent-teleop",
-        "version": env!("CARGO_PKG_VERSION"),
-        "git_commit": git_commit(&loaded.path),
-        "study_file": loaded.path.display().to_string(),
-        "study_hash": format!("{:016x}", loaded.hash),
-        "study": loaded.study,
-        "shard": shard,
-        "trials": trials.len(),
-        "first_trial_id": trials.first().map(|t| t.id),
-        "targets": loaded.target_labels(),
-        "subjects": loaded.subjects.iter().map(|s| json!({"id": s.id, "skill": s.skill.name()})).collect::<Vec<_>>(),
-        "layout": loaded.scenes.iter().map(|s| SceneLayout::of(&s.scene)).collect::<Vec<_>>(),
-        "complete": complete,
-    })
 }
 
 fn git_commit(near: &Path) -> String {
@@ -118,7 +91,8 @@ pub fn run_study(args: &RunArgs) -> anyhow::Result<RunOutcome> {
     };
     let partial = dir.join(".partial");
     let final_manifest = dir.join("manifest.json");
-    let draft = manifest(&loaded, shard, &trials, false);
+    let commit = git_commit(&loaded.path);
+    let draft = Manifest::of(&loaded, shard, &trials, false, commit.clone());
     // Check the output folder before any trial runs.
     fs::create_dir_all(&dir)
         .with_context(|| format!("creating the results folder {}", dir.display()))?;
@@ -152,14 +126,14 @@ pub fn run_study(args: &RunArgs) -> anyhow::Result<RunOutcome> {
             );
         }
         let text = read_text(&partial.join("manifest.json"), "interrupted run's manifest")?;
-        let old: serde_json::Value =
+        let old: Manifest =
             serde_json::from_str(&text).context("the interrupted run's manifest")?;
-        if old["study_hash"] != draft["study_hash"] || old["shard"] != draft["shard"] {
+        if old.study_hash != draft.study_hash || old.shard != draft.shard {
             bail!(
                 "the study or one of its files changed since the interrupted run in {} (fingerprint {} then, {} now): rerun without --resume into a fresh folder",
                 dir.display(),
-                old["study_hash"],
-                draft["study_hash"]
+                old.study_hash,
+                draft.study_hash
             );
         }
     } else {
@@ -238,7 +212,10 @@ pub fn run_study(args: &RunArgs) -> anyhow::Result<RunOutcome> {
         })?;
     }
     write_atomic(&final_manifest, |w| {
-        serde_json::to_writer_pretty(&mut *w, &manifest(&loaded, shard, &trials, true))?;
+        serde_json::to_writer_pretty(
+            &mut *w,
+            &Manifest::of(&loaded, shard, &trials, true, commit),
+        )?;
         writeln!(w)?;
         Ok(())
     })?;

@@ -26,10 +26,10 @@ pub struct TrainArgs {
     #[arg(long, default_value = "results/models/default.json")]
     out: PathBuf,
     /// Demonstrations of each grasp of each object.
-    #[arg(long, default_value_t = 4)]
+    #[arg(long, default_value_t = 4, allow_negative_numbers = true)]
     repetitions: usize,
     /// Seed of the start poses and the demonstrator.
-    #[arg(long, default_value_t = 2013)]
+    #[arg(long, default_value_t = 2013, allow_negative_numbers = true)]
     seed: u64,
 }
 

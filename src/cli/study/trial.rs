@@ -32,7 +32,7 @@ pub struct TrialArgs {
     #[arg(long, default_value = "hmm")]
     mode: String,
     /// The trial's seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     seed: u64,
     /// Where to write ticks.csv and trials.csv.
     #[arg(long, default_value = "results/trial")]

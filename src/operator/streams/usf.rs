@@ -23,7 +23,7 @@ pub(super) const FIELDS: [&str; 6] = ["dx", "dy", "dz", "wx", "wy", "wz"];
 /// `k` (at `t = k / rate`) is the pose after the first `k + 1` increments. Each increment
 /// moves the position by `(dx, dy, dz)` mm and turns the orientation by the rotation vector
 /// `(wx, wy, wz)` degrees, expressed in the base frame, through the exponential map
-/// (`R_k = exp([w]x) R_{k-1}`). Eqs 8-14 of successive poses give the increments back: the
+/// (`R_k = exp([w]x) R_{k-1}`). Eqs. 8-14 of successive poses give the increments back: the
 /// translation exactly, the rotation to second order (`sin |w|` against `|w|`).
 /// The clutch is held throughout.
 ///

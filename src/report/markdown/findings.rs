@@ -247,7 +247,7 @@ pub fn assess_findings(inputs: &ReportInputs, targets: &[&str]) -> Vec<Finding> 
 
     // 3. An unskilled subject fluctuates more than a skilled one.
     let by_skill = |skill: &str, f: fn(&TrialRow) -> u32| -> (f64, f64) {
-        let sel: Vec<&TrialRow> = trials.iter().filter(|t| t.skill == skill).collect();
+        let sel: Vec<&TrialRow> = trials.iter().filter(|t| t.skill.name() == skill).collect();
         let per_trial = mean(&column(&sel, |t| f(t) as f64));
         let per_s = mean(&column(&sel, |t| {
             f(t) as f64 / t.completion_time_s.max(0.01)

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use crate::report::results::TrialRow;
 use crate::report::stats::{mean, MeanInterval};
 use crate::report::ReportError;
-use crate::study::Mode;
+use crate::study::{Mode, TargetSelection};
 
 use super::format::{fmt_ci, fmt_num, fmt_p};
 use super::inputs::{column, ordered_unique};
@@ -40,18 +40,17 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
     // Design.
     let _ = writeln!(w, "## Design\n");
     let _ = writeln!(w, "| | |\n|---|---|");
-    let list = |v: &serde_json::Value| -> String {
-        v.as_array()
-            .map(|a| {
-                a.iter()
-                    .map(|x| x.as_str().map_or(x.to_string(), |s| format!("`{s}`")))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            })
-            .unwrap_or_else(|| "–".into())
+    let list = |v: &[String]| -> String {
+        if v.is_empty() {
+            return "–".into();
+        }
+        v.iter()
+            .map(|s| format!("`{s}`"))
+            .collect::<Vec<_>>()
+            .join(", ")
     };
     let _ = writeln!(w, "| trials | {} |", trials.len());
-    let _ = writeln!(w, "| scenes | {} |", list(&study["scenes"]));
+    let _ = writeln!(w, "| scenes | {} |", list(&study.scenes));
     let _ = writeln!(
         w,
         "| subjects | {} |",
@@ -61,33 +60,35 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    let _ = writeln!(w, "| targets | {} |", list(&study["targets"]));
-    let _ = writeln!(w, "| modes | {} |", list(&study["modes"]));
-    let _ = writeln!(w, "| repetitions | {} |", study["repetitions"]);
-    let task = &study["task"];
+    let targets_run = match &study.targets {
+        TargetSelection::All(all) => format!("`{all}`"),
+        TargetSelection::List(l) => list(l),
+    };
+    let _ = writeln!(w, "| targets | {targets_run} |");
+    let modes_run: Vec<String> = study.modes.iter().map(|m| m.name().to_string()).collect();
+    let _ = writeln!(w, "| modes | {} |", list(&modes_run));
+    let _ = writeln!(w, "| repetitions | {} |", study.repetitions);
+    let task = &study.task;
     let _ = writeln!(
         w,
-        "| task | within {} mm and {} degrees of the target preshape for {} s; timeout {} s |",
-        task["position_tolerance_mm"],
-        task["orientation_tolerance_deg"],
-        task["hold_s"],
-        task["timeout_s"]
+        "| task | within {:?} mm and {:?} degrees of the target preshape for {:?} s; timeout {:?} s |",
+        task.position_tolerance_mm, task.orientation_tolerance_deg, task.hold_s, task.timeout_s
     );
-    let gains = &study["teleop"]["gains"];
+    let gains = &study.teleop.gains;
     let _ = writeln!(
         w,
-        "| assistance | s_u = {}, s_d = {} (eqs 18-39) |",
-        gains["s_u"], gains["s_d"]
+        "| assistance | s_u = {:?}, s_d = {:?} (Eqs. 18-39) |",
+        gains.s_u, gains.s_d
     );
     let _ = writeln!(
         w,
-        "| physics | Rapier multibody at {} Hz |",
-        study["physics"]["physics_rate_hz"]
+        "| physics | Rapier multibody at {:?} Hz |",
+        study.physics.physics_rate_hz
     );
     let _ = writeln!(
         w,
         "| HMM model | `{}` |",
-        study["model"].as_str().unwrap_or("–")
+        study.model.as_deref().unwrap_or("–")
     );
     let _ = writeln!(w);
 
@@ -192,7 +193,7 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
     let mut groups: Vec<(String, Vec<usize>)> = vec![("all".into(), all)];
     for skill in ["skilled", "unskilled"] {
         let idx: Vec<usize> = (0..trials.len())
-            .filter(|&i| trials[i].skill == skill)
+            .filter(|&i| trials[i].skill.name() == skill)
             .collect();
         if !idx.is_empty() {
             groups.push((skill.into(), idx));

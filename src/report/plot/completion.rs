@@ -31,7 +31,7 @@ impl<'a> CompletionFigure<'a> {
             groups,
             subjects: categories(groups.iter().map(|g| &g.subject)),
             modes: modes_shown(|m| groups.iter().any(|g| g.mode == m)),
-            timeout_s: results.manifest.study["task"]["timeout_s"].as_f64(),
+            timeout_s: Some(results.manifest.study.task.timeout_s),
         }
     }
 

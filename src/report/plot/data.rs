@@ -10,6 +10,7 @@ use crate::report::stats::MeanInterval;
 use crate::report::{Results, TickRow, TrialRow};
 
 use super::PlotError;
+use crate::operator::subject::Skill;
 use crate::study::{Mode, SceneLayout};
 
 /// The object part of a target label (`C2` of `C2/top`).
@@ -24,29 +25,23 @@ pub fn subject_order(results: &Results) -> Vec<(String, String)> {
         .subjects
         .iter()
         .filter(|s| results.trials.iter().any(|t| t.subject == s.id))
-        .map(|s| (s.id.clone(), s.skill.clone()))
+        .map(|s| (s.id.clone(), s.skill.name().to_string()))
         .collect();
     for t in &results.trials {
         if !out.iter().any(|(id, _)| *id == t.subject) {
-            out.push((t.subject.clone(), t.skill.clone()));
+            out.push((t.subject.clone(), t.skill.name().to_string()));
         }
     }
     out
 }
 
-/// The skill levels present: `skilled`, `unskilled`, then any others in `trials.csv` order.
+/// The skill levels present: `skilled`, then `unskilled`.
 pub fn skill_order(results: &Results) -> Vec<String> {
-    let mut out: Vec<String> = ["skilled", "unskilled"]
+    Skill::ALL
         .into_iter()
         .filter(|s| results.trials.iter().any(|t| t.skill == *s))
-        .map(String::from)
-        .collect();
-    for t in &results.trials {
-        if !out.contains(&t.skill) {
-            out.push(t.skill.clone());
-        }
-    }
-    out
+        .map(|s| s.name().to_string())
+        .collect()
 }
 
 /// The modes present, in `Mode::ALL` order.
@@ -351,7 +346,7 @@ pub fn fluctuation_summary(results: &Results) -> Vec<FluctuationGroup> {
             let rows: Vec<&TrialRow> = results
                 .trials
                 .iter()
-                .filter(|t| t.skill == skill && t.mode == mode)
+                .filter(|t| t.skill.name() == skill && t.mode == mode)
                 .collect();
             if rows.is_empty() {
                 continue;

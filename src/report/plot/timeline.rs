@@ -202,7 +202,7 @@ mod tests {
             trial_id: 7,
             scene: "default".into(),
             subject: "s1".into(),
-            skill: "skilled".into(),
+            skill: crate::operator::subject::Skill::Skilled,
             target: "B1/top".into(),
             mode: Mode::Hmm,
             repetition: 0,
