@@ -55,6 +55,7 @@ fn trial(
         contact_ticks: 0,
         max_object_displacement_m: 0.0,
         objects_knocked: 0,
+        target_object_displacement_m: 0.0,
     }
 }
 

@@ -290,6 +290,14 @@ impl FeatureExtractor {
         &self.config
     }
 
+    /// Moves target `index`'s preshape to `pose` (arm base frame): its object was knocked.
+    /// An index out of range changes nothing.
+    pub fn set_target_pose(&mut self, index: usize, pose: Pose) {
+        if let Some(t) = self.targets.get_mut(index) {
+            *t = pose;
+        }
+    }
+
     /// The number of objects.
     pub fn n_objects(&self) -> usize {
         self.objects.len()

@@ -110,6 +110,9 @@ pub struct TrialRecord {
     pub max_object_displacement_m: f64,
     /// Objects moved more than 5 mm.
     pub objects_knocked: u32,
+    /// How far the true target's object moved from where it started, m (its grasps move with
+    /// it).
+    pub target_object_displacement_m: f64,
 }
 
 /// The `ticks.csv` header.
@@ -123,7 +126,7 @@ pub fn tick_header(n_joints: usize) -> String {
 }
 
 /// The `trials.csv` header.
-pub const TRIAL_HEADER: &str = "trial_id,scene,subject,skill,target,mode,repetition,seed,success,completion_time_s,master_path_m,master_rotation_rad,slave_path_m,slave_rotation_rad,clutches,hmm_fluctuations,max_projection_fluctuations,hmm_accuracy,hmm_object_accuracy,max_projection_accuracy,max_projection_object_accuracy,hmm_time_to_stable_s,max_projection_time_to_stable_s,final_position_error_m,final_orientation_error_rad,contact_ticks,max_object_displacement_m,objects_knocked";
+pub const TRIAL_HEADER: &str = "trial_id,scene,subject,skill,target,mode,repetition,seed,success,completion_time_s,master_path_m,master_rotation_rad,slave_path_m,slave_rotation_rad,clutches,hmm_fluctuations,max_projection_fluctuations,hmm_accuracy,hmm_object_accuracy,max_projection_accuracy,max_projection_object_accuracy,hmm_time_to_stable_s,max_projection_time_to_stable_s,final_position_error_m,final_orientation_error_rad,contact_ticks,max_object_displacement_m,objects_knocked,target_object_displacement_m";
 
 fn b(v: bool) -> u8 {
     v as u8
@@ -175,7 +178,7 @@ impl TrialRecord {
     pub fn write_csv(&self, out: &mut dyn Write) -> std::io::Result<()> {
         writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{:.3},{:.6},{:.6},{:.6},{:.6},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.3},{:.3},{:.6},{:.6},{},{:.6},{}",
+            "{},{},{},{},{},{},{},{},{},{:.3},{:.6},{:.6},{:.6},{:.6},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.3},{:.3},{:.6},{:.6},{},{:.6},{},{:.6}",
             self.trial_id,
             self.scene,
             self.subject,
@@ -203,7 +206,8 @@ impl TrialRecord {
             self.final_orientation_error_rad,
             self.contact_ticks,
             self.max_object_displacement_m,
-            self.objects_knocked
+            self.objects_knocked,
+            self.target_object_displacement_m
         )
     }
 }

@@ -264,6 +264,7 @@ impl TrialMetrics {
                 .iter()
                 .filter(|d| **d > KNOCKED_M)
                 .count() as u32,
+            target_object_displacement_m: 0.0,
         }
     }
 }
@@ -275,6 +276,65 @@ impl TrialObserver for TrialMetrics {
     }
     fn observe_trial(&mut self, _trial: &TrialRecord) -> std::io::Result<()> {
         Ok(())
+    }
+}
+
+/// An object counts as moved once it is this far from where it started, m, ...
+const OBJECT_MOVED_M: f64 = 1e-4;
+/// ... or turned this far, rad; its grasps then follow it.
+const OBJECT_TURNED_RAD: f64 = 1e-3;
+
+/// The scene's targets where their objects now stand: a knocked object takes its grasps with it,
+/// so the goal, the operator and the recognisers follow the object. An object that has not moved
+/// (within [`OBJECT_MOVED_M`] and [`OBJECT_TURNED_RAD`]) keeps its targets' poses exactly.
+pub struct MovingTargets {
+    targets: Vec<Target>,
+    starts_world: Vec<Pose>,
+    mount: Pose,
+}
+
+impl MovingTargets {
+    /// The targets of `scene` (`targets`, in order) where the scene places them.
+    pub fn new(scene: &Scene, targets: &[Target]) -> Self {
+        Self {
+            targets: targets.to_vec(),
+            starts_world: scene.objects.iter().map(|o| o.pose).collect(),
+            mount: scene.arm.mount,
+        }
+    }
+
+    /// Moves the targets of every object that moved: `now_world` are the objects' poses in the
+    /// world frame; `original` the targets as the scene placed them.
+    pub fn update(
+        &mut self,
+        now_world: &[Pose],
+        original: &[Target],
+        features: &mut FeatureExtractor,
+    ) {
+        for (object, (start, now)) in self.starts_world.iter().zip(now_world).enumerate() {
+            if position_error_m(start, now) <= OBJECT_MOVED_M
+                && orientation_error_rad(start, now) <= OBJECT_TURNED_RAD
+            {
+                continue;
+            }
+            // The object's motion, expressed in the arm's base frame.
+            let motion = self
+                .mount
+                .inverse()
+                .compose(&now.compose(&start.inverse()))
+                .compose(&self.mount);
+            for (i, (t, o)) in self.targets.iter_mut().zip(original).enumerate() {
+                if t.object == object {
+                    t.pose_arm = motion.compose(&o.pose_arm);
+                    features.set_target_pose(i, t.pose_arm);
+                }
+            }
+        }
+    }
+
+    /// The targets where their objects now stand, in order.
+    pub fn targets(&self) -> &[Target] {
+        &self.targets
     }
 }
 
@@ -298,7 +358,9 @@ pub fn run_trial(
         .iter()
         .position(|t| t.label == labels.target)
         .ok_or_else(|| TrialError::UnknownTarget(labels.target.clone()))?;
-    let goal = setup.targets[truth].pose_arm;
+    let mut goal = setup.targets[truth].pose_arm;
+    let mut moving = MovingTargets::new(setup.scene, setup.targets);
+    let mut features = setup.features.clone();
     let mut world = SimWorld::new(setup.scene, setup.urdf, setup.chain, setup.physics)?;
     let mut pipeline = TeleopPipeline::new(setup.chain.clone(), setup.teleop)?;
     for r in recognizers.iter_mut() {
@@ -326,9 +388,7 @@ pub fn run_trial(
             break;
         };
         let increment = pipeline.increment(&sample.pose, sample.buttons.clutch(), &tool)?;
-        setup
-            .features
-            .observe(&tool, &increment.v_s_base, &mut observation);
+        features.observe(&tool, &increment.v_s_base, &mut observation);
         for (answer, r) in answers.iter_mut().zip(recognizers.iter_mut()) {
             answer.clone_from(r.observe(&observation));
         }
@@ -344,10 +404,12 @@ pub fn run_trial(
         };
         q = world.joint_positions();
         tool = setup.chain.fk(&q).map_err(TeleopError::from)?;
+        moving.update(&world.object_poses(), setup.targets, &mut features);
+        goal = moving.targets[truth].pose_arm;
         let increment = pipeline.last_increment();
         let t = Tick {
             labels,
-            targets: setup.targets,
+            targets: &moving.targets,
             truth,
             tick,
             start_s,
@@ -368,13 +430,12 @@ pub fn run_trial(
         }
     }
 
-    let record = metrics.record(
-        labels,
-        &setup.scene.name,
-        &tool,
-        &goal,
-        &world.object_displacements_m(),
-    );
+    let displacements = world.object_displacements_m();
+    let mut record = metrics.record(labels, &setup.scene.name, &tool, &goal, &displacements);
+    record.target_object_displacement_m = displacements
+        .get(setup.targets[truth].object)
+        .copied()
+        .unwrap_or(0.0);
     observer.observe_trial(&record)?;
     Ok(record)
 }
