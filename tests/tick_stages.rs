@@ -75,7 +75,7 @@ fn an_observation_holds_every_targets_directions_distance_and_angle() {
         for (i, t) in targets.iter().enumerate() {
             let d = desired_directions(&tool, &t.pose_arm);
             assert_eq!(o.distance_m[i], d.distance_m, "{}", t.label);
-            assert_eq!(o.angle_rad[i], d.angle_rad, "{}", t.label);
+            assert!((o.angle_rad[i] - d.angle_rad).abs() < 1e-12, "{}", t.label);
             let (a, b) = (o.translation_reference[i].unwrap(), d.translation.unwrap());
             assert!((a.into_inner() - b.into_inner()).norm() < 1e-12);
             let (a, b) = (o.rotation_reference[i].unwrap(), d.rotation.unwrap());

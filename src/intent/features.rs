@@ -30,9 +30,7 @@ use serde::{Deserialize, Serialize};
 use nalgebra::{Unit, Vector3};
 
 use super::IntentError;
-use crate::kinematics::{
-    desired_directions, orientation_error_rad, rotation_increment, Pose, Twist, AT_GOAL,
-};
+use crate::kinematics::{desired_directions, rotation_increment, Pose, Twist, AT_GOAL};
 use crate::scene::Target;
 
 /// How a cosine becomes an observation.
@@ -170,6 +168,15 @@ impl Cosines {
             .chain(&self.rotation)
             .any(|c| !c.is_nan())
     }
+}
+
+/// The angle between two orientations from the norm `sin_angle` of Eqs. 11-13's rotation
+/// increment between them (`sin θ`) and the trace of `R_a^T R_b` (`1 + 2 cos θ`): the angle of
+/// [`crate::kinematics::orientation_error_rad`] without its matrix product.
+fn angle_from_increment_rad(a: &Pose, b: &Pose, sin_angle: f64) -> f64 {
+    let (ra, rb) = (a.rotation.matrix(), b.rotation.matrix());
+    let trace = (0..3).map(|c| ra.column(c).dot(&rb.column(c))).sum::<f64>();
+    sin_angle.atan2(((trace - 1.0) * 0.5).clamp(-1.0, 1.0))
 }
 
 /// What every recogniser observes in one tick, computed once by
@@ -333,12 +340,12 @@ impl FeatureExtractor {
             let d = pose.translation - tool.translation;
             let dist = d.norm();
             out.distance_m[i] = dist;
-            out.angle_rad[i] = orientation_error_rad(tool, pose);
             out.translation_reference[i] = (dist > AT_GOAL).then(|| Unit::new_unchecked(d / dist));
             // Eqs. 11-13's vector is the direction whenever it is clearly non-zero; near zero
             // (aligned, or turned 180 degrees) `desired_directions` decides.
             let r = rotation_increment(tool, pose);
             let rn = r.norm();
+            out.angle_rad[i] = angle_from_increment_rad(tool, pose, rn);
             let k = if rn > 1e-6 {
                 Some(Unit::new_unchecked(r / rn))
             } else {
