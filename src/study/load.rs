@@ -31,9 +31,12 @@ pub struct LoadedScene {
 impl LoadedScene {
     /// Reads a scene file and its arm's URDF (relative to the scene file).
     pub fn load(path: &Path) -> Result<Self, FileError> {
-        let text = read_text(path, "scene")?;
-        let scene =
-            Scene::from_toml_str(&text).map_err(|e| FileError::invalid("scene", path, e))?;
+        Self::from_file_text(&read_text(path, "scene")?, path)
+    }
+
+    /// A scene file's text, read from `path`, and its arm's URDF (relative to `path`).
+    fn from_file_text(text: &str, path: &Path) -> Result<Self, FileError> {
+        let scene = Scene::from_toml_str(text).map_err(|e| FileError::invalid("scene", path, e))?;
         let urdf_path = relative_to(path, &scene.arm.urdf);
         // The error names both files: the URDF, and the scene that names it.
         let urdf_text = read_text(&urdf_path, "arm's URDF named by arm.urdf")
@@ -100,18 +103,16 @@ impl LoadedStudy {
         let mut scenes = Vec::new();
         for s in &study.scenes {
             let p = relative_to(path, s);
-            fingerprint.extend(read_text(&p, "scene")?.bytes());
-            scenes.push(LoadedScene::load(&p)?);
+            let text = read_text(&p, "scene")?;
+            fingerprint.extend(text.bytes());
+            scenes.push(LoadedScene::from_file_text(&text, &p)?);
         }
         let mut subjects = Vec::new();
         for s in &study.subjects {
             let p = relative_to(path, s);
             let text = read_text(&p, "subject")?;
             fingerprint.extend(text.bytes());
-            subjects.push(
-                SubjectProfile::from_toml_str(&text)
-                    .map_err(|e| FileError::invalid("subject", &p, e))?,
-            );
+            subjects.push(subject_from_text(&text, &p)?);
         }
         // Every recogniser runs in every mode, so every study needs the HMM's model.
         let Some(m) = &study.model else {
@@ -126,11 +127,7 @@ impl LoadedStudy {
         fingerprint.extend(text.bytes());
         let models = scenes
             .iter()
-            .map(|s| {
-                ModelBank::from_json_str_for_scene(&text, &s.scene).map_err(|e| {
-                    FileError::invalid("model", &p, ModelMismatch(s.scene.name.clone(), e))
-                })
-            })
+            .map(|s| model_from_text(&text, &p, s))
             .collect::<Result<Vec<_>, _>>()?;
         Self::new(study, path, scenes, subjects, models, fnv1a64(&fingerprint))
             .map_err(|e| FileError::invalid("study", path, e))
@@ -269,6 +266,25 @@ impl LoadedStudy {
         let mut recognizers = build_recognizers(bank, setup.scene)?;
         run_trial(setup, labels, input, &mut recognizers, observer)
     }
+}
+
+/// Reads a subject file.
+pub fn load_subject(path: &Path) -> Result<SubjectProfile, FileError> {
+    subject_from_text(&read_text(path, "subject")?, path)
+}
+
+/// Reads a model file and checks it against a scene.
+pub fn load_model(path: &Path, scene: &LoadedScene) -> Result<ModelBank, FileError> {
+    model_from_text(&read_text(path, "model")?, path, scene)
+}
+
+fn subject_from_text(text: &str, path: &Path) -> Result<SubjectProfile, FileError> {
+    SubjectProfile::from_toml_str(text).map_err(|e| FileError::invalid("subject", path, e))
+}
+
+fn model_from_text(text: &str, path: &Path, scene: &LoadedScene) -> Result<ModelBank, FileError> {
+    ModelBank::from_json_str_for_scene(text, &scene.scene)
+        .map_err(|e| FileError::invalid("model", path, ModelMismatch(scene.scene.name.clone(), e)))
 }
 
 /// A model that does not fit a scene.

@@ -11,7 +11,7 @@ pub mod training;
 pub mod trial;
 
 pub use files::{read_text, relative_to, FileError};
-pub use load::{LoadedScene, LoadedStudy, SceneLoadError};
+pub use load::{load_model, load_subject, LoadedScene, LoadedStudy, SceneLoadError};
 pub use manifest::{Manifest, SubjectEntry, MANIFEST_FORMAT};
 pub use plan::{
     fnv1a64, trial_seed, HoldTimer, Mode, Shard, Study, StudyError, TargetSelection, TaskCriterion,

@@ -27,7 +27,7 @@ use anyhow::{bail, Context};
 use intent_teleop::intent::ModelBank;
 use intent_teleop::operator::SubjectProfile;
 use intent_teleop::study::{
-    read_text, tick_header, CsvObserver, LoadedScene, LoadedStudy, Mode, Shard, Study, TrialSpec,
+    self, tick_header, CsvObserver, LoadedScene, LoadedStudy, Mode, Shard, Study, TrialSpec,
     TRIAL_HEADER,
 };
 
@@ -35,21 +35,12 @@ use super::output::write_atomic;
 
 /// Reads a subject file.
 pub fn load_subject(path: &Path) -> anyhow::Result<SubjectProfile> {
-    let text = read_text(path, "subject")?;
-    SubjectProfile::from_toml_str(&text)
-        .with_context(|| format!("in the subject {}", path.display()))
+    Ok(study::load_subject(path)?)
 }
 
 /// Reads a model file and checks it against a scene.
 pub fn load_model(path: &Path, scene: &LoadedScene) -> anyhow::Result<ModelBank> {
-    let text = read_text(path, "model")?;
-    ModelBank::from_json_str_for_scene(&text, &scene.scene).with_context(|| {
-        format!(
-            "the model {} does not fit the scene `{}`",
-            path.display(),
-            scene.scene.name
-        )
-    })
+    Ok(study::load_model(path, scene)?)
 }
 
 pub fn load_study(path: &Path) -> anyhow::Result<LoadedStudy> {
