@@ -289,6 +289,7 @@ impl Workload for OperatorTick {
             t_s: self.i as f64 * 0.01,
             tool: self.tools[k],
             target: Some(self.goal),
+            surroundings: None,
         };
         if self.operator.next_sample(black_box(&view)).is_none() {
             // Gave up at the timeout: start a new trial.

@@ -24,9 +24,9 @@ fn a_moved_objects_targets_follow_it() {
     let old = format!("position = [{x}, {y}]");
     assert!(text.contains(&old), "{old}");
     let moved_text = text.replacen(&old, &format!("position = [{}, {}]", x + 0.05, y + 0.03), 1);
-    let yaw_old = "yaw_deg = -17.8";
+    let yaw_old = "yaw_deg = -17.7";
     assert!(moved_text.contains(yaw_old));
-    let moved_text = moved_text.replacen(yaw_old, "yaw_deg = 12.2", 1);
+    let moved_text = moved_text.replacen(yaw_old, "yaw_deg = 12.3", 1);
     let moved = Scene::from_toml_str(&moved_text).unwrap();
 
     let targets = scene.targets();

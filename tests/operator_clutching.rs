@@ -1,18 +1,30 @@
 //! The synthetic operator clutches when the master's workspace runs out: in the first 15 s of a
-//! reach far longer than the workspace (about 0.86 m at scale 1) it releases button 2,
+//! reach far longer than the workspace (0.86 m at scale 1) it releases button 2,
 //! re-centres and clutches again several times, with shorter strokes in a smaller workspace;
 //! the stylus stays inside the workspace throughout without touching its limits, and the arm
 //! does not move while the clutch is open.
 
 mod common;
 
-use common::closed_loop::{subject, Trial};
-use intent_teleop::kinematics::position_error_m;
+use common::closed_loop::{setup, subject, Trial};
+use intent_teleop::kinematics::{position_error_m, Pose};
 use intent_teleop::teleop::{OmniConfig, Workspace};
+use nalgebra::{Rotation3, Vector3};
+
+/// A goal 0.86 m from the home tool, towards the objects and beyond, turned 30 degrees.
+fn far_goal() -> Pose {
+    let s = setup();
+    let home = s.chain.fk(&s.home).unwrap();
+    let centre = s.scene.target("P1/top").unwrap().pose_arm.translation;
+    let dir = (centre - home.translation).normalize();
+    let turn = Rotation3::from_axis_angle(&Vector3::z_axis(), 30f64.to_radians());
+    Pose::new(turn * home.rotation, home.translation + dir * 0.86)
+}
 
 fn check(omni: OmniConfig, seed: u64) -> (usize, f64, f64) {
     let p = subject("s1-skilled");
     let mut t = Trial::new(&p, "C1/top", seed);
+    t.goal = Some(far_goal());
     t.omni = omni;
     t.max_s = 15.0;
     let run = t.run();

@@ -1,8 +1,10 @@
 //! The synthetic operator's increments look like a person's: at 100 Hz, while the clutch is held
-//! and the stylus moves (translation step of at least 0.1 mm), the per-sample translation and
-//! rotation magnitudes of a skilled subject reaching `C1/top` have medians within a factor of
-//! two of the real USF Omni increments and a two-sample Kolmogorov-Smirnov distance below the
-//! bounds stated here; during the reach its speed has a peak and a median within a factor of
+//! and the stylus moves (translation step of at least 0.1 mm), the per-sample translation steps
+//! of a skilled subject in the first 5.67 s (the recording's length) of the reaches that turn
+//! the tool most have a median within a factor of two of the real USF Omni increments' and a
+//! two-sample Kolmogorov-Smirnov distance below the bound stated here, and their net rotation
+//! speed is within a factor of two of the recording's (whose per-sample rotation is gimbal
+//! noise, shown here); during the reach its speed has a peak and a median within a factor of
 //! three of the Geomagic Touch recording's, and its submovements have bell-shaped speed
 //! profiles (the peak in the middle third, the ends slow).
 
@@ -15,9 +17,9 @@ use intent_teleop::operator::MasterSample;
 
 /// A sample counts as moving when its translation step is at least this, mm.
 const MOVING_MM: f64 = 0.1;
-/// Bounds on the two-sample KS distance (measured: see the assertion messages).
+/// Bound on the two-sample KS distance of the translation steps (measured: see the assertion
+/// messages).
 const KS_TRANSLATION_MAX: f64 = 0.25;
-const KS_ROTATION_MAX: f64 = 0.35;
 
 /// The two-sample Kolmogorov-Smirnov statistic `sup |F_a - F_b|`.
 fn ks_distance(a: &[f64], b: &[f64]) -> f64 {
@@ -69,17 +71,49 @@ fn moving_steps(samples: &[MasterSample]) -> (Vec<f64>, Vec<f64>) {
     (tr, rot)
 }
 
+/// The default scene's reaches that turn the tool most (89-109 degrees from home), over their
+/// first 5.67 s, the length of the USF recording (567 samples): a reach, not the fine
+/// positioning that follows it.
+const USF_DURATION_S: f64 = 5.67;
+const TURNING_TARGETS: [&str; 4] = ["P1/right", "C1/side+60", "P2/right", "P2/top"];
+
+/// The per-sample translation steps (mm) of those reaches, and each reach's net rotation
+/// speed over them (the angle between its first and last stylus orientations over the time,
+/// deg/s).
 fn synthetic_steps() -> (Vec<f64>, Vec<f64>) {
     let p = subject("s1-skilled");
     let mut tr = Vec::new();
-    let mut rot = Vec::new();
-    for seed in 0..4 {
-        let run = Trial::new(&p, "C1/top", seed).run();
-        let (a, b) = moving_steps(&run.samples);
+    let mut rates = Vec::new();
+    for (seed, target) in TURNING_TARGETS.iter().enumerate() {
+        let run = Trial::new(&p, target, seed as u64).run();
+        let head: Vec<MasterSample> = run
+            .samples
+            .iter()
+            .filter(|s| s.t_s < USF_DURATION_S)
+            .copied()
+            .collect();
+        let (a, _) = moving_steps(&head);
         tr.extend(a);
-        rot.extend(b);
+        rates.push(net_rotation_deg_per_s(&head));
     }
-    (tr, rot)
+    (tr, rates)
+}
+
+/// The angle between the first and the last stylus orientations over the time between them.
+fn net_rotation_deg_per_s(samples: &[MasterSample]) -> f64 {
+    let (first, last) = (samples[0], samples[samples.len() - 1]);
+    (last.pose.rotation * first.pose.rotation.inverse())
+        .angle()
+        .to_degrees()
+        / (last.t_s - first.t_s)
+}
+
+/// Lag-one autocorrelation.
+fn lag1(x: &[f64]) -> f64 {
+    let m = x.iter().sum::<f64>() / x.len() as f64;
+    let var: f64 = x.iter().map(|v| (v - m) * (v - m)).sum();
+    let cov: f64 = x.windows(2).map(|w| (w[0] - m) * (w[1] - m)).sum();
+    cov / var
 }
 
 #[test]
@@ -107,23 +141,51 @@ fn increments_match_the_usf_recording() {
         },
     );
     let (real_t, real_r) = moving_steps(&first);
-    let (syn_t, syn_r) = synthetic_steps();
+    let (syn_t, syn_rates) = synthetic_steps();
     let (mt_real, mt_syn) = (median(&real_t), median(&syn_t));
-    let (mr_real, mr_syn) = (median(&real_r), median(&syn_r));
     let ks_t = ks_distance(&real_t, &syn_t);
-    let ks_r = ks_distance(&real_r, &syn_r);
+    // The recording's rotation increments are mostly white noise (the gimbal's readings: lag-one
+    // autocorrelation 0.01-0.42 per axis, where its translation's is 0.98-0.99, and 0.3-0.8
+    // degrees per sample against a net turn of about 113 degrees in 5.67 s). The synthetic
+    // stylus has no such noise, so its rotation is held to the recording's net rotation speed,
+    // not to its per-sample steps.
+    let increments: Vec<nalgebra::Vector3<f64>> = first
+        .windows(2)
+        .map(|w| {
+            pose_increment(&w[0].pose, &w[1].pose)
+                .fixed_rows::<3>(3)
+                .into_owned()
+        })
+        .collect();
+    let noisy = (0..3).all(|a| lag1(&increments.iter().map(|v| v[a]).collect::<Vec<_>>()) < 0.5);
+    let smooth = (0..3).all(|a| {
+        let t: Vec<f64> = first
+            .windows(2)
+            .map(|w| pose_increment(&w[0].pose, &w[1].pose)[a])
+            .collect();
+        lag1(&t) > 0.95
+    });
+    assert!(
+        noisy && smooth,
+        "the recording's rotation is noise, its translation smooth"
+    );
+    let rate_real = net_rotation_deg_per_s(&first);
+    let rate_syn = median(&syn_rates);
     let report = format!(
         "translation median real {mt_real:.3} mm, synthetic {mt_syn:.3} mm, KS {ks_t:.3}; \
-         rotation median real {mr_real:.3} deg, synthetic {mr_syn:.3} deg, KS {ks_r:.3}; \
-         n real {}, synthetic {}",
+         net rotation real {rate_real:.1} deg/s, synthetic {rate_syn:.1} deg/s (median of \
+         {syn_rates:.1?}); rotation steps median real {:.3} deg; n real {}, synthetic {}",
+        median(&real_r),
         real_t.len(),
         syn_t.len()
     );
     println!("{report}");
     assert!(mt_syn / mt_real < 2.0 && mt_real / mt_syn < 2.0, "{report}");
-    assert!(mr_syn / mr_real < 2.0 && mr_real / mr_syn < 2.0, "{report}");
     assert!(ks_t < KS_TRANSLATION_MAX, "{report}");
-    assert!(ks_r < KS_ROTATION_MAX, "{report}");
+    assert!(
+        rate_syn / rate_real < 2.0 && rate_real / rate_syn < 2.0,
+        "{report}"
+    );
 }
 
 #[test]

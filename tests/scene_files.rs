@@ -162,18 +162,18 @@ fn bad_files_name_line_and_field() {
     let t = base.replacen("mass = 0.25", "mass = 0", 1);
     assert_eq!(error(&t).1, "objects[1].mass");
     // Overlapping objects.
-    let t = base.replacen("position = [0.582, 0.438]", "position = [0.59, 0.33]", 1);
+    let t = base.replacen("position = [0.734, 0.159]", "position = [0.74, -0.12]", 1);
     let (line, field, msg) = error(&t);
     assert_eq!(
         (line, field.as_str()),
         (
-            line_of(&t, "position = [0.59, 0.33]", 0),
+            line_of(&t, "position = [0.74, -0.12]", 0),
             "objects[1].position"
         )
     );
     assert!(msg.contains("overlaps `C1`"), "{msg}");
     // Off the table.
-    let t = base.replacen("position = [0.734, 0.627]", "position = [0.734, 0.76]", 1);
+    let t = base.replacen("position = [0.562, 0.154]", "position = [0.562, 0.26]", 1);
     let (_, field, msg) = error(&t);
     assert_eq!(field, "objects[5].position");
     assert!(msg.contains("not wholly on the table"), "{msg}");
@@ -196,8 +196,8 @@ fn home_pose_must_fit_the_arm() {
     let urdf = std::fs::read_to_string(common::path("scenes/robots/wmra7.urdf")).unwrap();
     let chain = Chain::from_urdf_str(&urdf, "base_link", "tool").unwrap();
     let t = default_text().replace(
-        "home_deg = [184.2, 40.0, 62.8, -95.1, -0.5, 61.5, -18.7]",
-        "home_deg = [184.2, 40.0, 62.8]",
+        "home_deg = [86.3, 70.9, -77.8, 92.7, -50.5, 69.9, -49.8]",
+        "home_deg = [86.3, 70.9, -77.8]",
     );
     let scene = Scene::from_toml_str(&t).unwrap();
     match scene.check_arm(&chain) {
@@ -212,7 +212,7 @@ fn home_pose_must_fit_the_arm() {
         }
         other => panic!("{other:?}"),
     }
-    let t = default_text().replace("61.5, -18.7]", "95.0, -18.7]");
+    let t = default_text().replace("69.9, -49.8]", "95.0, -49.8]");
     let scene = Scene::from_toml_str(&t).unwrap();
     let err = scene.check_arm(&chain).unwrap_err().to_string();
     assert!(

@@ -25,9 +25,11 @@ fn default_scene() -> (Scene, String, Chain) {
 /// The default scene with its table and objects moved far out of the arm's way.
 fn open_space() -> (Scene, String, Chain) {
     let text = std::fs::read_to_string(common::path("scenes/default.toml")).unwrap();
+    let (table, first) = ("centre = [0.648, 0.002]", "position = [0.734, -0.15]");
+    assert!(text.contains(table) && text.contains(first));
     let text = text
-        .replace("centre = [0.658, 0.469]", "centre = [3.0, 3.0]")
-        .replace("position = [0.582, 0.311]", "position = [3.0, 3.0]");
+        .replace(table, "centre = [3.0, 3.0]")
+        .replace(first, "position = [3.0, 3.0]");
     // Keep only the first object (now far away).
     let keep: String = text
         .split("[[objects]]")

@@ -73,6 +73,7 @@ fn the_rate_is_a_parameter() {
         t_s: 0.0,
         tool: Pose::identity(),
         target: None,
+        surroundings: None,
     };
     let first = s.next_sample(&view).unwrap();
     assert_eq!(first, s.samples[0]);

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Subcommand;
-use intent_teleop::sim::check::{check_scene, ReachSettings};
+use intent_teleop::sim::check::{check_scene, ReachSettings, APPROACH_STANDOFF_M};
 use intent_teleop::study::LoadedScene;
 
 #[derive(Debug, Subcommand)]
@@ -82,18 +82,27 @@ pub fn run(cmd: SceneCommand) -> anyhow::Result<ExitCode> {
             )?;
             writeln!(
                 out,
-                "{:<14} {:>9} {:>22} {:>10} {:>10}  collisions",
-                "grasp", "reachable", "approach", "err (mm)", "err (deg)"
+                "{:<14} {:>9} {:>22} {:>9} {:>9} {:>13} {:>15}  collisions",
+                "grasp",
+                "reachable",
+                "approach",
+                "err (mm)",
+                "err (deg)",
+                "joint margin",
+                "clearance (mm)"
             )?;
             for c in &checks {
+                let (margin, joint) = c.joint_margin;
                 writeln!(
                     out,
-                    "{:<14} {:>9} {:>22} {:>10.2} {:>10.2}  {}",
+                    "{:<14} {:>9} {:>22} {:>9.2} {:>9.2} {:>13} {:>15.1}  {}",
                     c.label,
                     if c.reachable { "yes" } else { "NO" },
                     c.approach,
                     c.position_error_m * 1e3,
                     c.orientation_error_rad.to_degrees(),
+                    format!("q{} {:.0}%", joint + 1, margin * 100.0),
+                    c.approach_clearance_m * 1e3,
                     if c.collisions.is_empty() {
                         "none".to_string()
                     } else {
@@ -101,6 +110,14 @@ pub fn run(cmd: SceneCommand) -> anyhow::Result<ExitCode> {
                     }
                 )?;
             }
+            writeln!(
+                out,
+                "\njoint margin: the least any joint kept from its limits along the approach, as a \
+                 share of its half range;\nclearance: the least distance from the arm to the table \
+                 and the other objects as the tool goes in\nalong the grasp's approach from {:.0} mm \
+                 short of the preshape",
+                APPROACH_STANDOFF_M * 1e3
+            )?;
             let failed = checks.iter().filter(|c| !c.ok()).count();
             if failed == 0 {
                 writeln!(

@@ -72,7 +72,7 @@ impl Default for IkConfig {
             joint_limit_avoidance: true,
             dt_s: 0.01,
             weighted_manipulability: false,
-            null_space_centring: 0.1,
+            null_space_centring: 0.5,
         }
     }
 }

@@ -7,9 +7,11 @@
 
 pub mod streams;
 pub mod subject;
+pub mod surroundings;
 pub mod synthetic;
 
 pub use subject::{SubjectError, SubjectProfile, DEFAULT_SUBJECT_TOML};
+pub use surroundings::{SeenObject, Surroundings};
 pub use synthetic::{OperatorPhase, OperatorStats, SyntheticOperator};
 
 use crate::kinematics::Pose;
@@ -58,19 +60,22 @@ pub struct MasterSample {
 ///
 /// Recorded streams ignore it; a synthetic operator steers by it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct OperatorView {
+pub struct OperatorView<'a> {
     /// The current time, seconds.
     pub t_s: f64,
     /// The remote tool pose now, in the remote arm's base frame, metres.
     pub tool: Pose,
     /// The intended grasp pose, if the source is a synthetic operator that has one.
     pub target: Option<Pose>,
+    /// The table and the objects as they stand now, if the source is shown them: a synthetic
+    /// operator keeps the tool clear of them.
+    pub surroundings: Option<&'a Surroundings>,
 }
 
 /// A source of master motion: a recorded stream or a synthetic operator.
 pub trait InputSource {
     /// The next sample, or `None` at the end of the stream.
-    fn next_sample(&mut self, view: &OperatorView) -> Option<MasterSample>;
+    fn next_sample(&mut self, view: &OperatorView<'_>) -> Option<MasterSample>;
 
     /// The nominal time between samples, seconds.
     fn sample_period_s(&self) -> f64;

@@ -85,9 +85,9 @@ pub struct Planning {
     pub coarse_radius_mm: f64,
     /// Fraction of the seen error a submovement aims to remove in the channel it attends to.
     pub aim_fraction: f64,
-    /// How much the secondary channel moves along with the attended one, 0 (one at a time) to
-    /// 1 (both together): rotation during the coarse approach, and the other channel in fine
-    /// positioning and fine orienting.
+    /// How much the secondary channel moves along with the attended one in fine positioning
+    /// and fine orienting, 0 (one at a time) to 1 (both together). (In the coarse approach
+    /// both channels move together.)
     pub overlap: f64,
     /// Largest stylus rotation in one submovement (the wrist's comfortable range), degrees.
     pub max_rotation_deg: f64,
@@ -101,6 +101,20 @@ pub struct Planning {
     /// Extra pause after a submovement ends, on top of waiting one reaction time to see its
     /// result, s.
     pub dwell_s: f64,
+    /// The preshape's standoff: the reach goes first to this far short of the grasp along its
+    /// approach direction, with the grasp's orientation, and then in along it, mm.
+    pub approach_standoff_mm: f64,
+    /// How far the tool is kept from the objects it does not reach for and above the table
+    /// during the reach, mm (the open gripper's half span and a margin).
+    pub clearance_mm: f64,
+    /// A submovement that moves the seen tool less than this fraction of what it aimed for has
+    /// stalled (a locked arm, a contact); after two in a row the subject backs off and changes
+    /// the order of its corrections.
+    pub stall_fraction: f64,
+    /// How far the subject backs the tool off a stall, away from the grasp and up, mm.
+    pub backoff_mm: f64,
+    /// The fastest the hand moves the stylus, at the peak of a submovement, mm/s.
+    pub max_speed_mm_s: f64,
 }
 
 impl Default for Planning {
@@ -116,6 +130,11 @@ impl Default for Planning {
             replan_floor_mm: 4.0,
             replan_floor_deg: 3.0,
             dwell_s: 0.05,
+            approach_standoff_mm: 60.0,
+            clearance_mm: 50.0,
+            stall_fraction: 0.25,
+            backoff_mm: 30.0,
+            max_speed_mm_s: 400.0,
         }
     }
 }
@@ -145,7 +164,7 @@ pub struct Motor {
     /// Velocity noise during a movement: standard deviation per axis as a fraction of the
     /// current speed (signal-dependent noise).
     pub velocity_noise: f64,
-    /// Correlation time of the velocity noise, s.
+    /// Time constant of each of the two low-pass stages the velocity noise passes through, s.
     pub velocity_noise_time_constant_s: f64,
     /// Physiological tremor: amplitude of each of two sinusoids along random directions, mm.
     pub tremor_amplitude_mm: f64,
@@ -160,8 +179,8 @@ impl Default for Motor {
         Self {
             endpoint_noise: 0.08,
             velocity_noise: 0.15,
-            velocity_noise_time_constant_s: 0.04,
-            tremor_amplitude_mm: 0.15,
+            velocity_noise_time_constant_s: 0.06,
+            tremor_amplitude_mm: 0.05,
             tremor_rotation_deg: 0.1,
             tremor_frequency_hz: [8.0, 12.0],
         }
@@ -313,13 +332,18 @@ fitts_intercept_s = 0.25      # submovement duration T = a + b log2(1 + A/W): a,
 fitts_slope_s_per_bit = 0.12  # b, s per bit (A: stylus amplitude, W: tolerance at the stylus)
 coarse_radius_mm = 40.0       # farther than this from the target: coarse approach, mm
 aim_fraction = 0.9            # fraction of the seen error one submovement aims to remove
-overlap = 0.3                 # 0: one channel at a time; 1: translate and rotate together
+overlap = 0.3                 # fine phases: 0 one channel at a time; 1 translate and rotate together
 max_rotation_deg = 30.0       # largest stylus rotation in one submovement, degrees
 replan_deviation = 0.35       # re-plan when the tool departs from the expected path by this
                               # fraction of the planned displacement ...
 replan_floor_mm = 4.0         # ... plus this much translation, mm
 replan_floor_deg = 3.0        # ... or rotation, degrees
 dwell_s = 0.05                # pause after a submovement, on top of one reaction time, s
+approach_standoff_mm = 60.0   # reach first to this far short of the grasp along its approach, mm
+clearance_mm = 50.0           # keep the tool this far from other objects and the table, mm
+stall_fraction = 0.25         # a submovement moving the tool less than this fraction stalled
+backoff_mm = 30.0             # after two stalls: back off this far, then change the order, mm
+max_speed_mm_s = 400.0        # peak stylus speed of a submovement (recordings: at most 460), mm/s
 
 [mapping]
 error_deg = 0.0               # internal model of R_ms wrong by this rotation (random fixed axis), deg
@@ -327,8 +351,10 @@ error_deg = 0.0               # internal model of R_ms wrong by this rotation (r
 [motor]
 endpoint_noise = 0.08         # endpoint scatter, sd per axis as a fraction of the amplitude
 velocity_noise = 0.15         # velocity noise, sd per axis as a fraction of the speed
-velocity_noise_time_constant_s = 0.04  # correlation time of the velocity noise, s
-tremor_amplitude_mm = 0.15    # amplitude of each of two tremor sinusoids, mm
+velocity_noise_time_constant_s = 0.06  # time constant of each of the noise's two low-pass stages, s
+                              # (a 2.7 Hz corner, as a limb's; at 0.04 s the noise put over 1%
+                              # of the increments' power in the 8-12 Hz band: tests/operator_spectrum.rs)
+tremor_amplitude_mm = 0.05    # amplitude of each of two tremor sinusoids, mm
 tremor_rotation_deg = 0.1     # amplitude of each rotational tremor sinusoid, degrees
 tremor_frequency_hz = [8.0, 12.0]  # band the tremor frequencies are drawn from, Hz
 
@@ -435,6 +461,16 @@ impl SubjectProfile {
             closed("planning.replan_floor_mm", pl.replan_floor_mm, 0.0, inf),
             closed("planning.replan_floor_deg", pl.replan_floor_deg, 0.0, 180.0),
             closed("planning.dwell_s", pl.dwell_s, 0.0, 10.0),
+            closed(
+                "planning.approach_standoff_mm",
+                pl.approach_standoff_mm,
+                0.0,
+                500.0,
+            ),
+            closed("planning.clearance_mm", pl.clearance_mm, 0.0, 500.0),
+            closed("planning.stall_fraction", pl.stall_fraction, 0.0, 1.0),
+            closed("planning.backoff_mm", pl.backoff_mm, 0.0, 500.0),
+            positive("planning.max_speed_mm_s", pl.max_speed_mm_s, 10_000.0),
             closed("mapping.error_deg", self.mapping.error_deg, 0.0, 90.0),
             closed("motor.endpoint_noise", m.endpoint_noise, 0.0, 0.5),
             closed("motor.velocity_noise", m.velocity_noise, 0.0, 1.0),

@@ -10,9 +10,17 @@
 //!   duration `T = a + b log2(1 + A/W)` (Fitts-like; A the stylus amplitude, W the tolerance
 //!   at the stylus, whichever of translation and rotation is harder). A submovement starting
 //!   while the hand still moves keeps its velocity and acceleration (a blended re-plan).
-//! - **Phases**: the coarse approach (far from the target) moves the position and a fraction
-//!   `overlap` of the orientation error; fine positioning and fine orienting attend to the
-//!   channel whose error is larger relative to its tolerance, the other moving by `overlap`.
+//! - **Phases**: the coarse approach (far from the target) moves the position and the
+//!   orientation together (the hand is preshaped during transport; the rotation capped per
+//!   submovement, and not cut when the stylus runs out of room); fine positioning and fine
+//!   orienting attend to the channel whose error is larger relative to its tolerance, the other
+//!   moving by `overlap`.
+//! - **Preshaping and clearance**: the reach aims first at a standoff short of the grasp along
+//!   its approach direction (pulled in until it is clear of the other objects), above any object
+//!   the straight way there would pass too close to, and goes in once the tool is on the
+//!   approach (`OperatorView::surroundings` shows it the table and the objects).
+//! - **Stalls**: a submovement that moved the seen tool much less than it aimed for stalled;
+//!   after two in a row the operator backs off and attends first to the other channel.
 //! - **Re-planning**: after a submovement ends the operator waits one reaction time (to see its
 //!   result) and the dwell, then plans the next; if the seen tool departs from the path it
 //!   expects (by `replan_deviation` of the planned displacement plus a floor) it re-plans at
@@ -23,15 +31,18 @@
 //!   `R_b = R_err R_ms` and `R_err` turns by `mapping.error_deg` about an axis drawn from the
 //!   seed. In tool-frame control the desired displacement is first put in the seen tool frame.
 //! - **Motor noise**: endpoint scatter proportional to the amplitude, velocity noise
-//!   proportional to the speed (correlated over `velocity_noise_time_constant_s`), and
+//!   proportional to the speed (white noise through two first-order low-pass stages of time
+//!   constant `velocity_noise_time_constant_s`, as a limb smooths its motor noise), and
 //!   physiological tremor (two sinusoids in the 8-12 Hz band, random directions and phases).
 //! - **Clutching**: when a submovement would take the stylus within `clutch.margin_mm` of a
 //!   workspace face, it is cut there; if little of it is left, the operator releases button 2,
 //!   carries the stylus back towards the centre, closes the clutch and plans again. The stylus
 //!   is held inside the workspace by the device's mechanical stops (counted as edge hits).
 //! - **Stopping**: when it sees the task criterion met it holds the stylus still (identical
-//!   samples), resuming only if it later sees the error clearly out of tolerance; at the
-//!   timeout it gives up and the stream ends (`None`).
+//!   samples), resuming only if it later sees the error clearly out of tolerance, or if the
+//!   trial goes on for 1.5 s while it holds (it then aims tighter: its seen error was within
+//!   the tolerance and the true one was not); at the timeout it gives up and the stream ends
+//!   (`None`).
 //!
 //! Every random draw comes from one `ChaCha8Rng` seeded from the caller's seed, in a fixed
 //! order, so a seed gives the same samples.
@@ -45,6 +56,7 @@ use rand::{RngExt, SeedableRng};
 use rand_distr::{Distribution, StandardNormal};
 
 use super::subject::{SubjectError, SubjectProfile};
+use super::surroundings::Surroundings;
 use super::{Buttons, InputSource, MasterSample, OperatorView};
 use crate::kinematics::{ControlFrame, Pose};
 use crate::teleop::{FrameMapping, OmniConfig};
@@ -82,6 +94,12 @@ pub struct OperatorStats {
     pub edge_hits: usize,
     /// Samples produced.
     pub samples: usize,
+    /// Submovements aimed above objects in the way rather than at the grasp's standoff.
+    pub detours: usize,
+    /// Submovements that moved the seen tool less than the stall fraction of their aim.
+    pub stalls: usize,
+    /// Times the subject backed off after two stalls and changed the order of its corrections.
+    pub recoveries: usize,
 }
 
 /// A quintic (minimum-jerk when starting from rest) displacement of the six stylus
@@ -180,6 +198,43 @@ enum State {
     GaveUp,
 }
 
+/// The approach cone: the tool is on the grasp's approach within this lateral distance of its
+/// axis at the grasp, m, ...
+const APPROACH_CONE_M: f64 = 0.015;
+/// ... widening by this much per metre back along the axis ...
+const APPROACH_CONE_SLOPE: f64 = 0.25;
+/// ... and turned within this of the grasp's orientation, rad (20 degrees).
+const APPROACH_ANGLE_RAD: f64 = 0.349_065_850_398_865_9;
+/// Holding still this long without the trial ending, the operator looks again and aims
+/// tighter (a fraction 0.6 of its tolerance, down to 0.3), s.
+const DONE_PATIENCE_S: f64 = 1.5;
+/// The standoff is pulled in by steps of this much until it is clear of the other objects, m.
+const STANDOFF_STEP_M: f64 = 0.005;
+/// Within this of the grasp the tool aims at it whatever the approach, m.
+const APPROACH_NEAR_M: f64 = 0.02;
+/// A submovement aimed to translate at least this far, m, ...
+const STALL_MIN_M: f64 = 0.003;
+/// ... or turn at least this far, rad (3 degrees), can stall.
+const STALL_MIN_RAD: f64 = 0.052_359_877_559_829_89;
+
+/// Where a submovement aims.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Aim {
+    /// The grasp itself: the tool is on its approach (in line behind it, oriented).
+    Grasp,
+    /// The preshape standoff, short of the grasp along its approach, with its orientation.
+    Standoff,
+    /// Above the objects in the way to the standoff.
+    Over,
+}
+
+/// The channel a submovement attends to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Channel {
+    Position,
+    Orientation,
+}
+
 /// A sinusoid along a fixed direction.
 #[derive(Debug, Clone, Copy)]
 struct Tremor {
@@ -205,8 +260,10 @@ pub struct SyntheticOperator {
     // Perceptual error (OU), metres and radians.
     seen_err_p: Vector3<f64>,
     seen_err_r: Vector3<f64>,
-    // Velocity noise (OU, unit variance), six axes.
+    // Velocity noise (second-order low-passed white noise, unit variance), six axes, and its
+    // first stage.
     vel_noise: Vector6<f64>,
+    vel_noise_stage: Vector6<f64>,
     // The hand: the executed motion plus the accumulated noise offset.
     motion: Motion,
     off_p: Vector3<f64>,
@@ -220,6 +277,12 @@ pub struct SyntheticOperator {
     tremor_r: [Tremor; 2],
     last: Option<MasterSample>,
     recentre_to: Vector3<f64>,
+    on_approach: bool,
+    strictness: f64,
+    done_since_s: f64,
+    stalled_in_a_row: u32,
+    flipped_plans: u32,
+    attended: Channel,
     stats: OperatorStats,
 }
 
@@ -326,6 +389,7 @@ impl SyntheticOperator {
             seen_err_p: Vector3::zeros(),
             seen_err_r: Vector3::zeros(),
             vel_noise: Vector6::zeros(),
+            vel_noise_stage: Vector6::zeros(),
             motion: Motion::hold(centre, Rotation3::identity(), 0.0),
             off_p: Vector3::zeros(),
             off_r: Rotation3::identity(),
@@ -338,6 +402,12 @@ impl SyntheticOperator {
             tremor_r,
             last: None,
             recentre_to: centre,
+            on_approach: false,
+            strictness: 1.0,
+            done_since_s: 0.0,
+            stalled_in_a_row: 0,
+            flipped_plans: 0,
+            attended: Channel::Position,
             stats: OperatorStats::default(),
         })
     }
@@ -425,22 +495,35 @@ impl SyntheticOperator {
         let r = self.off_r * r;
         self.off_p = Vector3::zeros();
         self.off_r = Rotation3::identity();
-        // A motion that starts while the hand still moves can overshoot its end; shorten it
-        // (less travel under the initial velocity) until it keeps clear of the workspace's
-        // faces by half the clutch margin.
+        // A motion that starts while the hand still moves can overshoot its end; shorten its
+        // translation, and its duration (less travel under the initial velocity) but never
+        // below the subject's shortest movement (the Fitts intercept; a hurried motion is a
+        // jump no hand makes), until it keeps clear of the workspace's faces by half the
+        // clutch margin.
         let clear = 0.5 * self.profile.clutch.margin_mm * 1e-3;
+        let shortest = self
+            .profile
+            .planning
+            .fitts_intercept_s
+            .max(10.0 * self.period_s);
         let mut duration = duration_s.max(self.period_s);
+        let mut d = d;
         let mut traj = Quintic::new(d, v, a, duration);
+        // A hand that starts closer to a face than that only has to come no closer.
+        let clear = clear.min(self.omni.workspace.margin_m(&p));
         for _ in 0..4 {
             let fits = (1..=16).all(|i| {
                 let (x, _, _) = traj.eval(duration * i as f64 / 16.0);
                 let q = p + Vector3::new(x[0], x[1], x[2]);
                 self.omni.workspace.margin_m(&q) >= clear
             });
-            if fits || duration <= 10.0 * self.period_s {
+            if fits {
                 break;
             }
-            duration *= 0.6;
+            for i in 0..3 {
+                d[i] *= 0.6;
+            }
+            duration = (duration * 0.7).max(shortest.min(duration));
             traj = Quintic::new(d, v, a, duration);
         }
         self.motion = Motion {
@@ -472,12 +555,105 @@ impl SyntheticOperator {
         lambda.clamp(0.0, 1.0)
     }
 
+    /// Where the next submovement aims, from the seen tool: the grasp once the tool is on its
+    /// approach (within a narrow cone behind it along the approach direction, and oriented
+    /// within a few tens of degrees), else the preshape standoff short of the grasp along the
+    /// approach, raised above any object whose clearance the straight way there would cross.
+    fn aim(&mut self, seen: &Pose, target: &Pose, sur: Option<&Surroundings>) -> (Pose, Aim) {
+        let pl = self.profile.planning;
+        let standoff = pl.approach_standoff_mm * 1e-3;
+        if standoff <= 0.0 {
+            return (*target, Aim::Grasp);
+        }
+        let z = target.rotation * Vector3::z();
+        let r = seen.translation - target.translation;
+        let along = r.dot(&z);
+        let lateral = (r - z * along).norm();
+        let angle = (target.rotation * seen.rotation.inverse()).angle();
+        // Hysteresis: once on the approach, the tool leaves it only when clearly off.
+        let widen = if self.on_approach { 2.0 } else { 1.0 };
+        let cone = widen * (APPROACH_CONE_M + APPROACH_CONE_SLOPE * (-along).max(0.0));
+        self.on_approach = r.norm() <= APPROACH_NEAR_M
+            || (along <= APPROACH_CONE_M
+                && along >= -(standoff + widen * APPROACH_CONE_M)
+                && lateral <= cone
+                && angle <= widen * APPROACH_ANGLE_RAD);
+        if self.on_approach {
+            return (*target, Aim::Grasp);
+        }
+        let clearance = pl.clearance_mm * 1e-3;
+        // The standoff is pulled in (to the grasp itself, at the most) until it keeps clear of
+        // the other objects: nobody aims their hand into a neighbour.
+        let standoff = sur.map_or(standoff, |sur| {
+            let steps = (standoff / STANDOFF_STEP_M).ceil() as usize;
+            (0..=steps)
+                .map(|k| (standoff - k as f64 * STANDOFF_STEP_M).max(0.0))
+                .find(|d| {
+                    sur.near(&(target.translation - z * *d), clearance)
+                        .is_none()
+                })
+                .unwrap_or(0.0)
+        });
+        let standoff_pose = Pose::new(target.rotation, target.translation - z * standoff);
+        let Some(sur) = sur else {
+            return (standoff_pose, Aim::Standoff);
+        };
+        let spare = [standoff_pose.translation, target.translation];
+        let from = seen.translation;
+        let blocking = sur.blocking(&from, &standoff_pose.translation, clearance, &spare);
+        if blocking.is_empty() {
+            return (standoff_pose, Aim::Standoff);
+        }
+        // Over the objects in the way: above the standoff if the way there is clear, else
+        // straight up from here first.
+        let height = sur.clear_height_m(&blocking, clearance);
+        let lift = |p: &Vector3<f64>| p + sur.up * (height - sur.height_m(p)).max(0.0);
+        let above = lift(&standoff_pose.translation);
+        let aim_p = if sur.blocking(&from, &above, clearance, &spare).is_empty() {
+            above
+        } else {
+            lift(&from)
+        };
+        (Pose::new(target.rotation, aim_p), Aim::Over)
+    }
+
+    /// Whether the current submovement (`expect`) has moved the seen tool by less than the
+    /// stall fraction of what it should have by now (`t`), in every channel it aimed to move;
+    /// judged once it is at least half way through.
+    fn stalled(&self, t: f64, seen: &Pose) -> bool {
+        let Some(e) = &self.expect else {
+            return false;
+        };
+        let due = min_jerk((t - e.t0) / e.duration_s.max(1e-9));
+        if due < 0.5 {
+            return false;
+        }
+        let f = self.profile.planning.stall_fraction * due;
+        let mut aimed = false;
+        let mut moved = false;
+        if e.d_p.norm() >= STALL_MIN_M {
+            aimed = true;
+            let progress = (seen.translation - e.seen_p).dot(&e.d_p) / e.d_p.norm_squared();
+            moved |= progress >= f;
+        }
+        if e.d_r.norm() >= STALL_MIN_RAD {
+            aimed = true;
+            let turned = (seen.rotation * e.seen_r.inverse()).scaled_axis();
+            let progress = turned.dot(&e.d_r) / e.d_r.norm_squared();
+            moved |= progress >= f;
+        }
+        aimed && !moved
+    }
+
     /// Plans the next submovement from the seen pose, or starts clutching, or stops.
-    fn plan(&mut self, t: f64, target: &Pose) {
+    /// `ended`: the last submovement ran its course or was cut short by what the operator saw
+    /// (not a resumption after a clutch or a hold), so whether it stalled can be judged.
+    fn plan(&mut self, t: f64, target: &Pose, sur: Option<&Surroundings>, ended: bool) {
         let Some(seen) = self.seen() else {
             return;
         };
-        if self.within(&seen, target, 1.0) {
+        if self.within(&seen, target, self.strictness) {
+            self.done_since_s = t;
             self.state = State::Done;
             self.phase = OperatorPhase::Done;
             self.expect = None;
@@ -485,32 +661,65 @@ impl SyntheticOperator {
         }
         let pl = self.profile.planning;
         let (tol_p, tol_r) = self.tolerances();
-        let (d, r) = Self::errors(&seen, target);
-        let (dist, angle) = (d.norm(), r.norm());
-        let (gain_p, gain_r, phase) = if dist > pl.coarse_radius_mm * 1e-3 {
-            (
-                pl.aim_fraction,
-                pl.aim_fraction * pl.overlap,
-                OperatorPhase::Coarse,
-            )
-        } else if dist / tol_p >= angle / tol_r {
-            let other = if angle > 0.5 * tol_r { pl.overlap } else { 0.0 };
-            (
-                pl.aim_fraction,
-                pl.aim_fraction * other,
-                OperatorPhase::FinePosition,
-            )
+        let up = sur.map_or_else(Vector3::z, |s| s.up);
+        // A stalled arm: after two stalls in a row, back off (away from the grasp along its
+        // approach, and up), then attend first to the channel not attended before.
+        if ended && self.stalled(t, &seen) {
+            self.stats.stalls += 1;
+            self.stalled_in_a_row += 1;
+        } else if ended {
+            self.stalled_in_a_row = 0;
+        }
+        let (mut want_p, mut want_r, phase) = if self.stalled_in_a_row >= 2 {
+            self.stalled_in_a_row = 0;
+            self.flipped_plans = 2;
+            self.stats.recoveries += 1;
+            let z = target.rotation * Vector3::z();
+            let back = (up * 0.5 - z).normalize() * (pl.backoff_mm * 1e-3);
+            (back, Vector3::zeros(), OperatorPhase::Coarse)
         } else {
-            let other = if dist > 0.5 * tol_p { pl.overlap } else { 0.0 };
-            (
-                pl.aim_fraction * other,
-                pl.aim_fraction,
-                OperatorPhase::FineOrient,
-            )
+            let (aim_pose, aim) = self.aim(&seen, target, sur);
+            if aim == Aim::Over {
+                self.stats.detours += 1;
+            }
+            let (d, r) = Self::errors(&seen, &aim_pose);
+            let (dist, angle) = (d.norm(), r.norm());
+            let flipping = self.flipped_plans > 0;
+            let mut channel = if dist / tol_p >= angle / tol_r {
+                Channel::Position
+            } else {
+                Channel::Orientation
+            };
+            if flipping {
+                self.flipped_plans -= 1;
+                channel = match self.attended {
+                    Channel::Position if angle > tol_r => Channel::Orientation,
+                    Channel::Orientation if dist > tol_p => Channel::Position,
+                    _ => channel,
+                };
+            }
+            // The reach: the hand turns to the grasp's orientation as it travels (people
+            // preshape during transport), each channel by the same fraction of its error.
+            let (gain_p, gain_r, phase) = if dist > pl.coarse_radius_mm * 1e-3 && !flipping {
+                (pl.aim_fraction, pl.aim_fraction, OperatorPhase::Coarse)
+            } else if channel == Channel::Position {
+                let other = if angle > 0.5 * tol_r { pl.overlap } else { 0.0 };
+                (
+                    pl.aim_fraction,
+                    pl.aim_fraction * other,
+                    OperatorPhase::FinePosition,
+                )
+            } else {
+                let other = if dist > 0.5 * tol_p { pl.overlap } else { 0.0 };
+                (
+                    pl.aim_fraction * other,
+                    pl.aim_fraction,
+                    OperatorPhase::FineOrient,
+                )
+            };
+            self.attended = channel;
+            (d * gain_p, r * gain_r, phase)
         };
-        // The desired slave displacement, base frame.
-        let mut want_p = d * gain_p;
-        let mut want_r = r * gain_r;
         let max_r = pl.max_rotation_deg.to_radians();
         if want_r.norm() > max_r {
             want_r *= max_r / want_r.norm();
@@ -525,7 +734,9 @@ impl SyntheticOperator {
         };
         let mut dm_p = self.r_believed_t * vs_p / self.translation_scale;
         let dm_r = self.r_believed_t * vs_r / self.rotation_scale;
-        // The workspace: cut the motion at the clutch margin; clutch if little is left.
+        // The workspace: cut the translation at the clutch margin; clutch if little is left.
+        // The rotation is not cut: the wrist turns within its own range (`max_rotation_deg`)
+        // whatever room the stylus has, so the hand is oriented early in a long reach.
         let (hand_p, _) = self.hand(t);
         let lambda = self.room(&hand_p, &dm_p);
         let tol_stylus = tol_p / self.translation_scale;
@@ -550,7 +761,10 @@ impl SyntheticOperator {
         let a_t = dm_p.norm() / tol_stylus.max(1e-9);
         let a_r = dm_r.norm() / (tol_r / self.rotation_scale).max(1e-9);
         let id_bits = (1.0 + a_t.max(a_r)).log2();
-        let duration = pl.fitts_intercept_s + pl.fitts_slope_s_per_bit * id_bits;
+        // ... and never faster than the hand moves the stylus (a minimum-jerk motion peaks at
+        // 1.875 times its mean speed).
+        let duration = (pl.fitts_intercept_s + pl.fitts_slope_s_per_bit * id_bits)
+            .max(1.875 * exec_p.norm() / (pl.max_speed_mm_s * 1e-3));
         let d6 = Vector6::new(exec_p.x, exec_p.y, exec_p.z, exec_r.x, exec_r.y, exec_r.z);
         self.start_motion(t, d6, duration);
         self.expect = Some(Expectation {
@@ -602,10 +816,15 @@ impl SyntheticOperator {
         let nr = normal3(&mut self.rng);
         self.seen_err_p = self.seen_err_p * a + np * (b * pr.position_noise_mm * 1e-3);
         self.seen_err_r = self.seen_err_r * a + nr * (b * pr.orientation_noise_deg.to_radians());
+        // Two first-order stages of the same time constant (the limb's low-pass on the motor
+        // command's noise), each of unit variance: a second stage of gain `(1 - a^2) /
+        // sqrt(1 + a^2)` keeps its output at unit variance.
         let av = (-dt / self.profile.motor.velocity_noise_time_constant_s).exp();
         let bv = (1.0 - av * av).sqrt();
+        let cv = (1.0 - av * av) / (1.0 + av * av).sqrt();
         let nv = Vector6::<f64>::from_fn(|_, _| StandardNormal.sample(&mut self.rng));
-        self.vel_noise = self.vel_noise * av + nv * bv;
+        self.vel_noise_stage = self.vel_noise_stage * av + nv * bv;
+        self.vel_noise = self.vel_noise * av + self.vel_noise_stage * cv;
     }
 
     /// Integrates the speed-proportional velocity noise into the hand's offset.
@@ -652,7 +871,7 @@ impl SyntheticOperator {
 }
 
 impl SyntheticOperator {
-    fn step(&mut self, view: &OperatorView) -> Option<MasterSample> {
+    fn step(&mut self, view: &OperatorView<'_>) -> Option<MasterSample> {
         let t = self.now();
         if t >= self.profile.task.timeout_s {
             self.state = State::GaveUp;
@@ -667,30 +886,35 @@ impl SyntheticOperator {
         }
         self.update_noise();
         let target = view.target;
+        let sur = view.surroundings;
         match (self.state, target) {
             (State::Done, Some(goal)) => {
                 if let Some(seen) = self.seen() {
                     // Hysteresis: resume only when clearly out of tolerance.
-                    if !self.within(&seen, &goal, 1.3) {
-                        self.plan(t, &goal);
+                    if t - self.done_since_s > DONE_PATIENCE_S {
+                        // Holding, and yet the trial goes on: look again, and aim tighter.
+                        self.strictness = (self.strictness * 0.6).max(0.3);
+                        self.plan(t, &goal, sur, false);
+                    } else if !self.within(&seen, &goal, 1.3) {
+                        self.plan(t, &goal, sur, false);
                     }
                 }
             }
             (State::Done, None) => {}
             (State::Start, Some(goal)) => {
                 if t >= self.next_plan_s {
-                    self.plan(t, &goal);
+                    self.plan(t, &goal, sur, false);
                 }
             }
             (State::Moving, Some(goal)) => {
                 if let Some(seen) = self.seen() {
-                    if self.within(&seen, &goal, 1.0) {
+                    if self.within(&seen, &goal, self.strictness) {
                         self.stop_here(t);
                     } else if t >= self.next_plan_s {
-                        self.plan(t, &goal);
+                        self.plan(t, &goal, sur, true);
                     } else if self.departs(t, &seen) {
                         self.stats.early_replans += 1;
-                        self.plan(t, &goal);
+                        self.plan(t, &goal, sur, true);
                     }
                 }
             }
@@ -713,7 +937,7 @@ impl SyntheticOperator {
             }
             (State::Regrip { until }, Some(goal)) => {
                 if t >= until {
-                    self.plan(t, &goal);
+                    self.plan(t, &goal, sur, false);
                 }
             }
             (_, None) => {
@@ -763,6 +987,7 @@ impl SyntheticOperator {
         self.off_p = Vector3::zeros();
         self.off_r = Rotation3::identity();
         self.expect = None;
+        self.done_since_s = t;
         self.state = State::Done;
         self.phase = OperatorPhase::Done;
     }
@@ -770,7 +995,7 @@ impl SyntheticOperator {
 
 impl InputSource for SyntheticOperator {
     /// The next stylus sample given what the operator sees now; `None` once it has given up.
-    fn next_sample(&mut self, view: &OperatorView) -> Option<MasterSample> {
+    fn next_sample(&mut self, view: &OperatorView<'_>) -> Option<MasterSample> {
         let sample = self.step(view)?;
         self.k += 1;
         self.stats.samples += 1;

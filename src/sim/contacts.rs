@@ -62,6 +62,40 @@ impl SimWorld {
         &self.contacts
     }
 
+    /// The smallest distance between the arm (links and gripper) at its current pose and the
+    /// table or any object but `except` (an index into the scene's objects), m; 0 if they touch.
+    pub fn arm_clearance_m(&self, except: Option<usize>) -> f64 {
+        let colliders = &self.world.colliders;
+        let bodies = &self.world.bodies;
+        let world_pose = |h: ColliderHandle| -> Option<(rapier3d::math::Pose, &dyn rapier3d::parry::shape::Shape)> {
+            let c = colliders.get(h)?;
+            let parent = c.parent().and_then(|p| bodies.get(p))?;
+            let local = c.position_wrt_parent().copied().unwrap_or(rapier3d::math::Pose::IDENTITY);
+            Some((*parent.position() * local, c.shape()))
+        };
+        let others: Vec<_> = std::iter::once(self.table_collider)
+            .chain(
+                self.object_colliders
+                    .iter()
+                    .filter(|(_, i)| Some(*i) != except)
+                    .map(|(c, _)| *c),
+            )
+            .filter_map(world_pose)
+            .collect();
+        let mut nearest = f64::INFINITY;
+        for &arm in &self.arm_colliders {
+            let Some((pa, sa)) = world_pose(arm) else {
+                continue;
+            };
+            for (po, so) in &others {
+                if let Ok(d) = rapier3d::parry::query::distance(&pa, sa, po, *so) {
+                    nearest = nearest.min(f64::from(d.distance.max(0.0)));
+                }
+            }
+        }
+        nearest
+    }
+
     /// Whether the arm (links and gripper) at its current pose intersects the table or an
     /// object, by exact shape queries; returns what it touches.
     pub fn arm_intersections(&self) -> ContactReport {

@@ -12,6 +12,12 @@ use crate::scene::{Scene, Shape};
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 use std::path::Path;
 
+/// The fastest any body may move, m/s (the world's length unit is the metre).
+const MAX_BODY_SPEED_M_S: f32 = 10.0;
+/// The objects' angular damping, 1/s: Rapier has no rolling resistance, and without it a ball
+/// or a cylinder on its side knocked off the table rolls on for ever.
+const OBJECT_ANGULAR_DAMPING_PER_S: f32 = 2.0;
+
 impl SimWorld {
     /// Builds the world of `scene`, with the arm from `urdf_text` (whose chain is `chain`) at its
     /// home pose.
@@ -26,6 +32,9 @@ impl SimWorld {
         world.gravity = Vec3::new(0.0, 0.0, -config.gravity_m_s2 as f32);
         world.integration_parameters.dt = config.dt_s() as f32;
         world.integration_parameters.num_solver_iterations = config.solver_iterations;
+        // Nothing in a tabletop task moves faster than this; Rapier's own cap (400 m/s) lets an
+        // object squeezed between the gripper and the table be flung kilometres away.
+        world.integration_parameters.normalized_max_linear_velocity = MAX_BODY_SPEED_M_S;
 
         let options = UrdfLoaderOptions {
             make_roots_fixed: true,
@@ -158,11 +167,22 @@ impl SimWorld {
             Some(table_body),
         );
 
-        // The objects, resting on it.
+        // The floor, the plane z = 0 (a half-space: nothing rolls off its edge), so that an
+        // object knocked off the table comes to rest on it.
+        let floor_body = sim.world.insert_body(RigidBodyBuilder::fixed());
+        sim.world.insert_collider(
+            ColliderBuilder::halfspace(rapier3d::na::Unit::new_unchecked(Vec3::Z))
+                .friction(config.friction as f32),
+            Some(floor_body),
+        );
+
+        // The objects, resting on the table.
         for (i, o) in scene.objects.iter().enumerate() {
-            let body = sim
-                .world
-                .insert_body(RigidBodyBuilder::dynamic().pose(pose_to_glam(&o.pose)));
+            let body = sim.world.insert_body(
+                RigidBodyBuilder::dynamic()
+                    .pose(pose_to_glam(&o.pose))
+                    .angular_damping(OBJECT_ANGULAR_DAMPING_PER_S),
+            );
             let builder = match o.shape {
                 // Rapier's cylinders stand along y; ours along z.
                 Shape::Cylinder { radius_m, height_m } => {

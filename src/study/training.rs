@@ -17,7 +17,9 @@ use crate::intent::{
     Observation, SelfTransition,
 };
 use crate::kinematics::{orientation_error_rad, position_error_m, Chain};
-use crate::operator::{InputSource, OperatorView, SubjectError, SubjectProfile, SyntheticOperator};
+use crate::operator::{
+    InputSource, OperatorView, SubjectError, SubjectProfile, Surroundings, SyntheticOperator,
+};
 use crate::scene::{Scene, ShapeClass};
 use crate::teleop::{FrameMapping, TeleopConfig, TeleopError, TeleopPipeline};
 
@@ -113,6 +115,7 @@ pub fn train_bank(
     for (ti, target) in targets.iter().enumerate() {
         let object = &scene.objects[target.object];
         let class = object.shape.class();
+        let surroundings = Surroundings::of_scene(scene, Some(target.object));
         let mut got = 0;
         for _ in 0..settings.repetitions {
             report.attempted += 1;
@@ -139,6 +142,7 @@ pub fn train_bank(
                     t_s: k as f64 * dt,
                     tool,
                     target: Some(target.pose_arm),
+                    surroundings: Some(&surroundings),
                 };
                 let Some(sample) = op.next_sample(&view) else {
                     break;

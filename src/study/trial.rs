@@ -7,7 +7,7 @@
 
 use crate::intent::{FeatureExtractor, Observation, Recognition, Recognizer, RecognizerKind};
 use crate::kinematics::{orientation_error_rad, position_error_m, Chain, Pose};
-use crate::operator::{InputSource, OperatorView};
+use crate::operator::{InputSource, OperatorView, Surroundings};
 use crate::scene::{Scene, Target};
 use crate::sim::{SimConfig, SimError, SimWorld};
 use crate::teleop::{TeleopConfig, TeleopError, TeleopPipeline};
@@ -360,6 +360,7 @@ pub fn run_trial(
         .ok_or_else(|| TrialError::UnknownTarget(labels.target.clone()))?;
     let mut goal = setup.targets[truth].pose_arm;
     let mut moving = MovingTargets::new(setup.scene, setup.targets);
+    let mut surroundings = Surroundings::of_scene(setup.scene, Some(setup.targets[truth].object));
     let mut features = setup.features.clone();
     let mut world = SimWorld::new(setup.scene, setup.urdf, setup.chain, setup.physics)?;
     let mut pipeline = TeleopPipeline::new(setup.chain.clone(), setup.teleop)?;
@@ -383,6 +384,7 @@ pub fn run_trial(
             t_s: start_s,
             tool,
             target: Some(goal),
+            surroundings: Some(&surroundings),
         };
         let Some(sample) = operator.next_sample(&view) else {
             break;
@@ -404,7 +406,9 @@ pub fn run_trial(
         };
         q = world.joint_positions();
         tool = setup.chain.fk(&q).map_err(TeleopError::from)?;
-        moving.update(&world.object_poses(), setup.targets, &mut features);
+        let objects_now = world.object_poses();
+        moving.update(&objects_now, setup.targets, &mut features);
+        surroundings.update(&objects_now);
         goal = moving.targets[truth].pose_arm;
         let increment = pipeline.last_increment();
         let t = Tick {

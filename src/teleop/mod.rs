@@ -12,7 +12,9 @@ mod scaling;
 
 pub use device::{IncrementTracker, OmniConfig, Workspace};
 pub use mapping::{FrameMapping, R_MS_BASE, R_MS_TOOL};
-pub use pipeline::{CommandTrace, IncrementTrace, TeleopConfig, TeleopPipeline, TickTrace};
+pub use pipeline::{
+    CommandTrace, IncrementTrace, TeleopConfig, TeleopPipeline, TickTrace, COMMAND_LAG_MAX_RAD,
+};
 pub use scaling::{
     desired_directions, orthonormal_completion, scale_twist, scale_vector,
     scale_vector_closed_form, scale_vector_in_triad, DesiredDirections, ScalingGains,

@@ -101,11 +101,17 @@ pub struct CommandTrace {
     pub directions: Option<DesiredDirections>,
     /// The joint increment.
     pub dq: Vec<f64>,
-    /// The joint targets for the next interval, `q + dq`.
+    /// The joint targets for the next interval: the last command (kept within
+    /// [`COMMAND_LAG_MAX_RAD`] of the measured joints) plus `dq`, within the joint limits.
     pub q_target: Vec<f64>,
     /// The IK's report.
     pub ik: IkReport,
 }
+
+/// How far the held joint command may lead the measured joints, rad (m for a prismatic joint):
+/// the command integrates the IK's steps, so an arm that sags under gravity while the clutch is
+/// open holds its pose, and an arm held back by a contact pushes no harder than this lag makes it.
+pub const COMMAND_LAG_MAX_RAD: f64 = 0.02;
 
 /// Everything one tick computed, for traces: both stages.
 #[derive(Debug, Clone, PartialEq)]
@@ -127,6 +133,7 @@ pub struct TeleopPipeline {
     mapping: FrameMapping,
     tracker: IncrementTracker,
     ik: VelocityIk,
+    held: Option<Vec<f64>>,
     trace: TickTrace,
 }
 
@@ -142,6 +149,7 @@ impl TeleopPipeline {
             ws: ChainWorkspace::new(&chain),
             tracker: IncrementTracker::new(),
             ik,
+            held: None,
             trace: TickTrace {
                 increment: IncrementTrace {
                     clutch: false,
@@ -186,10 +194,11 @@ impl TeleopPipeline {
         &self.chain
     }
 
-    /// Forgets the clutch reference and the IK's history (a new trial).
+    /// Forgets the clutch reference, the held command and the IK's history (a new trial).
     pub fn reset(&mut self) {
         self.tracker = IncrementTracker::new();
         self.ik.reset();
+        self.held = None;
     }
 
     /// One whole tick: the master stylus pose (device base frame) and clutch, the arm's
@@ -281,8 +290,20 @@ impl TeleopPipeline {
         t.ik = self
             .ik
             .solve(&self.chain, q, &t.v_s_scaled, self.config.frame, &mut t.dq)?;
-        for ((qt, qi), d) in t.q_target.iter_mut().zip(q).zip(&t.dq) {
-            *qt = qi + d;
+        // The command integrates: the last command (or the measured joints at the start), kept
+        // within the lag of the measured joints, plus this step. With no motion the arm holds
+        // its commanded pose rather than the pose gravity has pulled it to.
+        let held = self.held.get_or_insert_with(|| q.to_vec());
+        for (i, (qt, d)) in t.q_target.iter_mut().zip(&t.dq).enumerate() {
+            let (qi, limits) = (q[i], &self.chain.joints[i].limits);
+            let base = held[i].clamp(qi - COMMAND_LAG_MAX_RAD, qi + COMMAND_LAG_MAX_RAD);
+            let next = base + d;
+            *qt = if limits.is_bounded() {
+                next.clamp(limits.lower.min(qi + d), limits.upper.max(qi + d))
+            } else {
+                next
+            };
+            held[i] = *qt;
         }
         Ok(&self.trace.command)
     }

@@ -7,7 +7,8 @@ use intent_teleop::kinematics::{
     orientation_error_rad, position_error_m, Chain, ControlFrame, Pose,
 };
 use intent_teleop::operator::{
-    InputSource, MasterSample, OperatorStats, OperatorView, SubjectProfile, SyntheticOperator,
+    InputSource, MasterSample, OperatorStats, OperatorView, SubjectProfile, Surroundings,
+    SyntheticOperator,
 };
 use intent_teleop::scene::Scene;
 use intent_teleop::study::HoldTimer;
@@ -63,6 +64,11 @@ pub struct Trial<'a> {
     /// Stop this long after completion (0: at completion), s.
     pub run_on_s: f64,
     pub max_s: f64,
+    /// A goal pose instead of the target's (arm base frame); the surroundings are then left out.
+    pub goal: Option<Pose>,
+    /// The task criterion, mm and degrees (the subject's own tolerances should match).
+    pub done_mm: f64,
+    pub done_deg: f64,
 }
 
 impl<'a> Trial<'a> {
@@ -76,12 +82,18 @@ impl<'a> Trial<'a> {
             frame: ControlFrame::Base,
             run_on_s: 0.0,
             max_s: 120.0,
+            goal: None,
+            done_mm: DONE_MM,
+            done_deg: DONE_DEG,
         }
     }
 
     pub fn run(&self) -> Run {
         let s = setup();
-        let target = s.scene.target(self.target).unwrap().pose_arm;
+        let grasp = s.scene.target(self.target).unwrap();
+        let target = self.goal.unwrap_or(grasp.pose_arm);
+        let surroundings = Surroundings::of_scene(&s.scene, Some(grasp.object));
+        let surroundings = self.goal.is_none().then_some(&surroundings);
         let config = TeleopConfig {
             frame: self.frame,
             omni: self.omni,
@@ -112,7 +124,7 @@ impl<'a> Trial<'a> {
             let e_deg = orientation_error_rad(&tool, &target).to_degrees();
             run.final_error_mm = e_mm;
             run.final_error_deg = e_deg;
-            let held = hold.update(t, e_mm <= DONE_MM && e_deg <= DONE_DEG);
+            let held = hold.update(t, e_mm <= self.done_mm && e_deg <= self.done_deg);
             if held && run.completion_s.is_none() {
                 run.completion_s = Some(t);
             }
@@ -125,6 +137,7 @@ impl<'a> Trial<'a> {
                 t_s: t,
                 tool,
                 target: Some(target),
+                surroundings,
             };
             let Some(sample) = op.next_sample(&view) else {
                 break;

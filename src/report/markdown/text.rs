@@ -143,6 +143,7 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
         (Mode::Unassisted, Mode::Hmm),
         (Mode::Unassisted, Mode::MaxProjection),
         (Mode::Hmm, Mode::Oracle),
+        (Mode::Unassisted, Mode::Oracle),
     ];
     type Metric = (&'static str, fn(&TrialRow) -> f64, usize);
     let metrics: [Metric; 4] = [
