@@ -298,3 +298,73 @@ fn collision_query_finds_a_hand_in_the_table() {
     );
     assert!(hits.objects_touched.contains(&0));
 }
+
+#[test]
+fn clearance_is_the_gap_from_the_finger_tips_to_the_table() {
+    // The table alone, far from the objects' scene: the tool pointing straight down, 0.1 m above
+    // the table's top. The fingers reach 0.01 m past the tool point along the approach, so the
+    // arm's nearest point to the table is 0.09 m above it.
+    let (scene, urdf, chain) = open_space();
+    let text = std::fs::read_to_string(common::path("scenes/default.toml")).unwrap();
+    let table = Scene::from_toml_str(&text).unwrap().table;
+    let mut scene = scene;
+    scene.table = table;
+    let world_up = scene.arm.mount.rotation.inverse() * Vector3::z();
+    let top = scene.arm.mount.inverse();
+    let top_base = top.rotation * table.top_centre_m + top.translation;
+    let c1 = Scene::from_toml_str(&text)
+        .unwrap()
+        .target("C1/top")
+        .unwrap();
+    // C1/top's preshape points down; keep its orientation, put it 0.1 m above the table's top.
+    let height = world_up.dot(&(c1.pose_arm.translation - top_base));
+    let goal = Pose::new(
+        c1.pose_arm.rotation,
+        c1.pose_arm.translation + world_up * (0.1 - height),
+    );
+    let (q, pe, oe) = approach(&chain, &scene.arm.home_q, &goal, &ReachSettings::default());
+    assert!(pe < 1e-3 && oe < 1e-2, "{pe} m, {oe} rad");
+    let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
+    world.set_joint_positions(&q).unwrap();
+    let clearance = world.arm_clearance_m(None);
+    assert!(
+        (clearance - 0.09).abs() < 2e-3,
+        "clearance {clearance} m, expected 0.09 m"
+    );
+}
+
+#[test]
+fn clearance_counts_only_the_other_objects() {
+    let (scene, urdf, chain) = default_scene();
+    let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
+    let c1 = scene.target("C1/side0").unwrap();
+    let (q, pe, _) = approach(
+        &chain,
+        &scene.arm.home_q,
+        &c1.pose_arm,
+        &ReachSettings::default(),
+    );
+    assert!(pe < 1e-3);
+    world.set_joint_positions(&q).unwrap();
+    // The jaws stand off C1 by the grasp's standoff (0.04 m), less the fingers' half thickness.
+    let with_c1 = world.arm_clearance_m(None);
+    let without = world.arm_clearance_m(Some(c1.object));
+    assert!(with_c1 < without, "{with_c1} vs {without}");
+    assert!(with_c1 > 0.0 && with_c1 < 0.04, "{with_c1}");
+    // A hand in the table has none.
+    let low = Pose::new(
+        c1.pose_arm.rotation,
+        c1.pose_arm.translation - Vector3::z() * 0.25,
+    );
+    let (q, _, _) = approach(
+        &chain,
+        &scene.arm.home_q,
+        &low,
+        &ReachSettings {
+            max_ticks: 4000,
+            ..ReachSettings::default()
+        },
+    );
+    world.set_joint_positions(&q).unwrap();
+    assert_eq!(world.arm_clearance_m(Some(c1.object)), 0.0);
+}

@@ -212,9 +212,11 @@ const DONE_PATIENCE_S: f64 = 1.5;
 const STANDOFF_STEP_M: f64 = 0.005;
 /// Within this of the grasp the tool aims at it whatever the approach, m.
 const APPROACH_NEAR_M: f64 = 0.02;
-/// A submovement aimed to translate at least this far, m, ...
+/// A stall closer than this to the grasp is met by backing off first, m.
+const BACKOFF_NEAR_M: f64 = 0.1;
+/// A submovement due to have translated at least this far by now, m, ...
 const STALL_MIN_M: f64 = 0.003;
-/// ... or turn at least this far, rad (3 degrees), can stall.
+/// ... or turned at least this far, rad (3 degrees), can stall.
 const STALL_MIN_RAD: f64 = 0.052_359_877_559_829_89;
 
 /// Where a submovement aims.
@@ -619,24 +621,24 @@ impl SyntheticOperator {
 
     /// Whether the current submovement (`expect`) has moved the seen tool by less than the
     /// stall fraction of what it should have by now (`t`), in every channel it aimed to move;
-    /// judged once it is at least half way through.
+    /// judged once a tenth of it is due.
     fn stalled(&self, t: f64, seen: &Pose) -> bool {
         let Some(e) = &self.expect else {
             return false;
         };
         let due = min_jerk((t - e.t0) / e.duration_s.max(1e-9));
-        if due < 0.5 {
+        if due < 0.1 {
             return false;
         }
         let f = self.profile.planning.stall_fraction * due;
         let mut aimed = false;
         let mut moved = false;
-        if e.d_p.norm() >= STALL_MIN_M {
+        if e.d_p.norm() * due >= STALL_MIN_M {
             aimed = true;
             let progress = (seen.translation - e.seen_p).dot(&e.d_p) / e.d_p.norm_squared();
             moved |= progress >= f;
         }
-        if e.d_r.norm() >= STALL_MIN_RAD {
+        if e.d_r.norm() * due >= STALL_MIN_RAD {
             aimed = true;
             let turned = (seen.rotation * e.seen_r.inverse()).scaled_axis();
             let progress = turned.dot(&e.d_r) / e.d_r.norm_squared();
@@ -669,6 +671,14 @@ impl SyntheticOperator {
             self.stalled_in_a_row += 1;
         } else if ended {
             self.stalled_in_a_row = 0;
+        }
+        // Near the grasp (where a stall is most likely a contact) the back-off comes first;
+        // farther out only the order of the corrections changes.
+        let near = (target.translation - seen.translation).norm() <= BACKOFF_NEAR_M;
+        if self.stalled_in_a_row >= 2 && !near {
+            self.stalled_in_a_row = 0;
+            self.flipped_plans = 2;
+            self.stats.recoveries += 1;
         }
         let (mut want_p, mut want_r, phase) = if self.stalled_in_a_row >= 2 {
             self.stalled_in_a_row = 0;

@@ -69,6 +69,8 @@ pub struct Trial<'a> {
     /// The task criterion, mm and degrees (the subject's own tolerances should match).
     pub done_mm: f64,
     pub done_deg: f64,
+    /// Another scene for the same arm instead of the default one.
+    pub scene: Option<Scene>,
 }
 
 impl<'a> Trial<'a> {
@@ -85,11 +87,15 @@ impl<'a> Trial<'a> {
             goal: None,
             done_mm: DONE_MM,
             done_deg: DONE_DEG,
+            scene: None,
         }
     }
 
     pub fn run(&self) -> Run {
-        let s = setup();
+        let mut s = setup();
+        if let Some(scene) = &self.scene {
+            s.scene = scene.clone();
+        }
         let grasp = s.scene.target(self.target).unwrap();
         let target = self.goal.unwrap_or(grasp.pose_arm);
         let surroundings = Surroundings::of_scene(&s.scene, Some(grasp.object));
