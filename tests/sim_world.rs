@@ -335,23 +335,37 @@ fn clearance_is_the_gap_from_the_finger_tips_to_the_table() {
 
 #[test]
 fn clearance_counts_only_the_other_objects() {
+    // At C1's top preshape the jaws stand over C1 by the grasp's standoff: C1 is the nearest
+    // body, so leaving it out makes the clearance larger; at its side preshape the fingers come
+    // nearer the table than C1, so leaving C1 out changes nothing.
     let (scene, urdf, chain) = default_scene();
     let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
-    let c1 = scene.target("C1/side0").unwrap();
-    let (q, pe, _) = approach(
-        &chain,
-        &scene.arm.home_q,
-        &c1.pose_arm,
-        &ReachSettings::default(),
-    );
-    assert!(pe < 1e-3);
-    world.set_joint_positions(&q).unwrap();
-    // The jaws stand off C1 by the grasp's standoff (0.04 m), less the fingers' half thickness.
-    let with_c1 = world.arm_clearance_m(None);
-    let without = world.arm_clearance_m(Some(c1.object));
-    assert!(with_c1 < without, "{with_c1} vs {without}");
-    assert!(with_c1 > 0.0 && with_c1 < 0.04, "{with_c1}");
+    let mut at = |label: &str| {
+        let t = scene.target(label).unwrap();
+        let (q, pe, _) = approach(
+            &chain,
+            &scene.arm.home_q,
+            &t.pose_arm,
+            &ReachSettings::default(),
+        );
+        assert!(pe < 1e-3, "{label}");
+        world.set_joint_positions(&q).unwrap();
+        (
+            world.arm_clearance_m(None),
+            world.arm_clearance_m(Some(t.object)),
+            world.arm_intersections(),
+        )
+    };
+    let (top_all, top_others, hits) = at("C1/top");
+    println!("C1/top: {top_all} m with C1, {top_others} m without");
+    assert!(hits.objects_touched.is_empty() && !hits.arm_table);
+    assert!(top_all > 0.0 && top_all < 0.04, "{top_all}");
+    assert!(top_others > top_all + 0.01, "{top_others} vs {top_all}");
+    let (side_all, side_others, _) = at("C1/side0");
+    println!("C1/side0: {side_all} m with C1, {side_others} m without");
+    assert!(side_all > 0.0 && side_others >= side_all);
     // A hand in the table has none.
+    let c1 = scene.target("C1/top").unwrap();
     let low = Pose::new(
         c1.pose_arm.rotation,
         c1.pose_arm.translation - Vector3::z() * 0.25,
