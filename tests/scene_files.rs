@@ -45,6 +45,62 @@ fn default_scene_has_two_of_each_shape() {
 }
 
 #[test]
+fn the_default_task_is_not_trivial() {
+    // From home the tool is at least 0.3 m from every target and at least 45 degrees from half
+    // of them or more; the objects' footprints are at least 3 cm apart.
+    let text = default_text();
+    let scene = Scene::from_toml_str(&text).unwrap();
+    let urdf = std::fs::read_to_string(common::path("scenes/robots/wmra7.urdf")).unwrap();
+    let chain = Chain::from_urdf_str(&urdf, &scene.arm.base_link, &scene.arm.tip_link).unwrap();
+    let home = chain.fk(&scene.arm.home_q).unwrap();
+    let targets = scene.targets();
+    let (mut nearest, mut turned) = (f64::INFINITY, 0);
+    for t in &targets {
+        nearest = nearest.min((t.pose_arm.translation - home.translation).norm());
+        let angle = (t.pose_arm.rotation * home.rotation.inverse()).angle();
+        turned += (angle >= 45f64.to_radians()) as usize;
+    }
+    assert!(nearest >= 0.3, "a target {nearest} m from home");
+    assert!(
+        2 * turned >= targets.len(),
+        "{turned} of {} targets turned 45 degrees",
+        targets.len()
+    );
+    // Every footprint grown by 1.5 cm all round (a box's half sizes by 1.5 cm, which is more)
+    // still overlaps no other, on a table made large enough to hold them.
+    let (head, objects) = text.split_at(text.find("[[objects]]").unwrap());
+    let head = head.replacen("size = [0.413, 0.553, 0.04]", "size = [2.0, 2.0, 0.04]", 1);
+    assert!(head.contains("size = [2.0, 2.0, 0.04]"));
+    let numbers = |v: &str| -> Vec<f64> {
+        v.trim_matches(|c| c == '[' || c == ']')
+            .split(',')
+            .map(|x| x.trim().parse().unwrap())
+            .collect()
+    };
+    let mut grown_objects = 0;
+    let objects: Vec<String> = objects
+        .lines()
+        .map(|line| {
+            if let Some(v) = line.strip_prefix("radius = ") {
+                grown_objects += 1;
+                format!("radius = {}", numbers(v)[0] + 0.015)
+            } else if let Some(v) = line.strip_prefix("size = ") {
+                grown_objects += 1;
+                let n = numbers(v);
+                format!("size = [{}, {}, {}]", n[0] + 0.03, n[1] + 0.03, n[2])
+            } else {
+                line.to_string()
+            }
+        })
+        .collect();
+    assert_eq!(grown_objects, scene.objects.len());
+    let grown = format!("{head}{}", objects.join("\n"));
+    if let Err(e) = Scene::from_toml_str(&grown) {
+        panic!("footprints closer than 3 cm: {e}");
+    }
+}
+
+#[test]
 fn grasps_are_tool_frames_straddling_the_object() {
     let scene = Scene::from_toml_str(&default_text()).unwrap();
     let standoff = 0.04;
@@ -241,6 +297,16 @@ fn scene_check_passes_the_default_scene_and_fails_a_bad_one() {
         stdout.contains("all 18 grasps reachable and collision-free"),
         "{stdout}"
     );
+    // Each grasp's row gives the joint margin along its approach and the clearance going in.
+    let row = stdout.lines().find(|l| l.starts_with("C1/top")).unwrap();
+    let cells: Vec<&str> = row.split_whitespace().collect();
+    let margin = cells[6].trim_end_matches('%').parse::<f64>().unwrap();
+    let clearance = cells[7].parse::<f64>().unwrap();
+    assert!(
+        cells[5].starts_with('q') && (0.0..=100.0).contains(&margin),
+        "{row}"
+    );
+    assert!(clearance > 0.0 && clearance < 1000.0, "{row}");
     // The same scene with a grasp of C2 from under the table.
     let dir = common::path("target/tmp");
     std::fs::create_dir_all(&dir).unwrap();

@@ -11,6 +11,7 @@ use intent_teleop::scene::Scene;
 use intent_teleop::sim::check::approach;
 use intent_teleop::sim::check::ReachSettings;
 use intent_teleop::sim::{SimConfig, SimWorld};
+use intent_teleop::teleop::{TeleopConfig, TeleopPipeline};
 use nalgebra::Vector3;
 use rand::RngExt;
 
@@ -381,4 +382,60 @@ fn clearance_counts_only_the_other_objects() {
     );
     world.set_joint_positions(&q).unwrap();
     assert_eq!(world.arm_clearance_m(Some(c1.object)), 0.0);
+}
+
+#[test]
+fn an_idle_arm_holds_its_commanded_pose() {
+    // Clutch open for 2 s at home. The pipeline holds the command it last gave, so the tool
+    // stays where it was; commanding the measured joints instead (`q + dq` with `dq = 0`) lets
+    // gravity pull the arm down a little more every tick.
+    let (scene, urdf, chain) = default_scene();
+    let sag = |held: bool| {
+        let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
+        let mut pipeline = TeleopPipeline::new(chain.clone(), TeleopConfig::default()).unwrap();
+        let mut q = world.joint_positions();
+        let start = chain.fk(&scene.arm.home_q).unwrap();
+        for _ in 0..200 {
+            let tool = chain.fk(&q).unwrap();
+            pipeline.increment(&Pose::identity(), false, &tool).unwrap();
+            let command = pipeline.command(&q, None).unwrap().q_target.clone();
+            let target = if held { command } else { q.clone() };
+            world.advance(&target, 0.01).unwrap();
+            q = world.joint_positions();
+        }
+        position_error_m(&start, &chain.fk(&q).unwrap())
+    };
+    let (held, followed) = (sag(true), sag(false));
+    println!(
+        "tool moved {:.2} mm held, {:.2} mm following",
+        held * 1e3,
+        followed * 1e3
+    );
+    assert!(held < 1e-3, "{held} m");
+    assert!(
+        followed > 5.0 * held && followed > 5e-3,
+        "{followed} m against {held} m"
+    );
+}
+
+#[test]
+fn joint_margin_is_the_share_of_the_half_range_left() {
+    use intent_teleop::sim::check::joint_margin;
+    let (_, _, chain) = default_scene();
+    let mid: Vec<f64> = chain
+        .joints
+        .iter()
+        .map(|j| 0.5 * (j.limits.lower + j.limits.upper))
+        .collect();
+    let (m, _) = joint_margin(&chain, &mid);
+    assert!((m - 1.0).abs() < 1e-12, "{m}");
+    // Joint 6 (5..90 degrees) a quarter of its half range from its upper limit.
+    let mut q = mid.clone();
+    let l = &chain.joints[5].limits;
+    q[5] = l.upper - 0.25 * 0.5 * (l.upper - l.lower);
+    let (m, j) = joint_margin(&chain, &q);
+    assert_eq!(j, 5);
+    assert!((m - 0.25).abs() < 1e-12, "{m}");
+    q[2] = chain.joints[2].limits.lower;
+    assert_eq!(joint_margin(&chain, &q), (0.0, 2));
 }

@@ -104,8 +104,8 @@ pub struct Planning {
     /// The preshape's standoff: the reach goes first to this far short of the grasp along its
     /// approach direction, with the grasp's orientation, and then in along it, mm.
     pub approach_standoff_mm: f64,
-    /// How far the tool is kept from the objects it does not reach for and above the table
-    /// during the reach, mm (the open gripper's half span and a margin).
+    /// How far the tool is kept from the objects it does not reach for (going over them, and
+    /// above the table's top while it does), mm (the open gripper's half span and a margin).
     pub clearance_mm: f64,
     /// A submovement that moves the seen tool less than this fraction of what it aimed for has
     /// stalled (a locked arm, a contact); after two in a row the subject backs off and changes
@@ -340,7 +340,7 @@ replan_floor_mm = 4.0         # ... plus this much translation, mm
 replan_floor_deg = 3.0        # ... or rotation, degrees
 dwell_s = 0.05                # pause after a submovement, on top of one reaction time, s
 approach_standoff_mm = 60.0   # reach first to this far short of the grasp along its approach, mm
-clearance_mm = 50.0           # keep the tool this far from other objects and the table, mm
+clearance_mm = 50.0           # keep the tool this far from other objects (over them), mm
 stall_fraction = 0.25         # a submovement moving the tool less than this fraction stalled
 backoff_mm = 30.0             # after two stalls: back off this far, then change the order, mm
 max_speed_mm_s = 400.0        # peak stylus speed of a submovement (recordings: at most 460), mm/s
