@@ -6,19 +6,15 @@
 
 mod common;
 
-use common::closed_loop::{setup, subject, Trial};
+use common::closed_loop::{goal_from_home, subject, Trial};
 use intent_teleop::kinematics::{position_error_m, Pose};
 use intent_teleop::teleop::{OmniConfig, Workspace};
 use nalgebra::{Rotation3, Vector3};
 
 /// A goal 0.86 m from the home tool, towards the objects and beyond, turned 30 degrees.
 fn far_goal() -> Pose {
-    let s = setup();
-    let home = s.chain.fk(&s.home).unwrap();
-    let centre = s.scene.target("P1/top").unwrap().pose_arm.translation;
-    let dir = (centre - home.translation).normalize();
     let turn = Rotation3::from_axis_angle(&Vector3::z_axis(), 30f64.to_radians());
-    Pose::new(turn * home.rotation, home.translation + dir * 0.86)
+    goal_from_home(0.86, turn)
 }
 
 fn check(omni: OmniConfig, seed: u64) -> (usize, f64, f64) {

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::closed_loop::{setup, subject, Trial};
+use common::closed_loop::{goal_from_home, subject, Trial};
 use intent_teleop::kinematics::Pose;
 use nalgebra::{Rotation3, Vector3};
 
@@ -20,12 +20,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// A goal `distance_m` from the home tool, along a fixed direction towards the objects and
 /// down, turned 30 degrees about a fixed axis.
 fn goal(distance_m: f64) -> Pose {
-    let s = setup();
-    let home = s.chain.fk(&s.home).unwrap();
-    let centre = s.scene.target("P1/top").unwrap().pose_arm.translation;
-    let dir = (centre - home.translation).normalize();
     let turn = Rotation3::from_axis_angle(&Vector3::x_axis(), 30f64.to_radians());
-    Pose::new(turn * home.rotation, home.translation + dir * distance_m)
+    goal_from_home(distance_m, turn)
 }
 
 fn median_time(name: &str, goal_pose: Pose, tol_mm: f64, tol_deg: f64) -> f64 {

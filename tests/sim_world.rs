@@ -267,22 +267,15 @@ fn a_gripper_held_near_an_object_does_not_touch_it() {
     );
 }
 
-#[test]
-fn collision_query_finds_a_hand_in_the_table() {
-    let (scene, urdf, chain) = default_scene();
-    let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
-    assert!(
-        !world.arm_intersections().arm_table,
-        "home is clear of the table"
-    );
+/// The joints that put the hand at C1's top preshape lowered 25 cm: inside C1 and the table.
+fn hand_in_the_table(scene: &Scene, chain: &Chain) -> Vec<f64> {
     let c1 = scene.target("C1/top").unwrap();
-    // The top preshape lowered 25 cm: the hand is inside C1 and the table.
     let low = Pose::new(
         c1.pose_arm.rotation,
         c1.pose_arm.translation - Vector3::z() * 0.25,
     );
     let (q, pe, _) = approach(
-        &chain,
+        chain,
         &scene.arm.home_q,
         &low,
         &ReachSettings {
@@ -291,6 +284,18 @@ fn collision_query_finds_a_hand_in_the_table() {
         },
     );
     assert!(pe < 1e-3, "could not reach into the table ({pe} m)");
+    q
+}
+
+#[test]
+fn collision_query_finds_a_hand_in_the_table() {
+    let (scene, urdf, chain) = default_scene();
+    let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
+    assert!(
+        !world.arm_intersections().arm_table,
+        "home is clear of the table"
+    );
+    let q = hand_in_the_table(&scene, &chain);
     world.set_joint_positions(&q).unwrap();
     let hits = world.arm_intersections();
     assert!(
@@ -366,21 +371,9 @@ fn clearance_counts_only_the_other_objects() {
     println!("C1/side0: {side_all} m with C1, {side_others} m without");
     assert!(side_all > 0.0 && side_others >= side_all);
     // A hand in the table has none.
-    let c1 = scene.target("C1/top").unwrap();
-    let low = Pose::new(
-        c1.pose_arm.rotation,
-        c1.pose_arm.translation - Vector3::z() * 0.25,
-    );
-    let (q, _, _) = approach(
-        &chain,
-        &scene.arm.home_q,
-        &low,
-        &ReachSettings {
-            max_ticks: 4000,
-            ..ReachSettings::default()
-        },
-    );
+    let q = hand_in_the_table(&scene, &chain);
     world.set_joint_positions(&q).unwrap();
+    let c1 = scene.target("C1/top").unwrap();
     assert_eq!(world.arm_clearance_m(Some(c1.object)), 0.0);
 }
 

@@ -674,16 +674,14 @@ impl SyntheticOperator {
         }
         // Near the grasp (where a stall is most likely a contact) the back-off comes first;
         // farther out only the order of the corrections changes.
-        let near = (target.translation - seen.translation).norm() <= BACKOFF_NEAR_M;
-        if self.stalled_in_a_row >= 2 && !near {
+        let recover = self.stalled_in_a_row >= 2;
+        if recover {
             self.stalled_in_a_row = 0;
             self.flipped_plans = 2;
             self.stats.recoveries += 1;
         }
-        let (mut want_p, mut want_r, phase) = if self.stalled_in_a_row >= 2 {
-            self.stalled_in_a_row = 0;
-            self.flipped_plans = 2;
-            self.stats.recoveries += 1;
+        let near = (target.translation - seen.translation).norm() <= BACKOFF_NEAR_M;
+        let (mut want_p, mut want_r, phase) = if recover && near {
             let z = target.rotation * Vector3::z();
             let back = (up * 0.5 - z).normalize() * (pl.backoff_mm * 1e-3);
             (back, Vector3::zeros(), OperatorPhase::Coarse)

@@ -62,17 +62,24 @@ impl SimWorld {
         &self.contacts
     }
 
+    /// A collider's pose in the world (its body's pose and its offset on it) and its shape.
+    fn collider_in_world(
+        &self,
+        h: ColliderHandle,
+    ) -> Option<(rapier3d::math::Pose, &dyn rapier3d::parry::shape::Shape)> {
+        let c = self.world.colliders.get(h)?;
+        let parent = c.parent().and_then(|p| self.world.bodies.get(p))?;
+        let local = c
+            .position_wrt_parent()
+            .copied()
+            .unwrap_or(rapier3d::math::Pose::IDENTITY);
+        Some((*parent.position() * local, c.shape()))
+    }
+
     /// The smallest distance between the arm (links and gripper) at its current pose and the
     /// table or any object but `except` (an index into the scene's objects), m; 0 if they touch.
     pub fn arm_clearance_m(&self, except: Option<usize>) -> f64 {
-        let colliders = &self.world.colliders;
-        let bodies = &self.world.bodies;
-        let world_pose = |h: ColliderHandle| -> Option<(rapier3d::math::Pose, &dyn rapier3d::parry::shape::Shape)> {
-            let c = colliders.get(h)?;
-            let parent = c.parent().and_then(|p| bodies.get(p))?;
-            let local = c.position_wrt_parent().copied().unwrap_or(rapier3d::math::Pose::IDENTITY);
-            Some((*parent.position() * local, c.shape()))
-        };
+        let world_pose = |h| self.collider_in_world(h);
         let others: Vec<_> = std::iter::once(self.table_collider)
             .chain(
                 self.object_colliders
@@ -100,14 +107,7 @@ impl SimWorld {
     /// object, by exact shape queries; returns what it touches.
     pub fn arm_intersections(&self) -> ContactReport {
         let mut report = ContactReport::default();
-        let colliders = &self.world.colliders;
-        let bodies = &self.world.bodies;
-        let world_pose = |h: ColliderHandle| -> Option<(rapier3d::math::Pose, &dyn rapier3d::parry::shape::Shape)> {
-            let c = colliders.get(h)?;
-            let parent = c.parent().and_then(|p| bodies.get(p))?;
-            let local = c.position_wrt_parent().copied().unwrap_or(rapier3d::math::Pose::IDENTITY);
-            Some((*parent.position() * local, c.shape()))
-        };
+        let world_pose = |h| self.collider_in_world(h);
         let table = world_pose(self.table_collider);
         for &arm in &self.arm_colliders {
             let Some((pa, sa)) = world_pose(arm) else {

@@ -43,6 +43,16 @@ pub fn setup() -> Setup {
     }
 }
 
+/// A goal `distance_m` from the home tool along the line towards P1 (the middle of the
+/// objects), the home orientation turned by `turn`.
+pub fn goal_from_home(distance_m: f64, turn: nalgebra::Rotation3<f64>) -> Pose {
+    let s = setup();
+    let home = s.chain.fk(&s.home).unwrap();
+    let centre = s.scene.target("P1/top").unwrap().pose_arm.translation;
+    let dir = (centre - home.translation).normalize();
+    Pose::new(turn * home.rotation, home.translation + dir * distance_m)
+}
+
 #[derive(Debug, Clone)]
 pub struct Run {
     pub samples: Vec<MasterSample>,
