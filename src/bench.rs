@@ -495,6 +495,7 @@ impl Trial30s {
         let mut sink = crate::study::CsvObserver {
             ticks: Vec::new(),
             trials: Vec::new(),
+            scores: None::<Vec<u8>>,
         };
         self.trial_into(seed, target, mode, timeout_s, 10.0, &mut sink);
         let mut out = sink.ticks;
@@ -515,6 +516,7 @@ impl Trial30s {
         let mut sink = crate::study::CsvObserver {
             ticks: std::io::sink(),
             trials: std::io::sink(),
+            scores: None::<std::io::Sink>,
         };
         self.trial_into(seed, target, mode, timeout_s, tolerance, &mut sink)
     }
@@ -634,7 +636,7 @@ impl Workload for StudyThroughput {
                 .map(|i| {
                     let mode = crate::study::Mode::ALL[(i % 4) as usize];
                     let target = &targets[(i as usize / 4) % targets.len()];
-                    trials.trial(crate::study::trial_seed(seed, i), target, mode, 5.0, 10.0)
+                    trials.trial(crate::study::splitmix64(seed ^ i), target, mode, 5.0, 10.0)
                 })
                 .sum::<f64>()
         };
@@ -663,7 +665,7 @@ pub fn study_peak_memory_bytes(trials: usize, threads: usize, seed: u64) -> Opti
                 .map(|&i| {
                     let mode = crate::study::Mode::ALL[(i % 4) as usize];
                     let target = &targets[(i as usize / 4) % targets.len()];
-                    w.trial_rows(crate::study::trial_seed(seed, i), target, mode, 1.0)
+                    w.trial_rows(crate::study::splitmix64(seed ^ i), target, mode, 1.0)
                 })
                 .collect()
         });

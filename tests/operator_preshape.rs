@@ -181,14 +181,32 @@ fn a_frozen_arm_is_noticed_and_worked_around() {
     // The tool never moves: the arm is locked. The operator sees its submovements stall, and
     // after two in a row changes the order of its corrections (near the grasp, backing off
     // first), again and again.
+    let mut fewest = usize::MAX;
     for offset in [None, Some(0.05)] {
         let stats = frozen(offset);
         println!("{offset:?}: {stats:?}");
         assert!(stats.stalls >= 4, "{stats:?}");
         assert!(stats.recoveries >= 2, "{stats:?}");
+        fewest = fewest.min(stats.recoveries);
     }
-    // With a tool that follows, nothing stalls twice in a row.
+    // With a tool that follows, two stalls in a row are the exception (a correction too small
+    // for the arm to show, now and then), far rarer than with the locked arm.
     let p = subject("s1-skilled");
-    let run = Trial::new(&p, "P1/top", 3).run();
-    assert_eq!(run.stats.recoveries, 0, "{:?}", run.stats);
+    let recoveries: Vec<usize> = (0..8)
+        .map(|seed| Trial::new(&p, "P1/top", seed).run().stats.recoveries)
+        .collect();
+    println!("following arm, recoveries per seed: {recoveries:?}");
+    assert!(
+        recoveries.iter().sum::<usize>() <= 8,
+        "{recoveries:?}: more than one recovery a trial with an arm that follows"
+    );
+    assert!(
+        recoveries.iter().filter(|r| **r == 0).count() >= 4,
+        "{recoveries:?}"
+    );
+    assert!(
+        recoveries.iter().all(|r| 3 * r <= fewest),
+        "{recoveries:?} against at least {fewest} with the arm locked"
+    );
 }
+

@@ -74,6 +74,8 @@ fn answers(s: &Spec, i: usize) -> (&'static str, &'static str) {
         }
     } else if i >= 8 {
         s.target
+    } else if i >= 4 {
+        s.other_object
     } else {
         ""
     };
@@ -169,9 +171,12 @@ fn accuracy_curve_bins_equal_a_hand_computation() {
     let curve = accuracy_curve(&results, 5).unwrap();
     assert_eq!(curve.trials, 8);
     assert_eq!(curve.bins, 5);
-    // HMM: even trials right from tick 4 (bins 2-4), odd ones from tick 8 (bin 4).
+    // HMM: even trials right from tick 4 (bins 2-4) and on the other grasp before; odd ones
+    // silent in bins 0-1 (left out there: a tick without an answer is not wrong), on another
+    // object in bins 2-3, right in bin 4.
     let hmm: Vec<f64> = curve.hmm.iter().map(|m| m.mean).collect();
     assert_eq!(hmm, vec![0.0, 0.0, 0.5, 0.5, 1.0]);
+    assert_eq!(curve.hmm[0], MeanInterval::of(&[0.0; 4]), "bin 0: the four even trials");
     // Bin 2 holds four ones and four zeros: s = sqrt(2/7), t(0.975, 7) = 2.364624.
     let half = 2.364624 * (2.0f64 / 7.0).sqrt() / 8f64.sqrt();
     assert!(
@@ -188,12 +193,12 @@ fn accuracy_curve_bins_equal_a_hand_computation() {
         curve.hmm[2],
         MeanInterval::of(&[1., 1., 1., 1., 0., 0., 0., 0.])
     );
-    // Every trial agrees in bins 0 and 4: no width.
+    // Every trial agrees in bin 4: no width.
     assert_eq!(curve.hmm[4].low, 1.0);
     assert_eq!(curve.hmm[4].high, 1.0);
     // HMM, true object: even trials always on the object, odd ones only in bin 4.
     let obj: Vec<f64> = curve.hmm_object.iter().map(|m| m.mean).collect();
-    assert_eq!(obj, vec![0.5, 0.5, 0.5, 0.5, 1.0]);
+    assert_eq!(obj, vec![1.0, 1.0, 0.5, 0.5, 1.0]);
     // Maximum projection: right on the last tick only, one of bin 4's two ticks.
     let mp: Vec<f64> = curve.max_projection.iter().map(|m| m.mean).collect();
     assert_eq!(mp, vec![0.0, 0.0, 0.0, 0.0, 0.5]);

@@ -56,6 +56,12 @@ fn trial(
         max_object_displacement_m: 0.0,
         objects_knocked: 0,
         target_object_displacement_m: 0.0,
+        hmm_coverage: 1.0,
+        max_projection_coverage: 0.9,
+        hmm_late_accuracy: 0.85,
+        hmm_late_object_accuracy: 0.95,
+        max_projection_late_accuracy: 0.45,
+        max_projection_late_object_accuracy: 0.55,
     }
 }
 

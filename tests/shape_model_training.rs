@@ -71,7 +71,7 @@ fn rates_are_recovered_within_four_standard_errors() {
     assert_eq!(model.hmm().startprob(), &[0.5, 0.5]);
     assert_eq!(
         model.hmm().transmat(),
-        intent_teleop::intent::sticky_transmat(2, 0.95).unwrap()
+        intent_teleop::intent::sticky_transmat(2, 0.999).unwrap()
     );
     assert_eq!(model.grasps(), &["top".to_string(), "side".to_string()]);
 }

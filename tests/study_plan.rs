@@ -1,10 +1,11 @@
 //! A study file crosses scenes, subjects, targets, modes and repetitions into a plan whose ids
-//! run from 0 and whose seeds come from (study seed, trial id) alone; shards partition the plan;
-//! bad study files are errors naming line and field.
+//! run from 0 and whose seeds come from the study seed and the simulated person (scene, subject,
+//! target, repetition) alone, the same in every mode; shards partition the plan; bad study files
+//! are errors naming line and field.
 
 use std::collections::BTreeSet;
 
-use intent_teleop::study::{trial_seed, Mode, Shard, Study, StudyError};
+use intent_teleop::study::{person_seed, Mode, Person, Shard, Study, StudyError};
 
 const STUDY: &str = r#"
 name = "pilot"
@@ -28,9 +29,16 @@ fn plan_crosses_everything_with_stable_ids_and_seeds() {
     let study = Study::from_toml_str(STUDY).unwrap();
     let plan = study.plan(&targets()).unwrap();
     assert_eq!(plan.len(), 2 * 3 * 4 * 2);
+    let subjects = ["../subjects/a.toml", "../subjects/b.toml"];
     for (i, t) in plan.iter().enumerate() {
         assert_eq!(t.id, i as u64);
-        assert_eq!(t.seed, trial_seed(42, t.id));
+        let person = Person {
+            scene: "../scenes/default.toml",
+            subject: subjects[t.subject],
+            target: &t.target,
+            repetition: t.repetition,
+        };
+        assert_eq!(t.seed, person_seed(42, &person));
     }
     // Subject-major, then target, mode, repetition.
     assert_eq!(
@@ -45,8 +53,20 @@ fn plan_crosses_everything_with_stable_ids_and_seeds() {
     assert_eq!((plan[1].mode, plan[1].repetition), (Mode::Unassisted, 1));
     assert_eq!(plan[2].mode, Mode::MaxProjection);
     assert_eq!(plan[24].subject, 1);
+    // One seed per simulated person, shared by its modes, different between persons.
+    let persons: BTreeSet<(usize, &str, u32)> = plan
+        .iter()
+        .map(|t| (t.subject, t.target.as_str(), t.repetition))
+        .collect();
     let seeds: BTreeSet<u64> = plan.iter().map(|t| t.seed).collect();
-    assert_eq!(seeds.len(), plan.len(), "seeds collide");
+    assert_eq!(seeds.len(), persons.len(), "seeds collide");
+    for t in &plan {
+        let same = plan.iter().filter(|u| {
+            (u.subject, &u.target, u.repetition) == (t.subject, &t.target, t.repetition)
+        });
+        assert!(same.clone().all(|u| u.seed == t.seed));
+        assert_eq!(same.count(), 4, "one trial per mode");
+    }
     // "all" takes every target of the scene.
     let all =
         Study::from_toml_str(&STUDY.replace(r#"["C1/top", "P2/front", "B1/side"]"#, "\"all\""))
@@ -55,11 +75,38 @@ fn plan_crosses_everything_with_stable_ids_and_seeds() {
 }
 
 #[test]
-fn seeds_depend_on_the_study_seed_and_the_id_only() {
-    let ids: BTreeSet<u64> = (0..100_000).map(|i| trial_seed(7, i)).collect();
-    assert_eq!(ids.len(), 100_000);
-    assert_ne!(trial_seed(7, 3), trial_seed(8, 3));
-    assert_eq!(trial_seed(7, 3), trial_seed(7, 3));
+fn seeds_depend_on_the_study_seed_and_the_person_only() {
+    let targets: Vec<String> = (0..1000).map(|i| format!("T{i}/g")).collect();
+    let seed = |study: u64, scene: &str, subject: &str, target: &str, repetition: u32| {
+        person_seed(
+            study,
+            &Person {
+                scene,
+                subject,
+                target,
+                repetition,
+            },
+        )
+    };
+    let all: BTreeSet<u64> = targets
+        .iter()
+        .flat_map(|t| (0..100).map(move |r| (t, r)))
+        .map(|(t, r)| seed(7, "s.toml", "a.toml", t, r))
+        .collect();
+    assert_eq!(all.len(), 100_000);
+    let base = seed(7, "s.toml", "a.toml", "C1/top", 3);
+    assert_eq!(base, seed(7, "s.toml", "a.toml", "C1/top", 3));
+    for other in [
+        seed(8, "s.toml", "a.toml", "C1/top", 3),
+        seed(7, "t.toml", "a.toml", "C1/top", 3),
+        seed(7, "s.toml", "b.toml", "C1/top", 3),
+        seed(7, "s.toml", "a.toml", "C1/side0", 3),
+        seed(7, "s.toml", "a.toml", "C1/top", 4),
+        // The parts are separated: moving a character from one to the next changes the seed.
+        seed(7, "s.toml", "a.tomlC", "1/top", 3),
+    ] {
+        assert_ne!(base, other);
+    }
 }
 
 #[test]

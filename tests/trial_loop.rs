@@ -187,6 +187,22 @@ fn same_inputs_same_bytes() {
         a.bytes == b.bytes,
         "two runs of the same trial wrote different bytes"
     );
+    // The recording is the same in both modes: only assistance can move the tool differently.
     let (c, _, _) = run(Mode::Unassisted);
-    assert!(a.bytes != c.bytes, "assistance changed nothing");
+    assert_eq!(a.ticks.len(), c.ticks.len());
+    let apart = a
+        .ticks
+        .iter()
+        .zip(&c.ticks)
+        .map(|(x, y)| {
+            let d: f64 = (0..3)
+                .map(|i| (x.tool_xyz_m[i] - y.tool_xyz_m[i]).powi(2))
+                .sum();
+            d.sqrt()
+        })
+        .fold(0.0, f64::max);
+    assert!(
+        apart > 0.01,
+        "oracle assistance moved the tool at most {apart} m away from the unassisted path"
+    );
 }

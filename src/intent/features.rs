@@ -102,7 +102,22 @@ pub struct FeatureConfig {
     /// A rotation increment smaller than this (degrees per tick) is missing. Default 0.05
     /// degrees per tick (5 deg/s at 100 Hz) **(assumed)**.
     pub min_rotation_deg: f64,
+    /// For the HMM (and its training): a target nearer than this, mm, has no translation
+    /// reference, so its translation feature is missing. Near a grasp the direction to it is
+    /// set by the last millimetres of error, which the operator sees only through its
+    /// perceptual noise (about 1 mm): the cosine is noise there, and an HMM that scored it
+    /// would drift to a neighbour while the hand settles. Maximum projection keeps every
+    /// cosine (the excerpt's baseline). 0 turns it off.
+    pub min_reference_mm: f64,
+    /// The same for the rotation reference: a target whose orientation is nearer than this,
+    /// degrees, has its rotation feature missing for the HMM.
+    pub min_reference_deg: f64,
 }
+
+/// [`FeatureConfig::min_reference_mm`]'s default **(assumed)**.
+pub const DEFAULT_MIN_REFERENCE_MM: f64 = 20.0;
+/// [`FeatureConfig::min_reference_deg`]'s default **(assumed)**.
+pub const DEFAULT_MIN_REFERENCE_DEG: f64 = 5.0;
 
 impl Default for FeatureConfig {
     fn default() -> Self {
@@ -110,6 +125,8 @@ impl Default for FeatureConfig {
             map: FeatureMap::Deviation,
             min_translation_m: 5e-5,
             min_rotation_deg: 0.05,
+            min_reference_mm: DEFAULT_MIN_REFERENCE_MM,
+            min_reference_deg: DEFAULT_MIN_REFERENCE_DEG,
         }
     }
 }
@@ -120,6 +137,8 @@ impl FeatureConfig {
         for (field, value) in [
             ("min_translation_m", self.min_translation_m),
             ("min_rotation_deg", self.min_rotation_deg),
+            ("min_reference_mm", self.min_reference_mm),
+            ("min_reference_deg", self.min_reference_deg),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(IntentError::InvalidConfig {
@@ -217,11 +236,12 @@ impl Observation {
         }
     }
 
-    /// An observation of these cosines alone (scripted inputs): distances, angles and
-    /// reference vectors unknown.
+    /// An observation of these cosines alone (scripted inputs): the increment, distances,
+    /// angles and reference vectors unknown (NaN, none).
     pub fn from_cosines(cosines: Cosines) -> Self {
         let mut o = Self::missing(cosines.len());
         o.cosines = cosines;
+        o.increment = Twist::from_element(f64::NAN);
         o
     }
 
@@ -386,5 +406,35 @@ impl FeatureExtractor {
         );
         out.extend(t.iter().chain(r).map(|&c| map.apply(c)));
         out.iter().filter(|x| !x.is_nan()).count()
+    }
+
+    /// Object `object`'s features as the HMM observes them: [`FeatureExtractor::object_features`]
+    /// with a target's translation feature missing while the tool is within
+    /// [`FeatureConfig::min_reference_mm`] of it, and its rotation feature missing while within
+    /// [`FeatureConfig::min_reference_deg`] of its orientation (a distance or angle not known,
+    /// as in a scripted observation, leaves the feature as it is). Returns the number of present
+    /// values.
+    pub fn hmm_object_features(
+        &self,
+        observation: &Observation,
+        object: usize,
+        out: &mut Vec<f64>,
+    ) -> usize {
+        let range = self.object_targets(object);
+        let k = range.len();
+        let mut present = self.object_features(&observation.cosines, object, out);
+        let near_m = self.config.min_reference_mm * 1e-3;
+        let near_rad = self.config.min_reference_deg.to_radians();
+        for (g, i) in range.enumerate() {
+            let d = observation.distance_m.get(i).copied().unwrap_or(f64::NAN);
+            let a = observation.angle_rad.get(i).copied().unwrap_or(f64::NAN);
+            for (slot, near) in [(g, d < near_m), (k + g, a < near_rad)] {
+                if near && out.get(slot).is_some_and(|x| !x.is_nan()) {
+                    out[slot] = f64::NAN;
+                    present -= 1;
+                }
+            }
+        }
+        present
     }
 }

@@ -6,6 +6,22 @@ use super::{
 };
 use crate::scene::Scene;
 
+/// The recognisers' settings, as a study's `[recognizer]` tables give them (every field
+/// optional; the feature noise thresholds are the model file's, shared with training).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RecognizerSettings {
+    /// `[recognizer.hmm]`.
+    pub hmm: HmmRecognizerConfig,
+}
+
+impl RecognizerSettings {
+    /// Checks every recogniser's settings.
+    pub fn validate(&self) -> Result<(), IntentError> {
+        self.hmm.validate()
+    }
+}
+
 /// A recogniser of the trial.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum RecognizerKind {
@@ -33,30 +49,28 @@ impl RecognizerKind {
     }
 
     /// A new recogniser of this kind for `scene`, with the model bank's models and feature
-    /// thresholds and the default settings.
+    /// thresholds and `settings`.
     pub fn build(
         self,
         bank: &ModelBank,
         scene: &Scene,
+        settings: &RecognizerSettings,
     ) -> Result<Box<dyn Recognizer + Send>, IntentError> {
         Ok(match self {
-            RecognizerKind::Hmm => Box::new(HmmRecognizer::new(
-                bank,
-                scene,
-                HmmRecognizerConfig::default(),
-            )?),
+            RecognizerKind::Hmm => Box::new(HmmRecognizer::new(bank, scene, settings.hmm)?),
             RecognizerKind::MaxProjection => Box::new(MaxProjection::new(*bank.features(), scene)?),
         })
     }
 }
 
-/// Every recogniser of [`RecognizerKind::ALL`] for `scene`, in that order.
+/// Every recogniser of [`RecognizerKind::ALL`] for `scene`, in that order, with `settings`.
 pub fn build_recognizers(
     bank: &ModelBank,
     scene: &Scene,
+    settings: &RecognizerSettings,
 ) -> Result<Vec<Box<dyn Recognizer + Send>>, IntentError> {
     RecognizerKind::ALL
         .iter()
-        .map(|k| k.build(bank, scene))
+        .map(|k| k.build(bank, scene, settings))
         .collect()
 }

@@ -31,7 +31,7 @@ pub use hmm::{
     ObservationError, OnlineForward, OnlineViterbi, PerDimension, TruncatedExponential,
     ViterbiPath, ROW_SUM_TOLERANCE,
 };
-pub use kinds::{build_recognizers, RecognizerKind};
+pub use kinds::{build_recognizers, RecognizerKind, RecognizerSettings};
 pub use model::{ModelBank, ModelFile, ShapeModel, ShapeModelFile, MODEL_FORMAT_VERSION};
 pub use recognizer::{
     Fairness, HmmRecognizer, HmmRecognizerConfig, MaxProjection, Recognition, Recognizer,

@@ -12,10 +12,27 @@
 //! over all targets is `P(object) P(grasp | object)` with `P(object)` the softmax of the
 //! objects' scores and `P(grasp | object)` the object's filtered state distribution.
 //!
-//! **Memory (assumed).** The score forgets: [`Memory::Forgetting`] with factor 0.98 by default,
-//! a memory of about 50 ticks (0.5 s at 100 Hz), so a change of mind shows within about half a
-//! second. A tick on which both channels are missing changes nothing: the recogniser keeps its
-//! answer through a pause.
+//! **Memory (assumed).** The score forgets: [`Memory::Forgetting`] with factor 0.99 by default,
+//! a memory of about 100 whole ticks (1 s of brisk motion at 100 Hz), so a change of mind shows
+//! within about a second. A tick on which both channels are missing changes nothing: the
+//! recogniser keeps its answer through a pause.
+//!
+//! **Near the goal (assumed).** Two things keep the answer the approach gave while the hand
+//! settles, where the features are mostly the hand's noise:
+//! - a target nearer than [`super::FeatureConfig::min_reference_mm`] (20 mm) has no translation
+//!   feature for the HMM, and one within [`super::FeatureConfig::min_reference_deg`] (5 degrees)
+//!   of its orientation no rotation feature (the direction to a point a few millimetres away is
+//!   set by the error the operator cannot see); maximum projection keeps them;
+//! - a tick counts as the fraction of a whole observation its motion is of
+//!   [`HmmRecognizerConfig::full_evidence_mm`] (0.5 mm) or `full_evidence_deg` (0.3 degrees),
+//!   whichever is larger: its log-emissions are scaled by that weight, the chain takes a lazy
+//!   step and the forgetting is raised to the weight's power
+//!   ([`super::OnlineForward::update_weighted_log_emissions`]). One weight per tick, the same
+//!   for every object, so their scores stay comparable.
+//!
+//! With the self-transition of 0.999 of the trained models, these took the HMM's final answer
+//! from 21% to 80% right and its changes of answer from 34% to 11% of maximum projection's
+//! (median per trial) on the quality study's successful skilled unassisted trials.
 //!
 //! **Fairness between objects.** Log-likelihoods of objects with different numbers of grasps
 //! are not comparable as they stand: a cylinder with four grasps scores eight feature
@@ -142,7 +159,7 @@ pub enum Fairness {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct HmmRecognizerConfig {
-    /// The score's memory (default forgetting with factor 0.98 **(assumed)**).
+    /// The score's memory (default forgetting with factor 0.99 **(assumed)**).
     pub memory: Memory,
     /// How objects are compared.
     pub fairness: Fairness,
@@ -151,22 +168,63 @@ pub struct HmmRecognizerConfig {
     /// Ticks carrying a feature before an answer can be confident (default 10, 0.1 s at 100
     /// Hz **(assumed)**).
     pub min_informative_ticks: usize,
+    /// The slave translation per tick, mm, from which a tick counts as a whole observation
+    /// (default 0.5 mm, 50 mm/s at 100 Hz **(assumed)**). A slower tick counts as the fraction
+    /// `|v| / full_evidence_mm` (or the rotation's, whichever is larger) of one: its
+    /// log-emissions are scaled by it and the forgetting by its power
+    /// ([`super::OnlineForward::update_weighted_log_emissions`]). The direction of a small
+    /// motion is mostly the hand's noise, so fine positioning neither adds much evidence nor
+    /// erases what the approach showed. 0 counts every tick whole.
+    pub full_evidence_mm: f64,
+    /// The same for the rotation, degrees per tick (default 0.3, 30 deg/s **(assumed)**).
+    pub full_evidence_deg: f64,
 }
 
 impl Default for HmmRecognizerConfig {
     fn default() -> Self {
         Self {
-            memory: Memory::Forgetting { factor: 0.98 },
+            memory: Memory::Forgetting { factor: 0.99 },
             fairness: Fairness::PerGraspRatio,
             confidence: 0.6,
             min_informative_ticks: 10,
+            full_evidence_mm: 0.5,
+            full_evidence_deg: 0.3,
         }
     }
 }
 
 impl HmmRecognizerConfig {
-    /// Checks the confidence threshold (the memory is checked by the filters).
+    /// Checks the confidence threshold and the memory.
     pub fn validate(&self) -> Result<(), IntentError> {
+        for (field, value) in [
+            ("full_evidence_mm", self.full_evidence_mm),
+            ("full_evidence_deg", self.full_evidence_deg),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(IntentError::InvalidConfig {
+                    field,
+                    value,
+                    expected: "a finite amount per tick, zero or above",
+                });
+            }
+        }
+        match self.memory {
+            Memory::Forgetting { factor } if !(factor > 0.0 && factor <= 1.0) => {
+                return Err(IntentError::InvalidConfig {
+                    field: "memory.factor",
+                    value: factor,
+                    expected: "a forgetting factor in (0, 1]",
+                });
+            }
+            Memory::Window { ticks: 0 } => {
+                return Err(IntentError::InvalidConfig {
+                    field: "memory.ticks",
+                    value: 0.0,
+                    expected: "a window of at least one tick",
+                });
+            }
+            _ => {}
+        }
         if !(self.confidence.is_finite() && (0.0..=1.0).contains(&self.confidence)) {
             return Err(IntentError::InvalidConfig {
                 field: "confidence",
@@ -283,10 +341,41 @@ impl HmmRecognizer {
         }
     }
 
-    fn step(&mut self, cosines: &Cosines) {
+    /// How much of a whole observation this tick's motion is
+    /// ([`HmmRecognizerConfig::full_evidence_mm`]).
+    fn evidence_weight(&self, observation: &Observation) -> f64 {
+        let inc = &observation.increment;
+        let part = |amount: f64, full: f64| {
+            if full > 0.0 {
+                amount / full
+            } else {
+                1.0
+            }
+        };
+        let t = part(
+            inc.fixed_rows::<3>(0).norm() * 1e3,
+            self.config.full_evidence_mm,
+        );
+        let r = part(
+            inc.fixed_rows::<3>(3).norm().to_degrees(),
+            self.config.full_evidence_deg,
+        );
+        // An increment not known (a scripted observation) counts whole.
+        let w = t.max(r);
+        if w.is_nan() {
+            1.0
+        } else {
+            w.clamp(0.0, 1.0)
+        }
+    }
+
+    fn step(&mut self, observation: &Observation) {
+        let weight = self.evidence_weight(observation);
         let mut any = false;
         for (o, track) in self.objects.iter_mut().enumerate() {
-            let present = self.extractor.object_features(cosines, o, &mut track.obs);
+            let present = self
+                .extractor
+                .hmm_object_features(observation, o, &mut track.obs);
             if present == 0 {
                 continue;
             }
@@ -309,12 +398,14 @@ impl HmmRecognizer {
             }
             if track
                 .forward
-                .update_log_emissions(hmm, &track.log_em)
+                .update_weighted_log_emissions(hmm, &track.log_em, weight)
                 .is_err()
             {
                 continue;
             }
-            let _ = track.viterbi.update_log_emissions(hmm, &track.log_em);
+            let _ = track
+                .viterbi
+                .update_weighted_log_emissions(hmm, &track.log_em, weight);
             track.score = track.forward.log_likelihood() / divisor;
             any = true;
         }
@@ -395,7 +486,7 @@ impl Recognizer for HmmRecognizer {
 
     fn observe(&mut self, observation: &Observation) -> &Recognition {
         if observation.len() == self.extractor.n_targets() {
-            self.step(&observation.cosines);
+            self.step(observation);
         }
         &self.out
     }

@@ -332,10 +332,15 @@ pub enum SelfTransition {
 }
 
 impl Default for SelfTransition {
-    /// `Fixed { p_stay: 0.95 }` **(assumed)**: a mean dwell of 20 ticks (0.2 s at 100 Hz)
-    /// before the decoder moves to another grasp of the same object without strong evidence.
+    /// `Fixed { p_stay: 0.999 }` **(assumed)**: a mean dwell of 1000 ticks (10 s at 100 Hz,
+    /// about a trial) before the decoder moves to another grasp of the same object without
+    /// evidence. A person rarely changes the grasp they are heading for within a reach; at
+    /// 0.95 (0.2 s) the grasp followed every few ticks of noisy fine-positioning motion. On the
+    /// quality study's successful skilled unassisted trials, with the reference floor and the
+    /// evidence weights of SPEC section 7, the HMM's final answer was right in 66% of them at
+    /// 0.995 and 71% at 0.999.
     fn default() -> Self {
-        SelfTransition::Fixed { p_stay: 0.95 }
+        SelfTransition::Fixed { p_stay: 0.999 }
     }
 }
 

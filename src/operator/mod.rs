@@ -12,7 +12,7 @@ pub mod synthetic;
 
 pub use subject::{SubjectError, SubjectProfile, DEFAULT_SUBJECT_TOML};
 pub use surroundings::{SeenObject, Surroundings};
-pub use synthetic::{OperatorPhase, OperatorStats, SyntheticOperator};
+pub use synthetic::{NoiseState, OperatorPhase, OperatorStats, SyntheticOperator};
 
 use crate::kinematics::Pose;
 

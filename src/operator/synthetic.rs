@@ -44,8 +44,11 @@
 //!   the tolerance and the true one was not); at the timeout it gives up and the stream ends
 //!   (`None`).
 //!
-//! Every random draw comes from one `ChaCha8Rng` seeded from the caller's seed, in a fixed
-//! order, so a seed gives the same samples.
+//! Every random draw comes from the caller's seed (the simulated person's), one `ChaCha8Rng`
+//! stream per purpose: the person's constants (the mapping error's axis, the tremor), the
+//! per-tick perception noise, the per-tick motor (velocity) noise and the per-submovement
+//! endpoint scatter. A seed gives the same samples; and two trials of one person whose arms
+//! move differently (two modes) still draw the same perception and motor noise on every tick.
 
 use std::collections::VecDeque;
 use std::f64::consts::TAU;
@@ -255,7 +258,7 @@ pub struct SyntheticOperator {
     rotation_scale: f64,
     omni: OmniConfig,
     period_s: f64,
-    rng: ChaCha8Rng,
+    streams: Streams,
     k: u64,
     delay_ticks: usize,
     history: VecDeque<Pose>,
@@ -286,6 +289,58 @@ pub struct SyntheticOperator {
     flipped_plans: u32,
     attended: Channel,
     stats: OperatorStats,
+}
+
+/// The operator's random streams, one per purpose, all from the person's seed (ChaCha8 streams
+/// [`Streams::PERSON`] to [`Streams::ENDPOINT`]): the `k`-th draw of a purpose is the same
+/// whatever the other purposes drew, so two trials of one person in different modes see the same
+/// perception and motor noise tick by tick, and the same endpoint scatter submovement by
+/// submovement, however differently their arms moved.
+#[derive(Debug)]
+struct Streams {
+    /// Per-tick perceptual error.
+    perception: ChaCha8Rng,
+    /// Per-tick velocity noise.
+    motor: ChaCha8Rng,
+    /// Per-submovement endpoint scatter.
+    endpoint: ChaCha8Rng,
+}
+
+impl Streams {
+    /// The person's constants: the mapping error's axis, the tremor.
+    const PERSON: u64 = 0;
+    /// [`Streams::perception`].
+    const PERCEPTION: u64 = 1;
+    /// [`Streams::motor`].
+    const MOTOR: u64 = 2;
+    /// [`Streams::endpoint`].
+    const ENDPOINT: u64 = 3;
+
+    fn stream(seed: u64, stream: u64) -> ChaCha8Rng {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(stream);
+        rng
+    }
+
+    fn new(seed: u64) -> Self {
+        Self {
+            perception: Self::stream(seed, Self::PERCEPTION),
+            motor: Self::stream(seed, Self::MOTOR),
+            endpoint: Self::stream(seed, Self::ENDPOINT),
+        }
+    }
+}
+
+/// The operator's noise processes after the last sample: what its per-tick perception and
+/// motor draws made of them (equal draws give equal states).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NoiseState {
+    /// Perceptual position error, m.
+    pub perception_position_m: Vector3<f64>,
+    /// Perceptual orientation error (rotation vector), rad.
+    pub perception_rotation_rad: Vector3<f64>,
+    /// The velocity noise (unit variance, six axes).
+    pub velocity: Vector6<f64>,
 }
 
 fn unit_vector(rng: &mut ChaCha8Rng) -> Vector3<f64> {
@@ -359,7 +414,7 @@ impl SyntheticOperator {
                 ));
             }
         }
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut rng = Streams::stream(seed, Streams::PERSON);
         let axis = unit_vector(&mut rng);
         let r_err = Rotation3::from_axis_angle(
             &Unit::new_unchecked(axis),
@@ -384,7 +439,7 @@ impl SyntheticOperator {
             rotation_scale: mapping.rotation_scale,
             omni: *omni,
             period_s,
-            rng,
+            streams: Streams::new(seed),
             k: 0,
             delay_ticks,
             history: VecDeque::with_capacity(delay_ticks + 2),
@@ -435,6 +490,15 @@ impl SyntheticOperator {
     /// Counters of what it did so far.
     pub fn stats(&self) -> OperatorStats {
         self.stats
+    }
+
+    /// The noise processes after the last sample.
+    pub fn noise_state(&self) -> NoiseState {
+        NoiseState {
+            perception_position_m: self.seen_err_p,
+            perception_rotation_rad: self.seen_err_r,
+            velocity: self.vel_noise,
+        }
     }
 
     /// The operator's internal model of `R_ms` (with its error).
@@ -758,8 +822,8 @@ impl SyntheticOperator {
         }
         // Signal-dependent endpoint scatter.
         let en = self.profile.motor.endpoint_noise;
-        let noise_p = normal3(&mut self.rng) * (en * dm_p.norm());
-        let noise_r = normal3(&mut self.rng) * (en * dm_r.norm());
+        let noise_p = normal3(&mut self.streams.endpoint) * (en * dm_p.norm());
+        let noise_r = normal3(&mut self.streams.endpoint) * (en * dm_r.norm());
         let mut exec_p = dm_p + noise_p;
         // Keep the scattered endpoint inside the margin too.
         let l2 = self.room(&hand_p, &exec_p);
@@ -820,8 +884,8 @@ impl SyntheticOperator {
         let pr = self.profile.perception;
         let a = (-dt / pr.noise_time_constant_s).exp();
         let b = (1.0 - a * a).sqrt();
-        let np = normal3(&mut self.rng);
-        let nr = normal3(&mut self.rng);
+        let np = normal3(&mut self.streams.perception);
+        let nr = normal3(&mut self.streams.perception);
         self.seen_err_p = self.seen_err_p * a + np * (b * pr.position_noise_mm * 1e-3);
         self.seen_err_r = self.seen_err_r * a + nr * (b * pr.orientation_noise_deg.to_radians());
         // Two first-order stages of the same time constant (the limb's low-pass on the motor
@@ -830,7 +894,7 @@ impl SyntheticOperator {
         let av = (-dt / self.profile.motor.velocity_noise_time_constant_s).exp();
         let bv = (1.0 - av * av).sqrt();
         let cv = (1.0 - av * av) / (1.0 + av * av).sqrt();
-        let nv = Vector6::<f64>::from_fn(|_, _| StandardNormal.sample(&mut self.rng));
+        let nv = Vector6::<f64>::from_fn(|_, _| StandardNormal.sample(&mut self.streams.motor));
         self.vel_noise_stage = self.vel_noise_stage * av + nv * bv;
         self.vel_noise = self.vel_noise * av + self.vel_noise_stage * cv;
     }
@@ -845,6 +909,22 @@ impl SyntheticOperator {
         let dp = Vector3::new(n[0], n[1], n[2]) * (sd * speed_p * self.period_s);
         let dr = Vector3::new(n[3], n[4], n[5]) * (sd * speed_r * self.period_s);
         self.off_p += dp;
+        // The drift does not carry the hand into the device's stop: the planned motion keeps
+        // half the clutch margin from every face (`start_motion`), and the drift is not let
+        // take the hand closer than that either (the hand near the edge of its room holds back
+        // from it, as it does when it plans a stroke there).
+        let (plan_p, _, _, _) = self.planned(t);
+        let ws = &self.omni.workspace;
+        let keep = 0.5 * self.profile.clutch.margin_mm * 1e-3;
+        for i in 0..3 {
+            let h = ws.size_mm[i] * 0.5e-3 - keep;
+            let x = plan_p[i] + self.off_p[i] - ws.centre_m[i];
+            if x > h && self.off_p[i] > 0.0 {
+                self.off_p[i] -= (x - h).min(self.off_p[i]);
+            } else if x < -h && self.off_p[i] < 0.0 {
+                self.off_p[i] += (-h - x).min(-self.off_p[i]);
+            }
+        }
         self.off_r = Rotation3::from_scaled_axis(dr) * self.off_r;
     }
 

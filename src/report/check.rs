@@ -45,7 +45,7 @@ const fn metric(name: &'static str, meaning: &'static str, value: fn(&TrialRow) 
 }
 
 /// Every metric a check can name.
-pub const METRICS: [Metric; 16] = [
+pub const METRICS: [Metric; 22] = [
     metric(
         "success_rate",
         "fraction of trials meeting the task criterion",
@@ -69,23 +69,53 @@ pub const METRICS: [Metric; 16] = [
     ),
     metric(
         "hmm_accuracy",
-        "HMM fraction of ticks on the true target",
+        "HMM fraction of its answered ticks on the true target",
         |t| t.hmm_accuracy,
     ),
     metric(
         "hmm_object_accuracy",
-        "HMM fraction of ticks on the true object",
+        "HMM fraction of its answered ticks on the true object",
         |t| t.hmm_object_accuracy,
     ),
     metric(
         "max_projection_accuracy",
-        "maximum-projection fraction of ticks on the true target",
+        "maximum-projection fraction of its answered ticks on the true target",
         |t| t.max_projection_accuracy,
     ),
     metric(
         "max_projection_object_accuracy",
-        "maximum-projection fraction of ticks on the true object",
+        "maximum-projection fraction of its answered ticks on the true object",
         |t| t.max_projection_object_accuracy,
+    ),
+    metric(
+        "hmm_coverage",
+        "HMM fraction of ticks with an answer",
+        |t| t.hmm_coverage,
+    ),
+    metric(
+        "max_projection_coverage",
+        "maximum-projection fraction of ticks with an answer",
+        |t| t.max_projection_coverage,
+    ),
+    metric(
+        "hmm_late_accuracy",
+        "HMM accuracy over the second half of each trial's ticks",
+        |t| t.hmm_late_accuracy,
+    ),
+    metric(
+        "hmm_late_object_accuracy",
+        "HMM object accuracy over the second half of each trial's ticks",
+        |t| t.hmm_late_object_accuracy,
+    ),
+    metric(
+        "max_projection_late_accuracy",
+        "maximum-projection accuracy over the second half of each trial's ticks",
+        |t| t.max_projection_late_accuracy,
+    ),
+    metric(
+        "max_projection_late_object_accuracy",
+        "maximum-projection object accuracy over the second half of each trial's ticks",
+        |t| t.max_projection_late_object_accuracy,
     ),
     metric("hmm_fluctuations", "HMM changes of answer per trial", |t| {
         t.hmm_fluctuations as f64

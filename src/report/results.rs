@@ -44,14 +44,26 @@ pub struct TrialRow {
     pub hmm_fluctuations: u32,
     /// Maximum-projection changes of answer.
     pub max_projection_fluctuations: u32,
-    /// HMM fraction of ticks on the true target.
+    /// HMM fraction of its answered ticks on the true target (NaN: it never answered).
     pub hmm_accuracy: f64,
-    /// HMM fraction of ticks on the true object.
+    /// HMM fraction of its answered ticks on the true object.
     pub hmm_object_accuracy: f64,
-    /// Maximum-projection fraction of ticks on the true target.
+    /// Maximum-projection fraction of its answered ticks on the true target.
     pub max_projection_accuracy: f64,
-    /// Maximum-projection fraction of ticks on the true object.
+    /// Maximum-projection fraction of its answered ticks on the true object.
     pub max_projection_object_accuracy: f64,
+    /// HMM fraction of ticks answered (NaN in results written before the column).
+    pub hmm_coverage: f64,
+    /// Maximum-projection fraction of ticks answered.
+    pub max_projection_coverage: f64,
+    /// `hmm_accuracy` over the second half of the trial's ticks (NaN: not recorded).
+    pub hmm_late_accuracy: f64,
+    /// `hmm_object_accuracy` over the second half.
+    pub hmm_late_object_accuracy: f64,
+    /// `max_projection_accuracy` over the second half.
+    pub max_projection_late_accuracy: f64,
+    /// `max_projection_object_accuracy` over the second half.
+    pub max_projection_late_object_accuracy: f64,
     /// HMM time to its final stable correct answer, s (NaN: none).
     pub hmm_time_to_stable_s: f64,
     /// The same for maximum projection, s.
@@ -164,6 +176,15 @@ impl Columns {
 
     fn number(&self, rec: &csv::StringRecord, column: &str) -> Result<f64, ReportError> {
         self.parse(rec, column, "a number")
+    }
+
+    /// A column added after the first results were written: NaN where the file has none.
+    fn later_number(&self, rec: &csv::StringRecord, column: &str) -> Result<f64, ReportError> {
+        if self.index.contains_key(column) {
+            self.number(rec, column)
+        } else {
+            Ok(f64::NAN)
+        }
     }
 
     fn flag(&self, rec: &csv::StringRecord, column: &str) -> Result<bool, ReportError> {
@@ -299,11 +320,24 @@ fn check_values(path: &Path, line: u64, t: &TrialRow) -> Result<(), ReportError>
             "max_projection_object_accuracy",
             t.max_projection_object_accuracy,
         ),
+        ("hmm_coverage", t.hmm_coverage),
+        ("max_projection_coverage", t.max_projection_coverage),
+        ("hmm_late_accuracy", t.hmm_late_accuracy),
+        ("hmm_late_object_accuracy", t.hmm_late_object_accuracy),
+        (
+            "max_projection_late_accuracy",
+            t.max_projection_late_accuracy,
+        ),
+        (
+            "max_projection_late_object_accuracy",
+            t.max_projection_late_object_accuracy,
+        ),
     ] {
-        if !(0.0..=1.0).contains(&v) {
+        // NaN: no answered tick (or a column older results do not have).
+        if !(v.is_nan() || (0.0..=1.0).contains(&v)) {
             return Err(bad(
                 column,
-                format!("`{v}` is not a fraction between 0 and 1"),
+                format!("`{v}` is neither NaN nor a fraction between 0 and 1"),
             ));
         }
     }
@@ -382,6 +416,14 @@ impl Results {
                 max_projection_accuracy: cols.number(&rec, "max_projection_accuracy")?,
                 max_projection_object_accuracy: cols
                     .number(&rec, "max_projection_object_accuracy")?,
+                hmm_coverage: cols.later_number(&rec, "hmm_coverage")?,
+                max_projection_coverage: cols.later_number(&rec, "max_projection_coverage")?,
+                hmm_late_accuracy: cols.later_number(&rec, "hmm_late_accuracy")?,
+                hmm_late_object_accuracy: cols.later_number(&rec, "hmm_late_object_accuracy")?,
+                max_projection_late_accuracy: cols
+                    .later_number(&rec, "max_projection_late_accuracy")?,
+                max_projection_late_object_accuracy: cols
+                    .later_number(&rec, "max_projection_late_object_accuracy")?,
                 hmm_time_to_stable_s: cols.number(&rec, "hmm_time_to_stable_s")?,
                 max_projection_time_to_stable_s: cols
                     .number(&rec, "max_projection_time_to_stable_s")?,

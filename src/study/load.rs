@@ -263,7 +263,7 @@ impl LoadedStudy {
             .models
             .get(spec.scene)
             .ok_or(TrialError::NoScene(spec.scene))?;
-        let mut recognizers = build_recognizers(bank, setup.scene)?;
+        let mut recognizers = build_recognizers(bank, setup.scene, &self.study.recognizer)?;
         run_trial(setup, labels, input, &mut recognizers, observer)
     }
 }

@@ -183,6 +183,23 @@ struct RawStudy {
     teleop: crate::teleop::TeleopConfig,
     #[serde(default)]
     physics: crate::sim::SimConfig,
+    #[serde(default = "default_recognizer")]
+    recognizer: Spanned<crate::intent::RecognizerSettings>,
+    #[serde(default)]
+    output: OutputSettings,
+}
+
+/// What a study writes beyond `trials.csv`, `ticks.csv` and the manifest (`[output]`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSettings {
+    /// Write `scores.csv`: every recogniser's score over every target on every tick, long form
+    /// (18 targets and two recognisers make 36 rows a tick: off by default).
+    pub scores: bool,
+}
+
+fn default_recognizer() -> Spanned<crate::intent::RecognizerSettings> {
+    Spanned::new(0..0, Default::default())
 }
 
 fn one() -> Spanned<u32> {
@@ -197,7 +214,8 @@ fn one() -> Spanned<u32> {
 pub struct Study {
     /// The study's name: results go to `results/<name>/`.
     pub name: String,
-    /// The study seed; each trial's seed derives from it and the trial id.
+    /// The study seed; each trial's seed derives from it and the simulated person the trial
+    /// is for ([`person_seed`]).
     pub seed: u64,
     /// Scene files, as written (relative to the study file).
     #[serde(default)]
@@ -226,6 +244,12 @@ pub struct Study {
     /// Physics settings.
     #[serde(default)]
     pub physics: crate::sim::SimConfig,
+    /// The recognisers' settings (`[recognizer.hmm]`).
+    #[serde(default)]
+    pub recognizer: crate::intent::RecognizerSettings,
+    /// What the study writes besides trials and ticks (`[output]`).
+    #[serde(default)]
+    pub output: OutputSettings,
 }
 
 fn all_targets() -> TargetSelection {
@@ -387,6 +411,10 @@ impl Study {
         raw.teleop
             .validate()
             .map_err(|e| invalid(0..0, "teleop", e.to_string()))?;
+        raw.recognizer
+            .get_ref()
+            .validate()
+            .map_err(|e| invalid(raw.recognizer.span(), "recognizer.hmm", e.to_string()))?;
         Ok(Self {
             name,
             seed: raw.seed,
@@ -399,11 +427,15 @@ impl Study {
             task: t,
             teleop: raw.teleop,
             physics: raw.physics,
+            recognizer: raw.recognizer.into_inner(),
+            output: raw.output,
         })
     }
 
     /// The plan: every (scene, subject, target, mode, repetition), scene-major, with ids from 0
-    /// and seeds from (study seed, id). `targets[s]` are the labels scene `s` offers.
+    /// and seeds from the study seed and the simulated person ([`person_seed`]: the same in
+    /// every mode of a (scene, subject, target, repetition)). `targets[s]` are the labels scene
+    /// `s` offers.
     pub fn plan(&self, targets: &[Vec<String>]) -> Result<Vec<TrialSpec>, StudyError> {
         let mut out = Vec::new();
         for (si, scene_targets) in targets.iter().enumerate() {
@@ -431,6 +463,12 @@ impl Study {
                     for &mode in &self.modes {
                         for repetition in 0..self.repetitions {
                             let id = out.len() as u64;
+                            let person = Person {
+                                scene: &self.scenes[si],
+                                subject: &self.subjects[subject],
+                                target,
+                                repetition,
+                            };
                             out.push(TrialSpec {
                                 id,
                                 scene: si,
@@ -438,7 +476,7 @@ impl Study {
                                 target: target.clone(),
                                 mode,
                                 repetition,
-                                seed: trial_seed(self.seed, id),
+                                seed: person_seed(self.seed, &person),
                             });
                         }
                     }
@@ -464,20 +502,46 @@ pub struct TrialSpec {
     pub mode: Mode,
     /// The repetition, from 0.
     pub repetition: u32,
-    /// The trial's seed.
+    /// The trial's seed: the simulated person's ([`person_seed`]), the same in every mode.
     pub seed: u64,
 }
 
-/// A trial's seed: SplitMix64 of the study seed and the trial id, so that any trial can be run
-/// alone, on any machine, in any order, and draw the same numbers.
-pub fn trial_seed(study_seed: u64, trial_id: u64) -> u64 {
-    let mut z = study_seed
-        ^ trial_id
-            .wrapping_mul(0x9E37_79B9_7F4A_7C15)
-            .wrapping_add(0xD1B5_4A32_D192_ED03);
+/// The simulated person a trial is for: everything random about a trial that is not the mode's
+/// own doing belongs to it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Person<'a> {
+    /// The scene as the study names it.
+    pub scene: &'a str,
+    /// The subject as the study names it.
+    pub subject: &'a str,
+    /// The true target's label.
+    pub target: &'a str,
+    /// The repetition, from 0.
+    pub repetition: u32,
+}
+
+/// One step of SplitMix64 from state `z`: a well-mixed 64-bit value.
+pub fn splitmix64(z: u64) -> u64 {
+    let mut z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
+}
+
+/// A trial's seed: SplitMix64 of the study seed, then of the FNV-1a hash of the person's scene,
+/// subject and target (separated by NUL) and of the repetition. It does not depend on the mode
+/// or on the trial's place in the plan, so the modes of a (scene, subject, target, repetition)
+/// meet the same simulated person, and a trial can be run alone, on any machine, in any order,
+/// and draw the same numbers. The operator splits it into one stream per purpose.
+pub fn person_seed(study_seed: u64, person: &Person) -> u64 {
+    let mut key = Vec::with_capacity(person.scene.len() + person.subject.len() + 40);
+    for part in [person.scene, person.subject, person.target] {
+        key.extend_from_slice(part.as_bytes());
+        key.push(0);
+    }
+    let z = splitmix64(study_seed);
+    let z = splitmix64(z ^ fnv1a64(&key));
+    splitmix64(z ^ person.repetition as u64)
 }
 
 /// FNV-1a (64-bit) of some bytes: the study's fingerprint in its manifest.

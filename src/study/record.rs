@@ -88,13 +88,14 @@ pub struct TrialRecord {
     pub hmm_fluctuations: u32,
     /// Changes of the maximum-projection recognised target.
     pub max_projection_fluctuations: u32,
-    /// Fraction of ticks the HMM named the true target.
+    /// Fraction of the ticks the HMM answered on which it named the true target (NaN: it never
+    /// answered).
     pub hmm_accuracy: f64,
-    /// Fraction of ticks the HMM named the true object.
+    /// Fraction of the ticks the HMM answered on which it named the true object.
     pub hmm_object_accuracy: f64,
-    /// Fraction of ticks maximum projection named the true target.
+    /// Fraction of the ticks maximum projection answered on which it named the true target.
     pub max_projection_accuracy: f64,
-    /// Fraction of ticks maximum projection named the true object.
+    /// Fraction of the ticks maximum projection answered on which it named the true object.
     pub max_projection_object_accuracy: f64,
     /// Time from which the HMM stayed on the true target to the end, s (NaN: never).
     pub hmm_time_to_stable_s: f64,
@@ -113,6 +114,18 @@ pub struct TrialRecord {
     /// How far the true target's object moved from where it started, m (its grasps move with
     /// it).
     pub target_object_displacement_m: f64,
+    /// Fraction of ticks on which the HMM gave an answer.
+    pub hmm_coverage: f64,
+    /// Fraction of ticks on which maximum projection gave an answer.
+    pub max_projection_coverage: f64,
+    /// `hmm_accuracy` over the second half of the trial's ticks.
+    pub hmm_late_accuracy: f64,
+    /// `hmm_object_accuracy` over the second half of the trial's ticks.
+    pub hmm_late_object_accuracy: f64,
+    /// `max_projection_accuracy` over the second half of the trial's ticks.
+    pub max_projection_late_accuracy: f64,
+    /// `max_projection_object_accuracy` over the second half of the trial's ticks.
+    pub max_projection_late_object_accuracy: f64,
 }
 
 /// The `ticks.csv` header.
@@ -126,7 +139,7 @@ pub fn tick_header(n_joints: usize) -> String {
 }
 
 /// The `trials.csv` header.
-pub const TRIAL_HEADER: &str = "trial_id,scene,subject,skill,target,mode,repetition,seed,success,completion_time_s,master_path_m,master_rotation_rad,slave_path_m,slave_rotation_rad,clutches,hmm_fluctuations,max_projection_fluctuations,hmm_accuracy,hmm_object_accuracy,max_projection_accuracy,max_projection_object_accuracy,hmm_time_to_stable_s,max_projection_time_to_stable_s,final_position_error_m,final_orientation_error_rad,contact_ticks,max_object_displacement_m,objects_knocked,target_object_displacement_m";
+pub const TRIAL_HEADER: &str = "trial_id,scene,subject,skill,target,mode,repetition,seed,success,completion_time_s,master_path_m,master_rotation_rad,slave_path_m,slave_rotation_rad,clutches,hmm_fluctuations,max_projection_fluctuations,hmm_accuracy,hmm_object_accuracy,max_projection_accuracy,max_projection_object_accuracy,hmm_time_to_stable_s,max_projection_time_to_stable_s,final_position_error_m,final_orientation_error_rad,contact_ticks,max_object_displacement_m,objects_knocked,target_object_displacement_m,hmm_coverage,max_projection_coverage,hmm_late_accuracy,hmm_late_object_accuracy,max_projection_late_accuracy,max_projection_late_object_accuracy";
 
 fn b(v: bool) -> u8 {
     v as u8
@@ -178,7 +191,7 @@ impl TrialRecord {
     pub fn write_csv(&self, out: &mut dyn Write) -> std::io::Result<()> {
         writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{:.3},{:.6},{:.6},{:.6},{:.6},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.3},{:.3},{:.6},{:.6},{},{:.6},{},{:.6}",
+            "{},{},{},{},{},{},{},{},{},{:.3},{:.6},{:.6},{:.6},{:.6},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.3},{:.3},{:.6},{:.6},{},{:.6},{},{:.6},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4}",
             self.trial_id,
             self.scene,
             self.subject,
@@ -207,7 +220,13 @@ impl TrialRecord {
             self.contact_ticks,
             self.max_object_displacement_m,
             self.objects_knocked,
-            self.target_object_displacement_m
+            self.target_object_displacement_m,
+            self.hmm_coverage,
+            self.max_projection_coverage,
+            self.hmm_late_accuracy,
+            self.hmm_late_object_accuracy,
+            self.max_projection_late_accuracy,
+            self.max_projection_late_object_accuracy
         )
     }
 }
@@ -299,6 +318,28 @@ impl TickRecord {
     }
 }
 
+/// The `scores.csv` header: one row per tick, recogniser and target (long form).
+pub const SCORES_HEADER: &str = "trial_id,tick,recognizer,target,score";
+
+/// Writes one tick's `scores.csv` rows: every recogniser's score over every target, in
+/// [`RecognizerKind::ALL`] and target order (the HMM's posterior probability; maximum
+/// projection's translation cosine + rotation cosine, all 0 on a tick it does not answer).
+pub fn write_scores(tick: &Tick, out: &mut dyn Write) -> std::io::Result<()> {
+    for (kind, answer) in RecognizerKind::ALL.iter().zip(tick.answers) {
+        for (target, score) in tick.targets.iter().zip(&answer.scores) {
+            writeln!(
+                out,
+                "{},{},{},{},{score:.6}",
+                tick.labels.trial_id,
+                tick.tick,
+                kind.name(),
+                target.label
+            )?;
+        }
+    }
+    Ok(())
+}
+
 /// Receives what a trial produces, as it happens: CSV writers, the trial's own metrics,
 /// progress bars and viewers implement it; the trial only calls it.
 pub trait TrialObserver {
@@ -308,16 +349,22 @@ pub trait TrialObserver {
     fn observe_trial(&mut self, trial: &TrialRecord) -> std::io::Result<()>;
 }
 
-/// Writes ticks and trials as CSV rows (headers are the caller's).
-pub struct CsvObserver<W1: Write, W2: Write> {
+/// Writes ticks and trials as CSV rows, and the scores when asked for (headers are the
+/// caller's).
+pub struct CsvObserver<W1: Write, W2: Write, W3: Write = Vec<u8>> {
     /// Where tick rows go.
     pub ticks: W1,
     /// Where the trial row goes.
     pub trials: W2,
+    /// Where `scores.csv` rows go, if they are kept.
+    pub scores: Option<W3>,
 }
 
-impl<W1: Write, W2: Write> TrialObserver for CsvObserver<W1, W2> {
+impl<W1: Write, W2: Write, W3: Write> TrialObserver for CsvObserver<W1, W2, W3> {
     fn observe_tick(&mut self, tick: &Tick) -> std::io::Result<()> {
+        if let Some(scores) = &mut self.scores {
+            write_scores(tick, scores)?;
+        }
         TickRecord::of(tick).write_csv(&mut self.ticks)
     }
     fn observe_trial(&mut self, trial: &TrialRecord) -> std::io::Result<()> {

@@ -150,7 +150,7 @@ pub fn train_bank(
                 let increment = pipeline.increment(&sample.pose, sample.buttons.clutch(), &tool)?;
                 if increment.clutch {
                     extractor.observe(&tool, &increment.v_s_base, &mut observation);
-                    extractor.object_features(&observation.cosines, target.object, &mut obs);
+                    extractor.hmm_object_features(&observation, target.object, &mut obs);
                     observations.push(obs.clone());
                 }
                 q.clone_from(&pipeline.command(&q, None)?.q_target);

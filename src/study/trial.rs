@@ -104,37 +104,89 @@ pub struct TrialLabels {
     pub seed: u64,
 }
 
-/// One recogniser's answers over a trial: changes of answer, ticks on the true target and
-/// object, and where the last run on the true target began.
+/// What one recogniser said on one tick, against the truth.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Verdict {
+    /// No answer.
+    None,
+    /// Another object.
+    Wrong,
+    /// The true object, another grasp.
+    Object,
+    /// The true target.
+    Right,
+}
+
+/// One recogniser's answers over a trial: changes of answer, ticks answered and right (target
+/// and object), every tick's verdict (for the second half's accuracy), and where the last run
+/// on the true target began. A tick with no answer neither counts nor breaks a run (SPEC
+/// section 11): it is left out of the accuracies and of the changes, and a run on the true
+/// target goes on through it.
 #[derive(Debug, Default, Clone)]
 struct AnswerStats {
     last: Option<usize>,
     fluctuations: u32,
-    correct: u64,
-    object_correct: u64,
+    verdicts: Vec<Verdict>,
     stable_since: Option<f64>,
+}
+
+/// Accuracy over the answered ticks, object accuracy over the answered ticks and coverage (the
+/// fraction of ticks answered) of some verdicts; NaN accuracies if none was answered.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnswerRates {
+    /// The fraction of answered ticks on the true target.
+    pub accuracy: f64,
+    /// The fraction of answered ticks on the true object.
+    pub object_accuracy: f64,
+    /// The fraction of ticks with an answer.
+    pub coverage: f64,
+}
+
+fn rates(verdicts: &[Verdict]) -> AnswerRates {
+    let count = |f: &dyn Fn(Verdict) -> bool| verdicts.iter().filter(|v| f(**v)).count() as f64;
+    let answered = count(&|v| v != Verdict::None);
+    let right = count(&|v| v == Verdict::Right);
+    let object = count(&|v| matches!(v, Verdict::Right | Verdict::Object));
+    let ratio = |a: f64, b: f64| if b > 0.0 { a / b } else { f64::NAN };
+    AnswerRates {
+        accuracy: ratio(right, answered),
+        object_accuracy: ratio(object, answered),
+        coverage: ratio(answered, verdicts.len() as f64),
+    }
 }
 
 impl AnswerStats {
     fn add(&mut self, a: Option<usize>, truth: usize, targets: &[Target], t_s: f64) {
-        if let Some(x) = a {
-            if self.last.is_some_and(|l| l != x) {
-                self.fluctuations += 1;
-            }
-            self.last = Some(x);
+        let object = |i: usize| targets.get(i).map(|t| t.object);
+        let verdict = match a {
+            None => Verdict::None,
+            Some(x) if x == truth => Verdict::Right,
+            Some(x) if object(x).is_some() && object(x) == object(truth) => Verdict::Object,
+            Some(_) => Verdict::Wrong,
+        };
+        self.verdicts.push(verdict);
+        let Some(x) = a else {
+            return;
+        };
+        if self.last.is_some_and(|l| l != x) {
+            self.fluctuations += 1;
         }
-        if a == Some(truth) {
-            self.correct += 1;
-            if self.stable_since.is_none() {
-                self.stable_since = Some(t_s);
-            }
+        self.last = Some(x);
+        if x == truth {
+            self.stable_since.get_or_insert(t_s);
         } else {
             self.stable_since = None;
         }
-        let object = |i: usize| targets.get(i).map(|t| t.object);
-        if a.is_some_and(|x| object(x).is_some() && object(x) == object(truth)) {
-            self.object_correct += 1;
-        }
+    }
+
+    /// The rates over the whole trial.
+    fn whole(&self) -> AnswerRates {
+        rates(&self.verdicts)
+    }
+
+    /// The rates over the second half of the trial's ticks (the later half when odd).
+    fn second_half(&self) -> AnswerRates {
+        rates(&self.verdicts[self.verdicts.len() / 2..])
     }
 }
 
@@ -227,11 +279,12 @@ impl TrialMetrics {
         goal: &Pose,
         object_displacements_m: &[f64],
     ) -> TrialRecord {
-        let n = self.ticks.max(1) as f64;
         let none = AnswerStats::default();
         let of = |k: RecognizerKind| self.answers.get(k.index()).unwrap_or(&none);
         let (hmm, mp) = (of(RecognizerKind::Hmm), of(RecognizerKind::MaxProjection));
         let stable = |s: &AnswerStats| s.stable_since.unwrap_or(f64::NAN);
+        let (hmm_all, mp_all) = (hmm.whole(), mp.whole());
+        let (hmm_late, mp_late) = (hmm.second_half(), mp.second_half());
         TrialRecord {
             trial_id: labels.trial_id,
             scene: scene.to_string(),
@@ -250,10 +303,10 @@ impl TrialMetrics {
             clutches: self.clutches,
             hmm_fluctuations: hmm.fluctuations,
             max_projection_fluctuations: mp.fluctuations,
-            hmm_accuracy: hmm.correct as f64 / n,
-            hmm_object_accuracy: hmm.object_correct as f64 / n,
-            max_projection_accuracy: mp.correct as f64 / n,
-            max_projection_object_accuracy: mp.object_correct as f64 / n,
+            hmm_accuracy: hmm_all.accuracy,
+            hmm_object_accuracy: hmm_all.object_accuracy,
+            max_projection_accuracy: mp_all.accuracy,
+            max_projection_object_accuracy: mp_all.object_accuracy,
             hmm_time_to_stable_s: stable(hmm),
             max_projection_time_to_stable_s: stable(mp),
             final_position_error_m: position_error_m(final_tool, goal),
@@ -265,7 +318,28 @@ impl TrialMetrics {
                 .filter(|d| **d > KNOCKED_M)
                 .count() as u32,
             target_object_displacement_m: 0.0,
+            hmm_coverage: hmm_all.coverage,
+            max_projection_coverage: mp_all.coverage,
+            hmm_late_accuracy: hmm_late.accuracy,
+            hmm_late_object_accuracy: hmm_late.object_accuracy,
+            max_projection_late_accuracy: mp_late.accuracy,
+            max_projection_late_object_accuracy: mp_late.object_accuracy,
         }
+    }
+
+    /// One recogniser's rates so far, over the whole trial and over its second half.
+    pub fn answer_rates(&self, kind: RecognizerKind) -> Option<(AnswerRates, AnswerRates)> {
+        self.answers
+            .get(kind.index())
+            .map(|s| (s.whole(), s.second_half()))
+    }
+
+    /// One recogniser's changes of answer so far and the start of its current run on the true
+    /// target, s (none: its last answer is wrong, or it never answered).
+    pub fn answer_run(&self, kind: RecognizerKind) -> Option<(u32, Option<f64>)> {
+        self.answers
+            .get(kind.index())
+            .map(|s| (s.fluctuations, s.stable_since))
     }
 }
 

@@ -59,7 +59,11 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<ExitCode> {
     if let Some(missing) = seen.iter().position(|s| !s) {
         bail!("shard {missing}/{count} is missing: merge needs every shard");
     }
-    for name in ["ticks.csv", "trials.csv"] {
+    let mut names = vec!["ticks.csv", "trials.csv"];
+    if first.study.output.scores {
+        names.push("scores.csv");
+    }
+    for name in names {
         let inputs = args
             .shards
             .iter()

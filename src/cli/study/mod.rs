@@ -47,11 +47,21 @@ pub fn load_study(path: &Path) -> anyhow::Result<LoadedStudy> {
     Ok(LoadedStudy::load(path)?)
 }
 
-/// Runs one trial; returns its tick rows and its trial row as CSV bytes.
-fn run_one(loaded: &LoadedStudy, spec: &TrialSpec) -> anyhow::Result<(Vec<u8>, Vec<u8>)> {
+/// One trial's CSV rows.
+struct TrialBytes {
+    ticks: Vec<u8>,
+    trial: Vec<u8>,
+    /// `scores.csv` rows, when the study asks for them.
+    scores: Option<Vec<u8>>,
+}
+
+/// Runs one trial; returns its tick rows, its trial row and (if the study's `[output]` asks)
+/// its score rows as CSV bytes.
+fn run_one(loaded: &LoadedStudy, spec: &TrialSpec) -> anyhow::Result<TrialBytes> {
     let mut obs = CsvObserver {
         ticks: Vec::new(),
         trials: Vec::new(),
+        scores: loaded.study.output.scores.then(Vec::new),
     };
     loaded.run_trial(spec, &mut obs).with_context(|| {
         let subject = loaded
@@ -63,7 +73,11 @@ fn run_one(loaded: &LoadedStudy, spec: &TrialSpec) -> anyhow::Result<(Vec<u8>, V
             spec.id, subject, spec.target, spec.mode
         )
     })?;
-    Ok((obs.ticks, obs.trials))
+    Ok(TrialBytes {
+        ticks: obs.ticks,
+        trial: obs.trials,
+        scores: obs.scores,
+    })
 }
 
 fn parse_shard(arg: Option<&str>) -> anyhow::Result<Shard> {

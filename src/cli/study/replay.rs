@@ -69,6 +69,7 @@ pub fn replay(args: ReplayArgs) -> anyhow::Result<ExitCode> {
     let mut obs = CsvObserver {
         ticks: Vec::new(),
         trials: Vec::new(),
+        scores: None::<Vec<u8>>,
     };
     loaded.run_input(&spec, &labels, &mut stream, &mut obs)?;
     fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;

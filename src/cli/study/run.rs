@@ -8,7 +8,9 @@ use std::process::ExitCode;
 use anyhow::{bail, Context};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use intent_teleop::study::{read_text, tick_header, Manifest, Shard, TrialSpec, TRIAL_HEADER};
+use intent_teleop::study::{
+    read_text, tick_header, Manifest, Shard, TrialSpec, SCORES_HEADER, TRIAL_HEADER,
+};
 use rayon::prelude::*;
 
 use super::super::output::write_atomic;
@@ -149,6 +151,7 @@ pub fn run_study(args: &RunArgs) -> anyhow::Result<RunOutcome> {
         .build()
         .context("starting the worker threads")?;
     let chunks: Vec<&[&TrialSpec]> = trials.chunks(CHUNK).collect();
+    let with_scores = loaded.study.output.scores;
     let chunk_name = |c: &[&TrialSpec], kind: &str| {
         partial.join(format!(
             "chunk-{:09}.{kind}.csv",
@@ -168,11 +171,12 @@ pub fn run_study(args: &RunArgs) -> anyhow::Result<RunOutcome> {
     );
     for c in &chunks {
         let (ticks_path, trials_path) = (chunk_name(c, "ticks"), chunk_name(c, "trials"));
-        if trials_path.exists() && ticks_path.exists() {
+        let scores_path = chunk_name(c, "scores");
+        if trials_path.exists() && ticks_path.exists() && (!with_scores || scores_path.exists()) {
             bar.inc(c.len() as u64);
             continue;
         }
-        let results: Vec<anyhow::Result<(Vec<u8>, Vec<u8>)>> = pool.install(|| {
+        let results: Vec<anyhow::Result<TrialBytes>> = pool.install(|| {
             c.par_iter()
                 .map(|t| {
                     let r = run_one(&loaded, t);
@@ -183,12 +187,17 @@ pub fn run_study(args: &RunArgs) -> anyhow::Result<RunOutcome> {
         });
         let mut ticks = Vec::new();
         let mut rows = Vec::new();
+        let mut scores = Vec::new();
         for r in results {
-            let (t, row) = r?;
-            ticks.extend(t);
-            rows.extend(row);
+            let bytes = r?;
+            ticks.extend(bytes.ticks);
+            rows.extend(bytes.trial);
+            scores.extend(bytes.scores.unwrap_or_default());
         }
-        // Ticks first: a chunk counts as done once its trials file exists.
+        // Scores and ticks first: a chunk counts as done once its trials file exists.
+        if with_scores {
+            write_atomic(&scores_path, |w| Ok(w.write_all(&scores)?))?;
+        }
         write_atomic(&ticks_path, |w| Ok(w.write_all(&ticks)?))?;
         write_atomic(&trials_path, |w| Ok(w.write_all(&rows)?))?;
     }
@@ -196,10 +205,20 @@ pub fn run_study(args: &RunArgs) -> anyhow::Result<RunOutcome> {
 
     // Join the chunks, in order, under the headers.
     let n_joints = loaded.scenes.first().map_or(0, |s| s.chain.dof());
-    for (name, kind, header) in [
+    let mut outputs = vec![
         ("ticks.csv", "ticks", tick_header(n_joints)),
         ("trials.csv", "trials", TRIAL_HEADER.to_string()),
-    ] {
+    ];
+    if with_scores {
+        outputs.push(("scores.csv", "scores", SCORES_HEADER.to_string()));
+    } else {
+        // A scores.csv left by an earlier run of the study with scores on belongs to it.
+        let old = dir.join("scores.csv");
+        if old.exists() {
+            fs::remove_file(&old).with_context(|| format!("removing {}", old.display()))?;
+        }
+    }
+    for (name, kind, header) in outputs {
         write_atomic(&dir.join(name), |w| {
             writeln!(w, "{header}")?;
             for c in &chunks {

@@ -71,7 +71,12 @@ pub fn trial(args: TrialArgs) -> anyhow::Result<ExitCode> {
         seed: args.seed,
     };
     fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    let (ticks, row) = run_one(&loaded, &spec)?;
-    write_single(&args.out, loaded.scenes[0].chain.dof(), &ticks, &row)?;
+    let bytes = run_one(&loaded, &spec)?;
+    write_single(
+        &args.out,
+        loaded.scenes[0].chain.dof(),
+        &bytes.ticks,
+        &bytes.trial,
+    )?;
     Ok(ExitCode::SUCCESS)
 }

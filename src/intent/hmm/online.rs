@@ -56,6 +56,8 @@ pub struct OnlineForward {
     filtered: Vec<f64>,
     scratch: Vec<f64>,
     log_em: Vec<f64>,
+    /// The lazy chain's log transition matrix of a weighted update ([`lazy_log_trans`]).
+    lazy_trans: Vec<f64>,
     ticks: usize,
     total: f64,
     discounted: f64,
@@ -66,6 +68,24 @@ pub struct OnlineForward {
     ring_pos: usize,
     ring_sum: f64,
     ring_neg_inf: usize,
+}
+
+/// The log transition matrix of the lazy chain that moves by `A` with probability `weight` and
+/// stays otherwise, `ln(weight A(i, j) + (1 - weight) [i = j])`, written into `out` (`k x k`,
+/// row-major like `log_trans`). Off the diagonal it is `ln weight + ln A(i, j)`; `weight = 0` is
+/// the identity. Every row still sums to 1.
+pub fn lazy_log_trans(log_trans: &[f64], k: usize, weight: f64, out: &mut [f64]) {
+    let ln_w = weight.ln();
+    for i in 0..k {
+        for j in 0..k {
+            let a = log_trans[i * k + j];
+            out[i * k + j] = if i == j {
+                (weight * a.exp() + (1.0 - weight)).ln()
+            } else {
+                ln_w + a
+            };
+        }
+    }
 }
 
 impl OnlineForward {
@@ -106,6 +126,7 @@ impl OnlineForward {
             filtered: vec![0.0; n_states],
             scratch: vec![0.0; n_states],
             log_em: vec![0.0; n_states],
+            lazy_trans: vec![0.0; n_states * n_states],
             ticks: 0,
             total: 0.0,
             discounted: 0.0,
@@ -157,12 +178,51 @@ impl OnlineForward {
         Ok(self.advance(hmm))
     }
 
+    /// [`OnlineForward::update_log_emissions`] for an observation that counts `weight` (in
+    /// `[0, 1]`) of a full tick: its log-emissions are multiplied by `weight` (a tempered
+    /// likelihood, `p(x | s)^weight`), the chain takes a lazy step (with probability `weight`
+    /// a transition by `A`, otherwise it stays: [`lazy_log_trans`]), and [`Memory::Forgetting`]
+    /// discounts the score by `factor^weight` instead of `factor`. An observation that says
+    /// little then neither adds much nor erases what came before. A weight of 1 is
+    /// `update_log_emissions`; a weight outside `[0, 1]` (or NaN) is an error and changes
+    /// nothing.
+    pub fn update_weighted_log_emissions<E: Emission>(
+        &mut self,
+        hmm: &Hmm<E>,
+        log_emissions: &[f64],
+        weight: f64,
+    ) -> Result<f64, HmmError> {
+        if !(0.0..=1.0).contains(&weight) {
+            return Err(HmmError::InvalidParameter {
+                at: Location::field("observation weight"),
+                value: weight,
+                expected: "a number in [0, 1]",
+            });
+        }
+        check_states(hmm, self.k, "online filter")?;
+        take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
+        if weight != 1.0 {
+            self.log_em.iter_mut().for_each(|x| *x *= weight);
+        }
+        Ok(self.advance_weighted(hmm, weight))
+    }
+
     fn advance<E>(&mut self, hmm: &Hmm<E>) -> f64 {
+        self.advance_weighted(hmm, 1.0)
+    }
+
+    fn advance_weighted<E>(&mut self, hmm: &Hmm<E>, weight: f64) -> f64 {
+        let trans: &[f64] = if weight == 1.0 {
+            &hmm.log_trans
+        } else {
+            lazy_log_trans(&hmm.log_trans, self.k, weight, &mut self.lazy_trans);
+            &self.lazy_trans
+        };
         let step = |em: &[f64], prev: &[f64], out: &mut [f64], first: bool| {
             if first {
                 forward_first(&hmm.log_start, em, out)
             } else {
-                forward_next(&hmm.log_trans, prev, em, out)
+                forward_next(trans, prev, em, out)
             }
         };
         let first = self.ticks == 0;
@@ -180,7 +240,14 @@ impl OnlineForward {
         self.total += c;
         match self.memory {
             Memory::Full => {}
-            Memory::Forgetting { factor } => self.discounted = factor * self.discounted + c,
+            Memory::Forgetting { factor } => {
+                let f = if weight == 1.0 {
+                    factor
+                } else {
+                    factor.powf(weight)
+                };
+                self.discounted = f * self.discounted + c;
+            }
             Memory::Window { .. } => self.push_window(c),
         }
         c
@@ -282,6 +349,8 @@ pub struct OnlineViterbi {
     delta: Vec<f64>,
     scratch: Vec<f64>,
     log_em: Vec<f64>,
+    /// The lazy chain's log transition matrix of a weighted update ([`lazy_log_trans`]).
+    lazy_trans: Vec<f64>,
     offset: f64,
     ticks: usize,
     best: usize,
@@ -302,6 +371,7 @@ impl OnlineViterbi {
             delta: vec![0.0; n_states],
             scratch: vec![0.0; n_states],
             log_em: vec![0.0; n_states],
+            lazy_trans: vec![0.0; n_states * n_states],
             offset: 0.0,
             ticks: 0,
             best: 0,
@@ -340,12 +410,46 @@ impl OnlineViterbi {
         Ok(self.advance(hmm))
     }
 
+    /// [`OnlineViterbi::update_log_emissions`] for an observation that counts `weight` of a
+    /// full tick, as [`OnlineForward::update_weighted_log_emissions`]: tempered log-emissions
+    /// and the lazy chain's transitions.
+    pub fn update_weighted_log_emissions<E: Emission>(
+        &mut self,
+        hmm: &Hmm<E>,
+        log_emissions: &[f64],
+        weight: f64,
+    ) -> Result<usize, HmmError> {
+        if !(0.0..=1.0).contains(&weight) {
+            return Err(HmmError::InvalidParameter {
+                at: Location::field("observation weight"),
+                value: weight,
+                expected: "a number in [0, 1]",
+            });
+        }
+        check_states(hmm, self.k, "online Viterbi decoder")?;
+        take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
+        if weight != 1.0 {
+            self.log_em.iter_mut().for_each(|x| *x *= weight);
+        }
+        Ok(self.advance_weighted(hmm, weight))
+    }
+
     fn advance<E>(&mut self, hmm: &Hmm<E>) -> usize {
+        self.advance_weighted(hmm, 1.0)
+    }
+
+    fn advance_weighted<E>(&mut self, hmm: &Hmm<E>, weight: f64) -> usize {
+        let trans: &[f64] = if weight == 1.0 {
+            &hmm.log_trans
+        } else {
+            lazy_log_trans(&hmm.log_trans, self.k, weight, &mut self.lazy_trans);
+            &self.lazy_trans
+        };
         let step = |em: &[f64], prev: &[f64], out: &mut [f64], first: bool| {
             if first {
                 viterbi_first(&hmm.log_start, em, out)
             } else {
-                viterbi_next(&hmm.log_trans, prev, em, out, None)
+                viterbi_next(trans, prev, em, out, None)
             }
         };
         let first = self.ticks == 0;

@@ -90,6 +90,22 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
         "| HMM model | `{}` |",
         study.model.as_deref().unwrap_or("–")
     );
+    let hmm = &study.recognizer.hmm;
+    let memory = match hmm.memory {
+        crate::intent::Memory::Full => "full (no forgetting)".to_string(),
+        crate::intent::Memory::Forgetting { factor } => format!("forgetting factor {factor}"),
+        crate::intent::Memory::Window { ticks } => format!("window of {ticks} ticks"),
+    };
+    let _ = writeln!(
+        w,
+        "| HMM recogniser (`[recognizer.hmm]`) | memory: {memory}; confidence {}; {} informative ticks before acting; fairness `{}` |",
+        hmm.confidence,
+        hmm.min_informative_ticks,
+        serde_json::to_value(hmm.fairness)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default()
+    );
     let _ = writeln!(w);
 
     // Per mode.
@@ -97,9 +113,12 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
     let _ = writeln!(
         w,
         "Time is the completion time of successful trials (mean, 95% interval). Fluctuations \
-         count changes of the recognised target in a trial; accuracy is the fraction of ticks \
-         on the true target (object and grasp), object accuracy the fraction on the true object. \
-         Both recognisers run in every mode on the same motion.\n"
+         count changes of the recognised target in a trial (a tick without an answer neither \
+         counts nor breaks a run). Coverage is the fraction of ticks on which a recogniser gave \
+         an answer; accuracy is the fraction of those answered ticks on the true target (object \
+         and grasp), object accuracy the fraction of them on the true object; a trial without \
+         an answered tick has no accuracy and is left out of the mean. Both recognisers run in \
+         every mode on the same motion.\n"
     );
     table_header(w, "mode");
     for mode in &modes {
@@ -207,54 +226,83 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
         groups.push((format!("mode {}", mode.name()), idx));
     }
     for (group, idx) in &groups {
-        let rows: [(&str, Vec<f64>, Vec<f64>, usize); 5] = [
+        let ph = |i: usize| &inputs.phases[i];
+        type PairOf<'a> = Box<dyn Fn(usize) -> (Option<f64>, Option<f64>) + 'a>;
+        let finite = |v: f64| (!v.is_nan()).then_some(v);
+        let of_trials = |h: fn(&TrialRow) -> f64, m: fn(&TrialRow) -> f64| -> PairOf<'_> {
+            Box::new(move |i| (finite(h(&trials[i])), finite(m(&trials[i]))))
+        };
+        let metrics: [(&str, PairOf<'_>, usize); 8] = [
             (
                 "fluctuations per trial",
-                idx.iter()
-                    .map(|&i| trials[i].hmm_fluctuations as f64)
-                    .collect(),
-                idx.iter()
-                    .map(|&i| trials[i].max_projection_fluctuations as f64)
-                    .collect(),
+                of_trials(
+                    |t| t.hmm_fluctuations as f64,
+                    |t| t.max_projection_fluctuations as f64,
+                ),
                 1,
             ),
             (
                 "fluctuations per s, coarse",
-                idx.iter()
-                    .filter_map(|&i| per_s(inputs.phases[i].hmm_coarse, inputs.phases[i].coarse_s))
-                    .collect(),
-                idx.iter()
-                    .filter_map(|&i| per_s(inputs.phases[i].mp_coarse, inputs.phases[i].coarse_s))
-                    .collect(),
+                Box::new(|i| {
+                    (
+                        per_s(ph(i).hmm_coarse, ph(i).coarse_s),
+                        per_s(ph(i).mp_coarse, ph(i).coarse_s),
+                    )
+                }),
                 2,
             ),
             (
                 "fluctuations per s, fine",
-                idx.iter()
-                    .filter_map(|&i| per_s(inputs.phases[i].hmm_fine, inputs.phases[i].fine_s))
-                    .collect(),
-                idx.iter()
-                    .filter_map(|&i| per_s(inputs.phases[i].mp_fine, inputs.phases[i].fine_s))
-                    .collect(),
+                Box::new(|i| {
+                    (
+                        per_s(ph(i).hmm_fine, ph(i).fine_s),
+                        per_s(ph(i).mp_fine, ph(i).fine_s),
+                    )
+                }),
                 2,
             ),
             (
-                "accuracy",
-                idx.iter().map(|&i| trials[i].hmm_accuracy).collect(),
-                idx.iter()
-                    .map(|&i| trials[i].max_projection_accuracy)
-                    .collect(),
+                "coverage",
+                of_trials(|t| t.hmm_coverage, |t| t.max_projection_coverage),
                 3,
             ),
             (
-                "object accuracy",
-                idx.iter().map(|&i| trials[i].hmm_object_accuracy).collect(),
-                idx.iter()
-                    .map(|&i| trials[i].max_projection_object_accuracy)
-                    .collect(),
+                "accuracy (answered ticks)",
+                of_trials(|t| t.hmm_accuracy, |t| t.max_projection_accuracy),
                 3,
             ),
+            (
+                "object accuracy (answered ticks)",
+                of_trials(
+                    |t| t.hmm_object_accuracy,
+                    |t| t.max_projection_object_accuracy,
+                ),
+                3,
+            ),
+            (
+                "accuracy, second half",
+                of_trials(|t| t.hmm_late_accuracy, |t| t.max_projection_late_accuracy),
+                3,
+            ),
+            (
+                "time to stable (s, both stable)",
+                of_trials(
+                    |t| t.hmm_time_to_stable_s,
+                    |t| t.max_projection_time_to_stable_s,
+                ),
+                2,
+            ),
         ];
+        let rows = metrics.iter().map(|(name, pair, digits)| {
+            let (a, b): (Vec<f64>, Vec<f64>) = idx
+                .iter()
+                .filter_map(|&i| match pair(i) {
+                    (Some(a), Some(b)) => Some((a, b)),
+                    _ => None,
+                })
+                .unzip();
+            (*name, a, b, *digits)
+        });
         for (name, a, b, digits) in rows {
             if a.is_empty() {
                 continue;
@@ -301,9 +349,9 @@ fn per_s(changes: u64, s: f64) -> Option<f64> {
 fn table_header(w: &mut String, first: &str) {
     let _ = writeln!(
         w,
-        "| {first} | trials | success | time (s) | HMM fluct. | MP fluct. | HMM acc. | HMM obj. acc. | MP acc. | MP obj. acc. | clutches | objects knocked (total) |"
+        "| {first} | trials | success | time (s) | HMM fluct. | MP fluct. | HMM cov. | HMM acc. | HMM obj. acc. | MP cov. | MP acc. | MP obj. acc. | clutches | objects knocked (total) |"
     );
-    let cols = first.matches('|').count() + 12;
+    let cols = first.matches('|').count() + 14;
     let _ = writeln!(w, "|{}", "---|".repeat(cols));
 }
 
@@ -313,20 +361,28 @@ fn table_row(w: &mut String, label: &str, sel: &[&TrialRow]) {
     let ci = |f: fn(&TrialRow) -> f64, d| fmt_ci(&MeanInterval::of(&column(sel, f)), d);
     let _ = writeln!(
         w,
-        "| {label} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+        "| {label} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
         sel.len(),
         ok.len(),
         sel.len(),
         fmt_ci(&time, 1),
         ci(|t| t.hmm_fluctuations as f64, 0),
         ci(|t| t.max_projection_fluctuations as f64, 0),
-        fmt_num(mean(&column(sel, |t| t.hmm_accuracy)), 3),
-        fmt_num(mean(&column(sel, |t| t.hmm_object_accuracy)), 3),
-        fmt_num(mean(&column(sel, |t| t.max_projection_accuracy)), 3),
-        fmt_num(mean(&column(sel, |t| t.max_projection_object_accuracy)), 3),
+        present_mean(sel, |t| t.hmm_coverage),
+        present_mean(sel, |t| t.hmm_accuracy),
+        present_mean(sel, |t| t.hmm_object_accuracy),
+        present_mean(sel, |t| t.max_projection_coverage),
+        present_mean(sel, |t| t.max_projection_accuracy),
+        present_mean(sel, |t| t.max_projection_object_accuracy),
         fmt_num(mean(&column(sel, |t| t.clutches as f64)), 1),
         sel.iter().map(|t| t.objects_knocked).sum::<u32>(),
     );
+}
+
+/// The mean over the trials that have a value (NaN: none has), to three places.
+fn present_mean(sel: &[&TrialRow], f: fn(&TrialRow) -> f64) -> String {
+    let v: Vec<f64> = column(sel, f).into_iter().filter(|x| !x.is_nan()).collect();
+    fmt_num(mean(&v), 3)
 }
 
 fn findings(w: &mut String, inputs: &ReportInputs, targets: &[&str]) {

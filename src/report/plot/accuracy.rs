@@ -30,7 +30,7 @@ impl<'a> AccuracyFigure<'a> {
 
     pub(crate) fn notes(&self) -> Vec<String> {
         vec![format!(
-            "Each trial's accuracy per bin (fraction of its ticks in the bin whose answer is right; no answer counts as wrong), averaged over {} trials of every mode; T: the trial's completion time.",
+            "Each trial's accuracy per bin (fraction of its answered ticks in the bin whose answer is right; a tick without an answer is left out, and a bin without one leaves the trial out), averaged over {} trials of every mode; T: the trial's completion time.",
             self.curve.trials
         )]
     }

@@ -372,9 +372,9 @@ pub fn fluctuation_summary(results: &Results) -> Vec<FluctuationGroup> {
 // ---------------------------------------------------------------------------------------------
 // Figure 4: accuracy against normalised time.
 
-/// One trial's accuracy per normalised-time bin: the fraction of the bin's ticks whose answer
-/// is the true target (`target`) or on the true object (`object`); `None` for a bin without
-/// ticks. A tick without an answer counts as wrong, as in `trials.csv`.
+/// One trial's accuracy per normalised-time bin: the fraction of the bin's answered ticks whose
+/// answer is the true target or on the true object, as in `trials.csv`; `None` for a bin in
+/// which the recogniser never answered.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrialAccuracyBins {
     /// HMM, true target.
@@ -409,25 +409,36 @@ pub fn trial_accuracy_bins(trial: &TrialRow, ticks: &[TickRow], bins: usize) -> 
         ticks.last().map_or(0.0, |t| t.t_s)
     };
     let truth_object = object_of(&trial.target);
-    let mut n = vec![0u64; bins];
+    // Per bin and column: answered ticks and right ones (a tick without an answer is left out).
+    let mut n = vec![[0u64; 4]; bins];
     let mut hits = vec![[0u64; 4]; bins];
     for tick in ticks {
         let b = time_bin(tick.t_s, duration, bins);
-        n[b] += 1;
-        let h = &mut hits[b];
-        h[0] += u64::from(tick.hmm_target == trial.target);
-        h[1] +=
-            u64::from(!tick.hmm_target.is_empty() && object_of(&tick.hmm_target) == truth_object);
-        h[2] += u64::from(tick.max_projection_target == trial.target);
-        h[3] += u64::from(
-            !tick.max_projection_target.is_empty()
-                && object_of(&tick.max_projection_target) == truth_object,
-        );
+        for (k, answer) in [
+            &tick.hmm_target,
+            &tick.hmm_target,
+            &tick.max_projection_target,
+            &tick.max_projection_target,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if answer.is_empty() {
+                continue;
+            }
+            n[b][k] += 1;
+            let right = if k % 2 == 0 {
+                *answer == trial.target
+            } else {
+                object_of(answer) == truth_object
+            };
+            hits[b][k] += u64::from(right);
+        }
     }
     let column = |k: usize| -> Vec<Option<f64>> {
         n.iter()
             .zip(&hits)
-            .map(|(&n, h)| (n > 0).then(|| h[k] as f64 / n as f64))
+            .map(|(n, h)| (n[k] > 0).then(|| h[k] as f64 / n[k] as f64))
             .collect()
     };
     TrialAccuracyBins {
