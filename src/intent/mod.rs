@@ -5,7 +5,7 @@
 //! - [`hmm`]: the model ([`Hmm`]) with pluggable emissions ([`Categorical`], [`Exponential`],
 //!   [`TruncatedExponential`]), forward, forward-backward posteriors, Viterbi, the online
 //!   forward filter ([`OnlineForward`]) and online Viterbi ([`OnlineViterbi`]), and Baum-Welch
-//!   re-estimation of a categorical model ([`baum_welch`]).
+//!   re-estimation ([`baum_welch`]) of every emission model that implements [`Reestimate`].
 //! - [`features`]: reference vectors to every grasp, per-tick cosines and the feature maps.
 //! - [`recognizer`]: the [`Recognizer`] trait, [`HmmRecognizer`] and [`MaxProjection`].
 //! - [`train`]: closed-form and 1-D maximum-likelihood estimates (exponential and truncated
@@ -27,9 +27,9 @@ pub use error::IntentError;
 pub use features::{Cosines, FeatureConfig, FeatureExtractor, FeatureMap, Observation};
 pub use hmm::{
     baum_welch, fill_log_emissions, truncated_exponential_log_normaliser, BaumWelchConfig,
-    BaumWelchFit, Categorical, Emission, Evaluation, Exponential, Hmm, HmmError, Location, Memory,
-    ObservationError, OnlineForward, OnlineViterbi, PerDimension, TruncatedExponential,
-    ViterbiPath, ROW_SUM_TOLERANCE,
+    BaumWelchFit, Categorical, DimensionCounts, Emission, Evaluation, Exponential, Hmm, HmmError,
+    Location, Memory, ObservationError, OnlineForward, OnlineViterbi, PerDimension, Reestimate,
+    TruncatedExponential, ViterbiPath, ROW_SUM_TOLERANCE,
 };
 pub use kinds::{build_recognizers, RecognizerKind};
 pub use model::{ModelBank, ModelFile, ShapeModel, ShapeModelFile, MODEL_FORMAT_VERSION};

@@ -1,6 +1,10 @@
-//! Baum-Welch (EM) re-estimation of a categorical model from several sequences.
+//! Baum-Welch (EM) re-estimation of a model from several sequences, for any emission model
+//! that can be re-estimated ([`Reestimate`]).
 
-use super::{Categorical, Hmm, HmmError, Location};
+use std::borrow::Borrow;
+
+use super::reestimate::normalised_rows;
+use super::{Categorical, Hmm, HmmError, Location, Reestimate};
 
 /// Settings of [`baum_welch`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -14,7 +18,7 @@ pub struct BaumWelchConfig {
     pub update_startprob: bool,
     /// Re-estimate the transition matrix.
     pub update_transmat: bool,
-    /// Re-estimate the emission matrix.
+    /// Re-estimate the emission parameters (the emission matrix, or the rates).
     pub update_emissionprob: bool,
 }
 
@@ -32,9 +36,9 @@ impl Default for BaumWelchConfig {
 
 /// The result of [`baum_welch`].
 #[derive(Debug, Clone, PartialEq)]
-pub struct BaumWelchFit {
+pub struct BaumWelchFit<E = Categorical> {
     /// The model after the last M-step.
-    pub model: Hmm<Categorical>,
+    pub model: Hmm<E>,
     /// `history[i]` is the total log-likelihood of all sequences under the parameters after `i`
     /// M-steps (hmmlearn's `monitor_.history`): `history[0]` belongs to the starting model, and
     /// the final model's log-likelihood is not in it.
@@ -43,23 +47,24 @@ pub struct BaumWelchFit {
     pub converged: bool,
 }
 
-struct Counts {
+struct Counts<C> {
     start: Vec<f64>,
     trans: Vec<f64>,
-    emis: Vec<f64>,
+    emission: C,
 }
 
 /// One E-step: expected counts and the total log-likelihood.
-fn e_step<S: AsRef<[usize]>>(
-    model: &Hmm<Categorical>,
-    sequences: &[S],
-) -> Result<(Counts, f64), HmmError> {
+fn e_step<E, O, S>(model: &Hmm<E>, sequences: &[S]) -> Result<(Counts<E::Counts>, f64), HmmError>
+where
+    E: Reestimate,
+    O: Borrow<E::Obs>,
+    S: AsRef<[O]>,
+{
     let k = model.n_states;
-    let m = model.emission.n_symbols;
     let mut counts = Counts {
         start: vec![0.0; k],
         trans: vec![0.0; k * k],
-        emis: vec![0.0; k * m],
+        emission: model.emission.zero_counts(),
     };
     let mut total = 0.0;
     for (index, seq) in sequences.iter().enumerate() {
@@ -76,10 +81,10 @@ fn e_step<S: AsRef<[usize]>>(
         if let Some(g0) = gamma.first() {
             counts.start.iter_mut().zip(g0).for_each(|(c, g)| *c += g);
         }
-        for (&symbol, g) in seq.iter().zip(&gamma) {
-            for (i, gi) in g.iter().enumerate() {
-                counts.emis[i * m + symbol] += gi;
-            }
+        for (obs, g) in seq.iter().zip(&gamma) {
+            model
+                .emission
+                .accumulate(&mut counts.emission, obs.borrow(), g);
         }
         // xi_t(i, j) = alpha^_t(i) A(i, j) b_{t+1}(j) beta^_{t+1}(j) / c_{t+1}
         for t in 0..table.len().saturating_sub(1) {
@@ -101,38 +106,32 @@ fn e_step<S: AsRef<[usize]>>(
     Ok((counts, total))
 }
 
-/// Normalises each row of `counts`; a row with no counts keeps the old row.
-fn normalised_rows(counts: &[f64], old: &[f64], cols: usize) -> Vec<Vec<f64>> {
-    counts
-        .chunks(cols)
-        .zip(old.chunks(cols))
-        .map(|(c, o)| {
-            let sum: f64 = c.iter().sum();
-            if sum > 0.0 && sum.is_finite() {
-                c.iter().map(|x| x / sum).collect()
-            } else {
-                o.to_vec()
-            }
-        })
-        .collect()
-}
-
-/// Baum-Welch (EM) re-estimation of a categorical HMM's initial distribution, transition matrix
-/// and emission matrix from several sequences, trained jointly (plain maximum likelihood, no
-/// priors), as hmmlearn's `CategoricalHMM.fit` with `init_params=""`:
+/// Baum-Welch (EM) re-estimation of an HMM's initial distribution, transition matrix and
+/// emission parameters from several sequences, trained jointly (plain maximum likelihood, no
+/// priors), as hmmlearn's `fit` with `init_params=""`:
 /// - startprob: the sum over sequences of `gamma_0`, normalised;
 /// - transmat: the sum over sequences and `t` of `xi_t`, normalised per row (a length-1 sequence
 ///   adds nothing);
-/// - emissionprob: the sum of `gamma_t(s)` over the `t` where `x_t = k`, normalised per row.
+/// - emissions: [`Reestimate`] from the posteriors `gamma_t` (a categorical emission matrix:
+///   the sum of `gamma_t(s)` over the `t` where `x_t = k`, normalised per row; exponential and
+///   truncated-exponential rates: the posterior-weighted rate MLE per state and dimension, over
+///   the ticks where that dimension is present).
 ///
 /// A row with no expected counts (a state never visited, or never left) keeps its old values;
 /// zero probabilities stay zero. Each iteration is an E-step (whose total log-likelihood is
-/// appended to the history) followed by an M-step; see [`BaumWelchFit::history`].
-pub fn baum_welch<S: AsRef<[usize]>>(
-    start: &Hmm<Categorical>,
+/// appended to the history) followed by an M-step, and EM stops after the iteration whose
+/// log-likelihood gained less than `tol` on the one before, or after `max_iter` iterations (the
+/// M-step of the last iteration is always made, as in hmmlearn); see [`BaumWelchFit::history`].
+pub fn baum_welch<E, O, S>(
+    start: &Hmm<E>,
     sequences: &[S],
     config: &BaumWelchConfig,
-) -> Result<BaumWelchFit, HmmError> {
+) -> Result<BaumWelchFit<E>, HmmError>
+where
+    E: Reestimate + Clone,
+    O: Borrow<E::Obs>,
+    S: AsRef<[O]>,
+{
     if config.tol.is_nan() {
         return Err(HmmError::InvalidParameter {
             at: Location::field("tol"),
@@ -144,7 +143,6 @@ pub fn baum_welch<S: AsRef<[usize]>>(
         return Err(HmmError::NoSequences);
     }
     let k = start.n_states;
-    let m = start.emission.n_symbols;
     let mut model = start.clone();
     let mut history = Vec::with_capacity(config.max_iter);
     let mut converged = false;
@@ -163,7 +161,7 @@ pub fn baum_welch<S: AsRef<[usize]>>(
             model.transmat()
         };
         let emission = if config.update_emissionprob {
-            Categorical::new(&normalised_rows(&counts.emis, &model.emission.prob, m))?
+            model.emission.reestimate(&counts.emission)?
         } else {
             model.emission.clone()
         };

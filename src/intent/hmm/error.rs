@@ -187,4 +187,14 @@ pub enum HmmError {
     /// Training was given no sequences.
     #[error("no training sequences")]
     NoSequences,
+    /// Re-estimation found no finite maximum-likelihood value for a parameter.
+    #[error("`{at}` has no maximum-likelihood value: the weighted mean of its values is {mean}, {reason}")]
+    NoMaximum {
+        /// The parameter.
+        at: Location,
+        /// The posterior-weighted mean of the values it is fitted to.
+        mean: f64,
+        /// Why no finite value fits.
+        reason: &'static str,
+    },
 }

@@ -10,7 +10,9 @@
 //! - [`OnlineForward`]: the forward filter, one observation at a time, with optional forgetting
 //!   or a sliding window;
 //! - [`OnlineViterbi`]: the current best end state, one observation at a time;
-//! - [`baum_welch`]: EM re-estimation of a [`Categorical`] model from several sequences.
+//! - [`baum_welch`]: EM re-estimation of a model from several sequences, for every emission
+//!   model that implements [`Reestimate`] ([`Categorical`], [`Exponential`],
+//!   [`TruncatedExponential`]).
 //!
 //! # Numerics
 //! Every probability is handled as its natural logarithm. The forward recursion keeps the
@@ -31,6 +33,7 @@
 //! Per-dimension emission models ([`PerDimension`]: [`Exponential`],
 //! [`TruncatedExponential`]) read a NaN value as a missing dimension: it contributes `ln 1 = 0`
 //! to every state's log-likelihood that tick, exactly as if the dimension were not in the
+//! model, and nothing to that dimension's rate in a Baum-Welch update.
 //!
 //! # Files
 //! - `error.rs`: [`HmmError`], [`ObservationError`] and [`Location`];
@@ -43,6 +46,7 @@
 //! - `forward_backward.rs`: the batch forward and backward algorithms;
 //! - `viterbi.rs`: the batch Viterbi algorithm;
 //! - `online.rs`: [`OnlineForward`] with its [`Memory`], and [`OnlineViterbi`];
+//! - `reestimate.rs`: [`Reestimate`], the emission models' M-steps;
 //! - `baum_welch.rs`: [`baum_welch`].
 
 mod baum_welch;
@@ -55,6 +59,7 @@ mod model;
 mod online;
 mod params;
 mod recursion;
+mod reestimate;
 mod truncated_exponential;
 mod viterbi;
 
@@ -67,5 +72,6 @@ pub use forward_backward::Evaluation;
 pub use model::Hmm;
 pub use online::{Memory, OnlineForward, OnlineViterbi};
 pub use params::ROW_SUM_TOLERANCE;
+pub use reestimate::{DimensionCounts, Reestimate};
 pub use truncated_exponential::{truncated_exponential_log_normaliser, TruncatedExponential};
 pub use viterbi::ViterbiPath;
