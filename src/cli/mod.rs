@@ -53,7 +53,8 @@ enum Command {
     /// Kinematics of a serial arm: forward kinematics, Jacobians, the arm's URDF.
     #[command(subcommand)]
     Kin(kin::KinCommand),
-    /// Hidden Markov models: evaluate a model on sequences (forward, Viterbi, posteriors).
+    /// Hidden Markov models: evaluate a model on sequences (forward, Viterbi, posteriors), or
+    /// fit one to them by Baum-Welch.
     #[command(subcommand)]
     Hmm(hmm::HmmCommand),
     /// Recorded master-motion streams: inspect one, or convert it to the native pose CSV.
