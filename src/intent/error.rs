@@ -128,6 +128,15 @@ pub enum IntentError {
         #[source]
         error: TrainError,
     },
+    /// Baum-Welch refinement of a shape model failed.
+    #[error("{class} model, Baum-Welch from the label-based model: {error}")]
+    Refine {
+        /// The shape class.
+        class: &'static str,
+        /// What went wrong.
+        #[source]
+        error: HmmError,
+    },
     /// A training parameter is invalid.
     #[error("{class} model: {error}")]
     TrainParameter {

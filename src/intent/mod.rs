@@ -9,7 +9,8 @@
 //! - [`features`]: reference vectors to every grasp, per-tick cosines and the feature maps.
 //! - [`recognizer`]: the [`Recognizer`] trait, [`HmmRecognizer`] and [`MaxProjection`].
 //! - [`train`]: closed-form and 1-D maximum-likelihood estimates (exponential and truncated
-//!   exponential rates, the self-transition probability) and [`train_shape_model`].
+//!   exponential rates, the self-transition probability), [`train_shape_model`] from labels
+//!   and [`refine_shape_model`] by Baum-Welch.
 //! - [`model`]: model files ([`ModelBank`]).
 //!
 //! Nothing here reads files or knows of physics: callers parse their inputs and hand over
@@ -38,8 +39,9 @@ pub use recognizer::{
     TargetIndex,
 };
 pub use train::{
-    exponential_rate_mle, self_transition_mle, sticky_transmat, train_shape_model,
-    truncated_exponential_mean, truncated_exponential_rate_for_mean,
-    truncated_exponential_rate_mle, truncated_exponential_variance, Demonstration, SelfTransition,
-    SelfTransitionFit, TrainError,
+    decoded_as_own, exponential_rate_mle, keeps_grasps, nearest_states, refine_shape_model,
+    self_transition_mle, sticky_transmat, train_shape_model, truncated_exponential_mean,
+    truncated_exponential_rate_for_mean, truncated_exponential_rate_mle,
+    truncated_exponential_variance, Demonstration, RefineReport, RefineStop, SelfTransition,
+    SelfTransitionFit, ShapeFit, TrainError,
 };

@@ -23,7 +23,10 @@
 //! `[0, upper]` of the feature map. The feature map and its noise thresholds are one setting
 //! for the whole file, not per class: the recogniser compares objects of different classes,
 //! which is only meaningful on the same features. `provenance` is free-form: what the models
-//! were trained on. Unknown keys are errors.
+//! were trained on; a model refined by Baum-Welch records it there as `"fit": {"method":
+//! "baum-welch", "shapes": {class: {"iterations", "stopped_by_tol", "log_likelihoods"}}}`, and
+//! a file without `fit` was fitted from labels ([`ModelBank::fit_method`]). Unknown keys are
+//! errors.
 
 use std::collections::BTreeMap;
 
@@ -87,6 +90,16 @@ impl ShapeModel {
         };
         let emission = TruncatedExponential::new(rates, map.upper()).map_err(model)?;
         let hmm = Hmm::new(startprob, transmat, emission).map_err(model)?;
+        Self::from_hmm(class, grasps, hmm)
+    }
+
+    /// A model from its grasp names and an HMM over the `2 K` features (as
+    /// [`ShapeModel::new`] checks them).
+    pub fn from_hmm(
+        class: ShapeClass,
+        grasps: Vec<String>,
+        hmm: Hmm<TruncatedExponential>,
+    ) -> Result<Self, IntentError> {
         let k = hmm.n_states();
         if grasps.len() != k {
             return Err(IntentError::GraspCount {
@@ -95,13 +108,17 @@ impl ShapeModel {
                 got: grasps.len(),
             });
         }
-        if hmm.emission().rates().first().map_or(0, Vec::len) != 2 * k {
-            return Err(model(super::HmmError::WrongLength {
-                at: super::Location::field("rates").child(0),
-                what: "entries (2 per grasp)",
-                expected: 2 * k,
-                got: hmm.emission().rates().first().map_or(0, Vec::len),
-            }));
+        let dims = hmm.emission().rates().first().map_or(0, Vec::len);
+        if dims != 2 * k {
+            return Err(IntentError::Model {
+                class: class.name(),
+                error: super::HmmError::WrongLength {
+                    at: super::Location::field("rates").child(0),
+                    what: "entries (2 per grasp)",
+                    expected: 2 * k,
+                    got: dims,
+                },
+            });
         }
         Ok(Self { grasps, hmm })
     }
@@ -261,6 +278,17 @@ impl ModelBank {
     /// What the models were trained on.
     pub fn provenance(&self) -> &serde_json::Value {
         &self.provenance
+    }
+
+    /// Which fit made the models: the provenance's `fit.method` (`baum-welch`), or `labels`
+    /// for a file that records no fit (every file from before Baum-Welch training, and every
+    /// label fit since, which keeps label-trained files what their command makes).
+    pub fn fit_method(&self) -> &str {
+        self.provenance
+            .get("fit")
+            .and_then(|f| f.get("method"))
+            .and_then(serde_json::Value::as_str)
+            .unwrap_or("labels")
     }
 
     /// Checks that every object of the scene has a model of its shape class whose grasp names

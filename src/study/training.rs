@@ -13,8 +13,8 @@ use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use crate::intent::{
-    train_shape_model, Demonstration, FeatureConfig, FeatureExtractor, IntentError, ModelBank,
-    Observation, SelfTransition,
+    refine_shape_model, train_shape_model, Demonstration, FeatureConfig, FeatureExtractor,
+    IntentError, ModelBank, Observation, SelfTransition, ShapeFit,
 };
 use crate::kinematics::{orientation_error_rad, position_error_m, Chain};
 use crate::operator::{
@@ -35,8 +35,14 @@ pub struct TrainingSettings {
     pub timeout_s: f64,
     /// A demonstration with fewer ticks of motion above the noise thresholds is dropped.
     pub min_informative_ticks: usize,
-    /// Where the HMMs' self-transition probability comes from.
+    /// Where the HMMs' self-transition probability comes from (the label fit, and the start of
+    /// a Baum-Welch fit).
     pub self_transition: SelfTransition,
+    /// How the shape models are fitted: from the labels (the default), or refined from there by
+    /// Baum-Welch. Written only when it is not the default, so label-trained model files are
+    /// the same bytes as before this setting existed.
+    #[serde(skip_serializing_if = "ShapeFit::is_labels")]
+    pub fit: ShapeFit,
     /// The seed.
     pub seed: u64,
 }
@@ -49,6 +55,7 @@ impl Default for TrainingSettings {
             timeout_s: 30.0,
             min_informative_ticks: 100,
             self_transition: SelfTransition::default(),
+            fit: ShapeFit::Labels,
             seed: 2013,
         }
     }
@@ -92,7 +99,13 @@ pub struct TrainingReport {
     pub ticks: usize,
 }
 
-/// Makes the demonstrations and fits one HMM per shape class of `scene`.
+/// The demonstrations of every shape class, with each one's grasp.
+pub type Demonstrations = BTreeMap<ShapeClass, Vec<Demonstration>>;
+
+/// Makes the demonstrations and fits one HMM per shape class of `scene`: from the labels, then,
+/// with [`ShapeFit::BaumWelch`], refined by Baum-Welch without them. The model's provenance
+/// records the scene, the subject, the settings, the report and, for Baum-Welch, each class's
+/// iterations and log-likelihoods under `fit`.
 pub fn train_bank(
     scene: &Scene,
     chain: &Chain,
@@ -101,6 +114,53 @@ pub fn train_bank(
     features: FeatureConfig,
     settings: &TrainingSettings,
 ) -> Result<(ModelBank, TrainingReport), TrainingError> {
+    let (demos, report) = demonstrations(scene, chain, subject, teleop, features, settings)?;
+    let mut shapes = BTreeMap::new();
+    let mut fits = serde_json::Map::new();
+    for (class, list) in &demos {
+        let Some(first) = scene.objects.iter().find(|o| o.shape.class() == *class) else {
+            continue;
+        };
+        let grasps: Vec<String> = first.grasps.iter().map(|g| g.name.clone()).collect();
+        let model =
+            train_shape_model(*class, grasps, list, features.map, settings.self_transition)?;
+        let model = match settings.fit {
+            ShapeFit::Labels => model,
+            ShapeFit::BaumWelch { max_iter, tol } => {
+                let (refined, fit) = refine_shape_model(*class, &model, list, max_iter, tol)?;
+                fits.insert(class.name().into(), serde_json::json!(fit));
+                refined
+            }
+        };
+        shapes.insert(*class, model);
+    }
+    let mut provenance = serde_json::json!({
+        "trained_on": "synthetic-operator demonstrations on the kinematic arm",
+        "scene": scene.name,
+        "subject": subject.id,
+        "settings": settings,
+        "report": report,
+    });
+    if !settings.fit.is_labels() {
+        provenance["fit"] = serde_json::json!({
+            "method": settings.fit.name(),
+            "shapes": fits,
+        });
+    }
+    Ok((ModelBank::new(features, shapes, provenance)?, report))
+}
+
+/// The demonstrations [`train_bank`] fits: for every target of `scene`, `settings.repetitions`
+/// runs of the subject from a jittered home pose, each kept if it has at least
+/// `settings.min_informative_ticks` ticks with a feature present.
+pub fn demonstrations(
+    scene: &Scene,
+    chain: &Chain,
+    subject: &SubjectProfile,
+    teleop: &TeleopConfig,
+    features: FeatureConfig,
+    settings: &TrainingSettings,
+) -> Result<(Demonstrations, TrainingReport), TrainingError> {
     let targets = scene.targets();
     let extractor = FeatureExtractor::new(features, &targets)?;
     let mapping =
@@ -108,7 +168,7 @@ pub fn train_bank(
     let dt = teleop.omni.increment_period_s;
     let max_ticks = (settings.timeout_s / dt).ceil() as usize;
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
-    let mut demos: BTreeMap<ShapeClass, Vec<Demonstration>> = BTreeMap::new();
+    let mut demos = Demonstrations::new();
     let mut report = TrainingReport::default();
     let mut observation = Observation::missing(targets.len());
     let mut obs = Vec::new();
@@ -190,23 +250,5 @@ pub fn train_bank(
             });
         }
     }
-    let mut shapes = BTreeMap::new();
-    for (class, list) in &demos {
-        let Some(first) = scene.objects.iter().find(|o| o.shape.class() == *class) else {
-            continue;
-        };
-        let grasps: Vec<String> = first.grasps.iter().map(|g| g.name.clone()).collect();
-        shapes.insert(
-            *class,
-            train_shape_model(*class, grasps, list, features.map, settings.self_transition)?,
-        );
-    }
-    let provenance = serde_json::json!({
-        "trained_on": "synthetic-operator demonstrations on the kinematic arm",
-        "scene": scene.name,
-        "subject": subject.id,
-        "settings": settings,
-        "report": report,
-    });
-    Ok((ModelBank::new(features, shapes, provenance)?, report))
+    Ok((demos, report))
 }

@@ -3,18 +3,42 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::Context;
+use anyhow::{bail, Context};
 use clap::Args;
+use intent_teleop::intent::{ModelBank, ShapeFit};
 use serde_json::json;
 
 use super::super::output::write_atomic;
 use super::super::scene::load as load_scene;
 use super::*;
 
+const TRAIN_HELP: &str = "\
+Fits: `labels` (the default) estimates each state's rates from the demonstrations of its grasp
+(maximum likelihood) with the self-transition 0.95; `baum-welch` starts there and refines the
+start probabilities, transitions and rates by Baum-Welch on the same demonstrations without
+their labels, for at most --fit-iterations iterations, stopping after one that gains less than
+--fit-tol in total log-likelihood, or before an update that would cost a state its grasp (the
+state nearer another grasp's label-based rates than its own, or fewer demonstrations decoded as
+their own grasp than by the label fit). The model file's provenance records a Baum-Welch fit
+under `fit` (each shape's iterations, why it stopped, the log-likelihoods); a file without it
+was fitted from labels.
+
+Examples:
+  intent-teleop train --scene scenes/default.toml --subject subjects/s1-skilled.toml \\
+    --out results/models/default.json
+  intent-teleop train --out /tmp/bw-model.json --fit baum-welch";
+
+/// How the shape models are fitted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FitArg {
+    /// Rates from the labelled demonstrations, the self-transition fixed.
+    Labels,
+    /// The label fit refined by Baum-Welch on the demonstrations without their labels.
+    BaumWelch,
+}
+
 #[derive(Debug, Args)]
-#[command(
-    after_help = "Example:\n  intent-teleop train --scene scenes/default.toml --subject subjects/s1-skilled.toml \\\n    --out results/models/default.json"
-)]
+#[command(after_help = TRAIN_HELP)]
 pub struct TrainArgs {
     /// The scene whose objects and grasps are demonstrated.
     #[arg(long, default_value = "scenes/default.toml")]
@@ -31,18 +55,48 @@ pub struct TrainArgs {
     /// Seed of the start poses and the demonstrator.
     #[arg(long, default_value_t = 2013, allow_negative_numbers = true)]
     seed: u64,
+    /// How the shape models are fitted.
+    #[arg(long, value_enum, default_value_t = FitArg::Labels)]
+    fit: FitArg,
+    /// Baum-Welch: the largest number of iterations (at least 1).
+    #[arg(long, default_value_t = 100, allow_negative_numbers = true)]
+    fit_iterations: usize,
+    /// Baum-Welch: stop after an iteration that gains less than this in total log-likelihood
+    /// (0 or more).
+    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
+    fit_tol: f64,
 }
 
 pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
+    let fit = shape_fit(&args)?;
     let summary = train_model(
         &args.scene,
         &args.subject,
         &args.out,
         args.repetitions,
         args.seed,
+        fit,
     )?;
     println!("{summary}");
     Ok(ExitCode::SUCCESS)
+}
+
+/// The fit the flags ask for; the Baum-Welch settings are checked even when unused, so a bad
+/// value is never silently ignored.
+fn shape_fit(args: &TrainArgs) -> anyhow::Result<ShapeFit> {
+    if args.fit_iterations == 0 {
+        bail!("--fit-iterations 0: expected at least 1 iteration");
+    }
+    if args.fit_tol.is_nan() || args.fit_tol < 0.0 {
+        bail!("--fit-tol {}: expected a number, 0 or more", args.fit_tol);
+    }
+    Ok(match args.fit {
+        FitArg::Labels => ShapeFit::Labels,
+        FitArg::BaumWelch => ShapeFit::BaumWelch {
+            max_iter: args.fit_iterations,
+            tol: args.fit_tol,
+        },
+    })
 }
 
 /// Trains a model and writes it; returns a one-line summary.
@@ -52,6 +106,7 @@ pub fn train_model(
     out: &Path,
     repetitions: usize,
     seed: u64,
+    fit: ShapeFit,
 ) -> anyhow::Result<String> {
     use intent_teleop::study::training::{train_bank, TrainingSettings};
     let scene = load_scene(scene_path)?;
@@ -59,6 +114,7 @@ pub fn train_model(
     let settings = TrainingSettings {
         repetitions,
         seed,
+        fit,
         ..TrainingSettings::default()
     };
     let (bank, report) = train_bank(
@@ -79,10 +135,16 @@ pub fn train_model(
     let mut file = bank.to_file();
     // Say how it was made: the command that makes it again.
     if let serde_json::Value::Object(map) = &mut file.provenance {
+        let fit_flags = match fit {
+            ShapeFit::Labels => String::new(),
+            ShapeFit::BaumWelch { max_iter, tol } => {
+                format!(" --fit baum-welch --fit-iterations {max_iter} --fit-tol {tol}")
+            }
+        };
         map.insert(
             "command".into(),
             json!(format!(
-                "intent-teleop train --scene {} --subject {} --out {} --repetitions {repetitions} --seed {seed}",
+                "intent-teleop train --scene {} --subject {} --out {} --repetitions {repetitions} --seed {seed}{fit_flags}",
                 scene_path.display(),
                 subject_path.display(),
                 out.display()
@@ -95,12 +157,40 @@ pub fn train_model(
         Ok(())
     })?;
     Ok(format!(
-        "trained {} shape models on {} of {} demonstrations ({} reached the preshape in time; {} ticks); model: {}",
+        "trained {} shape models ({}) on {} of {} demonstrations ({} reached the preshape in time; {} ticks); model: {}",
         bank.classes().len(),
+        fit_summary(&bank),
         report.used,
         report.attempted,
         report.reached,
         report.ticks,
         out.display()
     ))
+}
+
+/// `fitted from labels`, or `Baum-Welch: box 12 iterations (stopped by tol), ...`.
+fn fit_summary(bank: &ModelBank) -> String {
+    let Some(shapes) = bank
+        .provenance()
+        .get("fit")
+        .and_then(|f| f.get("shapes"))
+        .and_then(serde_json::Value::as_object)
+    else {
+        return "fitted from labels".into();
+    };
+    let each: Vec<String> = shapes
+        .iter()
+        .map(|(class, r)| {
+            let n = r
+                .get("iterations")
+                .and_then(serde_json::Value::as_u64)
+                .unwrap_or(0);
+            let how = r
+                .get("stopped_by")
+                .and_then(serde_json::Value::as_str)
+                .unwrap_or("?");
+            format!("{class} {n} iterations (stopped by {how})")
+        })
+        .collect();
+    format!("Baum-Welch: {}", each.join(", "))
 }
