@@ -5,11 +5,12 @@
 //! - [`hmm`]: the model ([`Hmm`]) with pluggable emissions ([`Categorical`], [`Exponential`],
 //!   [`TruncatedExponential`]), forward, forward-backward posteriors, Viterbi, the online
 //!   forward filter ([`OnlineForward`]) and online Viterbi ([`OnlineViterbi`]), and Baum-Welch
-//!   re-estimation of a categorical model ([`baum_welch`]).
+//!   re-estimation ([`baum_welch`]) of every emission model that implements [`Reestimate`].
 //! - [`features`]: reference vectors to every grasp, per-tick cosines and the feature maps.
 //! - [`recognizer`]: the [`Recognizer`] trait, [`HmmRecognizer`] and [`MaxProjection`].
 //! - [`train`]: closed-form and 1-D maximum-likelihood estimates (exponential and truncated
-//!   exponential rates, the self-transition probability) and [`train_shape_model`].
+//!   exponential rates, the self-transition probability), [`train_shape_model`] from labels
+//!   and [`refine_shape_model`] by Baum-Welch.
 //! - [`model`]: model files ([`ModelBank`]).
 //!
 //! Nothing here reads files or knows of physics: callers parse their inputs and hand over
@@ -27,9 +28,9 @@ pub use error::IntentError;
 pub use features::{Cosines, FeatureConfig, FeatureExtractor, FeatureMap, Observation};
 pub use hmm::{
     baum_welch, fill_log_emissions, truncated_exponential_log_normaliser, BaumWelchConfig,
-    BaumWelchFit, Categorical, Emission, Evaluation, Exponential, Hmm, HmmError, Location, Memory,
-    ObservationError, OnlineForward, OnlineViterbi, PerDimension, TruncatedExponential,
-    ViterbiPath, ROW_SUM_TOLERANCE,
+    BaumWelchFit, Categorical, DimensionCounts, Emission, Evaluation, Exponential, Hmm, HmmError,
+    Location, Memory, ObservationError, OnlineForward, OnlineViterbi, PerDimension, Reestimate,
+    TruncatedExponential, ViterbiPath, ROW_SUM_TOLERANCE,
 };
 pub use kinds::{build_recognizers, RecognizerKind, RecognizerSettings};
 pub use model::{ModelBank, ModelFile, ShapeModel, ShapeModelFile, MODEL_FORMAT_VERSION};
@@ -38,8 +39,9 @@ pub use recognizer::{
     TargetIndex,
 };
 pub use train::{
-    exponential_rate_mle, self_transition_mle, sticky_transmat, train_shape_model,
-    truncated_exponential_mean, truncated_exponential_rate_for_mean,
-    truncated_exponential_rate_mle, truncated_exponential_variance, Demonstration, SelfTransition,
-    SelfTransitionFit, TrainError,
+    decoded_as_own, exponential_rate_mle, keeps_grasps, nearest_states, refine_shape_model,
+    self_transition_mle, sticky_transmat, train_shape_model, truncated_exponential_mean,
+    truncated_exponential_rate_for_mean, truncated_exponential_rate_mle,
+    truncated_exponential_variance, Demonstration, RefineReport, RefineStop, SelfTransition,
+    SelfTransitionFit, ShapeFit, TrainError,
 };
