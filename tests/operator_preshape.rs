@@ -209,4 +209,3 @@ fn a_frozen_arm_is_noticed_and_worked_around() {
         "{recoveries:?} against at least {fewest} with the arm locked"
     );
 }
-

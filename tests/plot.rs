@@ -176,7 +176,11 @@ fn accuracy_curve_bins_equal_a_hand_computation() {
     // object in bins 2-3, right in bin 4.
     let hmm: Vec<f64> = curve.hmm.iter().map(|m| m.mean).collect();
     assert_eq!(hmm, vec![0.0, 0.0, 0.5, 0.5, 1.0]);
-    assert_eq!(curve.hmm[0], MeanInterval::of(&[0.0; 4]), "bin 0: the four even trials");
+    assert_eq!(
+        curve.hmm[0],
+        MeanInterval::of(&[0.0; 4]),
+        "bin 0: the four even trials"
+    );
     // Bin 2 holds four ones and four zeros: s = sqrt(2/7), t(0.975, 7) = 2.364624.
     let half = 2.364624 * (2.0f64 / 7.0).sqrt() / 8f64.sqrt();
     assert!(
