@@ -93,7 +93,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<ExitCode> {
             avg(|t| t.max_projection_accuracy),
         )?;
     }
-    writeln!(out, "\n(mean time over successful trials; fluctuations = changes of the recognised target per trial; accuracy = fraction of ticks on the true target)")?;
+    writeln!(out, "\n(mean time over successful trials; fluctuations = changes of the recognised target per trial; accuracy = fraction of the answered ticks on the true target)")?;
     drop(out);
     let (figures, report) = figures_and_report(&results, true)?;
     let mut out = std::io::stdout().lock();

@@ -30,9 +30,10 @@
 //!   ([`super::OnlineForward::update_weighted_log_emissions`]). One weight per tick, the same
 //!   for every object, so their scores stay comparable.
 //!
-//! With the self-transition of 0.999 of the trained models, these took the HMM's final answer
-//! from 21% to 80% right and its changes of answer from 34% to 11% of maximum projection's
-//! (median per trial) on the quality study's successful skilled unassisted trials.
+//! With the self-transition of 0.999 of the trained models and the 0.99 forgetting, these took
+//! the HMM's final answer from 21% to 71% right and its changes of answer from 34% to 10% of
+//! maximum projection's (median per trial) on the quality study's successful skilled
+//! unassisted and oracle trials.
 //!
 //! **Fairness between objects.** Log-likelihoods of objects with different numbers of grasps
 //! are not comparable as they stand: a cylinder with four grasps scores eight feature

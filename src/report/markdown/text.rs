@@ -98,9 +98,11 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
     };
     let _ = writeln!(
         w,
-        "| HMM recogniser (`[recognizer.hmm]`) | memory: {memory}; confidence {}; {} informative ticks before acting; fairness `{}` |",
+        "| HMM recogniser (`[recognizer.hmm]`) | memory: {memory}; confidence {}; {} informative ticks before acting; a tick counts whole from {} mm or {} degrees of motion; fairness `{}` |",
         hmm.confidence,
         hmm.min_informative_ticks,
+        hmm.full_evidence_mm,
+        hmm.full_evidence_deg,
         serde_json::to_value(hmm.fairness)
             .ok()
             .and_then(|v| v.as_str().map(str::to_string))
