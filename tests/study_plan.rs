@@ -17,6 +17,14 @@ modes = ["unassisted", "max-projection", "hmm", "oracle"]
 repetitions = 2
 "#;
 
+fn scene_names() -> Vec<String> {
+    vec!["default".into()]
+}
+
+fn subject_ids() -> Vec<String> {
+    vec!["a".into(), "b".into()]
+}
+
 fn targets() -> Vec<Vec<String>> {
     vec![["C1/top", "C1/side0", "P2/front", "B1/side"]
         .iter()
@@ -27,13 +35,16 @@ fn targets() -> Vec<Vec<String>> {
 #[test]
 fn plan_crosses_everything_with_stable_ids_and_seeds() {
     let study = Study::from_toml_str(STUDY).unwrap();
-    let plan = study.plan(&targets()).unwrap();
+    let plan = study
+        .plan(&targets(), &scene_names(), &subject_ids())
+        .unwrap();
     assert_eq!(plan.len(), 2 * 3 * 4 * 2);
-    let subjects = ["../subjects/a.toml", "../subjects/b.toml"];
+    // The seeds come from the scene's name and the subject's id, not the paths to their files.
+    let subjects = ["a", "b"];
     for (i, t) in plan.iter().enumerate() {
         assert_eq!(t.id, i as u64);
         let person = Person {
-            scene: "../scenes/default.toml",
+            scene: "default",
             subject: subjects[t.subject],
             target: &t.target,
             repetition: t.repetition,
@@ -71,7 +82,37 @@ fn plan_crosses_everything_with_stable_ids_and_seeds() {
     let all =
         Study::from_toml_str(&STUDY.replace(r#"["C1/top", "P2/front", "B1/side"]"#, "\"all\""))
             .unwrap();
-    assert_eq!(all.plan(&targets()).unwrap().len(), 2 * 4 * 4 * 2);
+    assert_eq!(
+        all.plan(&targets(), &scene_names(), &subject_ids())
+            .unwrap()
+            .len(),
+        2 * 4 * 4 * 2
+    );
+}
+
+#[test]
+fn moving_the_files_keeps_the_seeds() {
+    let here = Study::from_toml_str(STUDY).unwrap();
+    let moved = Study::from_toml_str(&STUDY.replace("../", "../../elsewhere/")).unwrap();
+    let seeds = |s: &Study| -> Vec<u64> {
+        s.plan(&targets(), &scene_names(), &subject_ids())
+            .unwrap()
+            .iter()
+            .map(|t| t.seed)
+            .collect()
+    };
+    assert_eq!(seeds(&here), seeds(&moved));
+    // Another subject id is another person.
+    let other = here
+        .plan(&targets(), &scene_names(), &["a".into(), "c".into()])
+        .unwrap();
+    let same = here
+        .plan(&targets(), &scene_names(), &subject_ids())
+        .unwrap();
+    assert!(other
+        .iter()
+        .zip(&same)
+        .all(|(o, s)| (o.seed == s.seed) == (o.subject == 0)));
 }
 
 #[test]
@@ -112,7 +153,9 @@ fn seeds_depend_on_the_study_seed_and_the_person_only() {
 #[test]
 fn shards_partition_the_plan() {
     let study = Study::from_toml_str(STUDY).unwrap();
-    let plan = study.plan(&targets()).unwrap();
+    let plan = study
+        .plan(&targets(), &scene_names(), &subject_ids())
+        .unwrap();
     for n in 1..=5u64 {
         let mut seen = vec![0; plan.len()];
         for i in 0..n {
@@ -161,6 +204,9 @@ fn bad_study_files_name_line_and_field() {
     assert_eq!(field, "teleop");
     // A target a scene does not have is found before any trial runs.
     let study = Study::from_toml_str(&STUDY.replace("B1/side", "Z9/top")).unwrap();
-    let err = study.plan(&targets()).unwrap_err().to_string();
+    let err = study
+        .plan(&targets(), &scene_names(), &subject_ids())
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("Z9/top") && err.contains("C1/side0"), "{err}");
 }

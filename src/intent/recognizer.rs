@@ -31,7 +31,7 @@
 //!   for every object, so their scores stay comparable.
 //!
 //! With the self-transition of 0.999 of the trained models and the 0.99 forgetting, these took
-//! the HMM's final answer from 21% to 71% right and its changes of answer from 34% to 10% of
+//! the HMM's final answer from 21% to 75% right and its changes of answer from 34% to 11% of
 //! maximum projection's (median per trial) on the quality study's successful skilled
 //! unassisted and oracle trials.
 //!

@@ -162,7 +162,11 @@ impl LoadedStudy {
             features,
             hash,
         };
-        loaded.study.plan(&loaded.target_labels())?;
+        loaded.study.plan(
+            &loaded.target_labels(),
+            &loaded.scene_names(),
+            &loaded.subject_ids(),
+        )?;
         Ok(loaded)
     }
 
@@ -177,7 +181,23 @@ impl LoadedStudy {
     /// The study's trials, in id order.
     pub fn plan(&self) -> Vec<TrialSpec> {
         // Checked when the study was loaded.
-        self.study.plan(&self.target_labels()).unwrap_or_default()
+        self.study
+            .plan(
+                &self.target_labels(),
+                &self.scene_names(),
+                &self.subject_ids(),
+            )
+            .unwrap_or_default()
+    }
+
+    /// Every scene's name, in order (the simulated persons' seeds use it).
+    pub fn scene_names(&self) -> Vec<String> {
+        self.scenes.iter().map(|s| s.scene.name.clone()).collect()
+    }
+
+    /// Every subject's id, in order (the simulated persons' seeds use it).
+    pub fn subject_ids(&self) -> Vec<String> {
+        self.subjects.iter().map(|s| s.id.clone()).collect()
     }
 
     /// What the trial `spec` is, for its records.

@@ -435,8 +435,15 @@ impl Study {
     /// The plan: every (scene, subject, target, mode, repetition), scene-major, with ids from 0
     /// and seeds from the study seed and the simulated person ([`person_seed`]: the same in
     /// every mode of a (scene, subject, target, repetition)). `targets[s]` are the labels scene
-    /// `s` offers.
-    pub fn plan(&self, targets: &[Vec<String>]) -> Result<Vec<TrialSpec>, StudyError> {
+    /// `s` offers, `scene_names[s]` its name and `subject_ids[j]` subject `j`'s id (from their
+    /// files, so that the seeds do not change when the study's files move; a missing entry
+    /// falls back to the path the study gives).
+    pub fn plan(
+        &self,
+        targets: &[Vec<String>],
+        scene_names: &[String],
+        subject_ids: &[String],
+    ) -> Result<Vec<TrialSpec>, StudyError> {
         let mut out = Vec::new();
         for (si, scene_targets) in targets.iter().enumerate() {
             let labels: Vec<String> = match &self.targets {
@@ -464,8 +471,14 @@ impl Study {
                         for repetition in 0..self.repetitions {
                             let id = out.len() as u64;
                             let person = Person {
-                                scene: &self.scenes[si],
-                                subject: &self.subjects[subject],
+                                scene: scene_names
+                                    .get(si)
+                                    .or(self.scenes.get(si))
+                                    .map_or("", |s| s.as_str()),
+                                subject: subject_ids
+                                    .get(subject)
+                                    .or(self.subjects.get(subject))
+                                    .map_or("", |s| s.as_str()),
                                 target,
                                 repetition,
                             };
@@ -510,9 +523,9 @@ pub struct TrialSpec {
 /// own doing belongs to it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Person<'a> {
-    /// The scene as the study names it.
+    /// The scene's name (its file's `name`).
     pub scene: &'a str,
-    /// The subject as the study names it.
+    /// The subject's id (its file's `id`).
     pub subject: &'a str,
     /// The true target's label.
     pub target: &'a str,

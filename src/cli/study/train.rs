@@ -189,7 +189,8 @@ fn fit_summary(bank: &ModelBank) -> String {
                 .get("stopped_by")
                 .and_then(serde_json::Value::as_str)
                 .unwrap_or("?");
-            format!("{class} {n} iterations (stopped by {how})")
+            let noun = if n == 1 { "iteration" } else { "iterations" };
+            format!("{class} {n} {noun} (stopped by {how})")
         })
         .collect();
     format!("Baum-Welch: {}", each.join(", "))
