@@ -133,13 +133,13 @@ struct AnswerStats {
 /// Accuracy over the answered ticks, object accuracy over the answered ticks and coverage (the
 /// fraction of ticks answered) of some verdicts; NaN accuracies if none was answered.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AnswerRates {
+struct AnswerRates {
     /// The fraction of answered ticks on the true target.
-    pub accuracy: f64,
+    accuracy: f64,
     /// The fraction of answered ticks on the true object.
-    pub object_accuracy: f64,
+    object_accuracy: f64,
     /// The fraction of ticks with an answer.
-    pub coverage: f64,
+    coverage: f64,
 }
 
 fn rates(verdicts: &[Verdict]) -> AnswerRates {
@@ -325,21 +325,6 @@ impl TrialMetrics {
             max_projection_late_accuracy: mp_late.accuracy,
             max_projection_late_object_accuracy: mp_late.object_accuracy,
         }
-    }
-
-    /// One recogniser's rates so far, over the whole trial and over its second half.
-    pub fn answer_rates(&self, kind: RecognizerKind) -> Option<(AnswerRates, AnswerRates)> {
-        self.answers
-            .get(kind.index())
-            .map(|s| (s.whole(), s.second_half()))
-    }
-
-    /// One recogniser's changes of answer so far and the start of its current run on the true
-    /// target, s (none: its last answer is wrong, or it never answered).
-    pub fn answer_run(&self, kind: RecognizerKind) -> Option<(u32, Option<f64>)> {
-        self.answers
-            .get(kind.index())
-            .map(|s| (s.fluctuations, s.stable_since))
     }
 }
 

@@ -88,6 +88,26 @@ pub fn lazy_log_trans(log_trans: &[f64], k: usize, weight: f64, out: &mut [f64])
     }
 }
 
+/// Refuses an observation weight outside `[0, 1]` (or NaN).
+fn check_weight(weight: f64) -> Result<(), HmmError> {
+    if (0.0..=1.0).contains(&weight) {
+        Ok(())
+    } else {
+        Err(HmmError::InvalidParameter {
+            at: Location::field("observation weight"),
+            value: weight,
+            expected: "a number in [0, 1]",
+        })
+    }
+}
+
+/// The tempered log-emissions `weight * ln p(x | s)` of a weighted update, in place.
+fn temper(log_em: &mut [f64], weight: f64) {
+    if weight != 1.0 {
+        log_em.iter_mut().for_each(|x| *x *= weight);
+    }
+}
+
 impl OnlineForward {
     /// A filter for models with `n_states` states and the given memory.
     pub fn new(n_states: usize, memory: Memory) -> Result<Self, HmmError> {
@@ -192,18 +212,10 @@ impl OnlineForward {
         log_emissions: &[f64],
         weight: f64,
     ) -> Result<f64, HmmError> {
-        if !(0.0..=1.0).contains(&weight) {
-            return Err(HmmError::InvalidParameter {
-                at: Location::field("observation weight"),
-                value: weight,
-                expected: "a number in [0, 1]",
-            });
-        }
+        check_weight(weight)?;
         check_states(hmm, self.k, "online filter")?;
         take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
-        if weight != 1.0 {
-            self.log_em.iter_mut().for_each(|x| *x *= weight);
-        }
+        temper(&mut self.log_em, weight);
         Ok(self.advance_weighted(hmm, weight))
     }
 
@@ -419,18 +431,10 @@ impl OnlineViterbi {
         log_emissions: &[f64],
         weight: f64,
     ) -> Result<usize, HmmError> {
-        if !(0.0..=1.0).contains(&weight) {
-            return Err(HmmError::InvalidParameter {
-                at: Location::field("observation weight"),
-                value: weight,
-                expected: "a number in [0, 1]",
-            });
-        }
+        check_weight(weight)?;
         check_states(hmm, self.k, "online Viterbi decoder")?;
         take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
-        if weight != 1.0 {
-            self.log_em.iter_mut().for_each(|x| *x *= weight);
-        }
+        temper(&mut self.log_em, weight);
         Ok(self.advance_weighted(hmm, weight))
     }
 
