@@ -27,7 +27,7 @@ fn a_model_file_is_read_relative_to_the_input() {
     let got: Value = serde_json::from_str(&stdout).unwrap();
     let r = &got["results"][0];
 
-    let hmm = bank.shape(ShapeClass::Sphere).unwrap().hmm();
+    let hmm = bank.shape(ShapeClass::Sphere).unwrap().plain_hmm().unwrap();
     let obs: Vec<Vec<f64>> = seq
         .as_array()
         .unwrap()

@@ -137,7 +137,9 @@ fn the_fitted_model_is_eval_input_and_scores_its_final_log_likelihood() {
 
 #[test]
 fn a_shape_model_from_a_model_file_is_fitted_as_truncated_exponential() {
-    // The sphere model of the committed default model: 2 grasps, 4 features in [0, 2].
+    // The sphere model of a model file without a fine phase: 2 grasps, 4 features in [0, 2].
+    let bank = common::sticky_bank(6.0, 1.0);
+    let model_path = common::scratch_file("models/one_phase.json", &bank.to_json_string());
     let mut rng = common::rng(5);
     use rand::RngExt;
     let seqs: Vec<Vec<Vec<f64>>> = (0..3)
@@ -148,8 +150,7 @@ fn a_shape_model_from_a_model_file_is_fitted_as_truncated_exponential() {
         })
         .collect();
     let input = json!({
-        "model": {"kind": "file", "path": common::path("results/models/default.json"),
-                  "shape": "sphere"},
+        "model": {"kind": "file", "path": model_path, "shape": "sphere"},
         "sequences": seqs, "n_iter": 3, "tol": 0.0,
     });
     let got = fit("fit_shape_model.json", &input);
@@ -159,6 +160,20 @@ fn a_shape_model_from_a_model_file_is_fitted_as_truncated_exponential() {
     assert_eq!(got["iterations"], json!(3));
     let h = common::f64s(&got["log_likelihoods"]);
     assert!(h[2] >= h[0], "{h:?}");
+
+    // The committed model has a fine phase, whose emissions need the tool's distances: refused.
+    let input = json!({
+        "model": {"kind": "file", "path": common::path("results/models/default.json"),
+                  "shape": "sphere"},
+        "sequences": seqs, "n_iter": 3, "tol": 0.0,
+    });
+    let path = common::scratch_file("fit_fine_phase_model.json", &input.to_string());
+    let (code, stdout, stderr) = common::run_cli(&["hmm", "fit", path.to_str().unwrap()]);
+    assert_eq!(code, 1, "{stdout}");
+    assert!(
+        stderr.contains("fine phase") && stderr.contains("--one-phase"),
+        "{stderr}"
+    );
 }
 
 #[test]

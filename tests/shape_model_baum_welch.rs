@@ -61,16 +61,14 @@ fn synthetic_demonstrations_keep_their_grasps() {
                         .collect()
                 })
                 .collect();
-            Demonstration {
-                grasp,
-                observations,
-            }
+            Demonstration::new(grasp, observations)
         })
         .collect();
     let class = ShapeClass::Sphere;
     let labelled = train_shape_model(
         class,
         vec!["top".into(), "side".into()],
+        None,
         &demos,
         FeatureMap::Deviation,
         SelfTransition::default(),
@@ -135,6 +133,7 @@ fn the_default_scenes_demonstrations_keep_their_grasps() {
         let labelled = train_shape_model(
             *class,
             grasps,
+            settings.fine_radius_for(&subject),
             list,
             features.map,
             SelfTransition::default(),

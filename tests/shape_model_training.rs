@@ -42,14 +42,12 @@ fn rates_are_recovered_within_four_standard_errors() {
                     .collect()
             })
             .collect();
-        demos.push(Demonstration {
-            grasp,
-            observations,
-        });
+        demos.push(Demonstration::new(grasp, observations));
     }
     let model = train_shape_model(
         ShapeClass::Sphere,
         vec!["top".into(), "side".into()],
+        None,
         &demos,
         FeatureMap::Deviation,
         SelfTransition::default(),
@@ -83,16 +81,13 @@ fn bad_demonstrations_are_named() {
         train_shape_model(
             ShapeClass::Sphere,
             names(),
+            None,
             demos,
             FeatureMap::Deviation,
             SelfTransition::default(),
         )
     };
-    let e = train(&[Demonstration {
-        grasp: 2,
-        observations: vec![vec![0.1; 4]],
-    }])
-    .unwrap_err();
+    let e = train(&[Demonstration::new(2, vec![vec![0.1; 4]])]).unwrap_err();
     assert!(matches!(
         e,
         IntentError::GraspOutOfRange {
@@ -101,11 +96,7 @@ fn bad_demonstrations_are_named() {
             n_grasps: 2
         }
     ));
-    let e = train(&[Demonstration {
-        grasp: 0,
-        observations: vec![vec![0.1; 4], vec![0.1; 3]],
-    }])
-    .unwrap_err();
+    let e = train(&[Demonstration::new(0, vec![vec![0.1; 4], vec![0.1; 3]])]).unwrap_err();
     assert!(matches!(
         e,
         IntentError::ObservationLength {
@@ -116,17 +107,9 @@ fn bad_demonstrations_are_named() {
         }
     ));
     // Only grasp 0 demonstrated: grasp 1 has nothing to estimate from.
-    let e = train(&[Demonstration {
-        grasp: 0,
-        observations: vec![vec![0.1; 4]],
-    }])
-    .unwrap_err();
+    let e = train(&[Demonstration::new(0, vec![vec![0.1; 4]])]).unwrap_err();
     assert!(e.to_string().contains("state 1 (side)"), "{e}");
     // Out of the feature's range.
-    let e = train(&[Demonstration {
-        grasp: 0,
-        observations: vec![vec![2.5; 4]],
-    }])
-    .unwrap_err();
+    let e = train(&[Demonstration::new(0, vec![vec![2.5; 4]])]).unwrap_err();
     assert!(e.to_string().contains("outside the support"), "{e}");
 }

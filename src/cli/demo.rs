@@ -47,6 +47,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<ExitCode> {
             Path::new(MODEL),
             4,
             2013,
+            Some(None),
             intent_teleop::intent::ShapeFit::Labels,
         )?;
         writeln!(stdout, "{summary}")?;

@@ -427,7 +427,18 @@ impl Model {
                         have.join(", ")
                     )
                 })?;
-                Ok(Model::TruncatedExponential(model.hmm().clone()))
+                let plain = model.plain_hmm().with_context(|| {
+                    format!(
+                        "model file {}: the {} model has a fine phase (within {} mm of a grasp), \
+                         so each state's emission depends on the tool's distance to its grasp, \
+                         which a sequence of features does not carry; models trained with \
+                         `train --one-phase` have none",
+                        path.display(),
+                        shape.name(),
+                        model.fine_radius_mm().unwrap_or(f64::NAN)
+                    )
+                })?;
+                Ok(Model::TruncatedExponential(plain))
             }
             other => bail!(
                 "unknown kind `{other}` (expected categorical, exponential, \

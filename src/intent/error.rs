@@ -79,15 +79,25 @@ pub enum IntentError {
         #[source]
         error: HmmError,
     },
-    /// A shape class's model has a number of grasps that does not fit its parameters.
-    #[error("{class} model: {got} grasp names for {expected} states")]
+    /// A shape class's model has a number of grasps and phases that does not fit its parameters.
+    #[error("{class} model: {grasps} grasp names and {phases} phases need grasps x phases rows of rates (at least one grasp), got {rows}")]
     GraspCount {
         /// The shape class.
         class: &'static str,
-        /// The number of states.
-        expected: usize,
-        /// The number of names.
-        got: usize,
+        /// The number of rows of rates.
+        rows: usize,
+        /// The number of grasp names.
+        grasps: usize,
+        /// The number of phases (1 for none).
+        phases: usize,
+    },
+    /// A demonstration's phase labels do not fit it.
+    #[error("demonstration {sequence}: {what}")]
+    PhaseLabels {
+        /// The demonstration (0-based).
+        sequence: usize,
+        /// What is wrong.
+        what: String,
     },
     /// A demonstration's observation has the wrong number of values.
     #[error("demonstration {sequence}, tick {tick}: expected {expected} values (2 per grasp), got {got}")]
@@ -118,7 +128,7 @@ pub enum IntentError {
     Train {
         /// The shape class.
         class: &'static str,
-        /// The state (grasp index).
+        /// The state (the grasp index).
         state: usize,
         /// The grasp's name.
         grasp: String,

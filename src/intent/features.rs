@@ -408,6 +408,24 @@ impl FeatureExtractor {
         out.iter().filter(|x| !x.is_nan()).count()
     }
 
+    /// The phase of the reach the tool is in for each of object `object`'s grasps, written into
+    /// `out` (one per grasp): 1 (fine) while the tool is within `fine_radius_mm` of the grasp's
+    /// target, 0 (approach) elsewhere, where the distance is not known, or with no fine radius.
+    pub fn object_phases(
+        &self,
+        observation: &Observation,
+        object: usize,
+        fine_radius_mm: Option<f64>,
+        out: &mut Vec<usize>,
+    ) {
+        let near_m = fine_radius_mm.map_or(f64::NEG_INFINITY, |r| r * 1e-3);
+        out.clear();
+        out.extend(self.object_targets(object).map(|i| {
+            let d = observation.distance_m.get(i).copied().unwrap_or(f64::NAN);
+            usize::from(d < near_m)
+        }));
+    }
+
     /// Object `object`'s features as the HMM observes them: [`FeatureExtractor::object_features`]
     /// with a target's translation feature missing while the tool is within
     /// [`FeatureConfig::min_reference_mm`] of it, and its rotation feature missing while within

@@ -27,10 +27,11 @@ pub mod train;
 pub use error::IntentError;
 pub use features::{Cosines, FeatureConfig, FeatureExtractor, FeatureMap, Observation};
 pub use hmm::{
-    baum_welch, fill_log_emissions, truncated_exponential_log_normaliser, BaumWelchConfig,
-    BaumWelchFit, Categorical, DimensionCounts, Emission, Evaluation, Exponential, Hmm, HmmError,
-    Location, Memory, ObservationError, OnlineForward, OnlineViterbi, PerDimension, Reestimate,
-    TruncatedExponential, ViterbiPath, ROW_SUM_TOLERANCE,
+    baum_welch, fill_log_emissions, truncated_exponential_log_normaliser, BandedObservation,
+    BandedTruncatedExponential, BaumWelchConfig, BaumWelchFit, Categorical, DimensionCounts,
+    Emission, Evaluation, Exponential, Hmm, HmmError, Location, Memory, ObservationError,
+    OnlineForward, OnlineViterbi, PerDimension, Reestimate, TruncatedExponential, ViterbiPath,
+    ROW_SUM_TOLERANCE,
 };
 pub use kinds::{build_recognizers, RecognizerKind, RecognizerSettings};
 pub use model::{ModelBank, ModelFile, ShapeModel, ShapeModelFile, MODEL_FORMAT_VERSION};

@@ -16,9 +16,12 @@
 //!   "provenance": {"sequences": 40, "ticks": 12000, "seed": 7}
 //! }
 //! ```
-//! Per shape class: the grasp names in state order (they must be the scene's grasp names of
-//! that class, in the same order), the initial distribution, the transition matrix, and per
-//! state the truncated-exponential rate of each of the `2 K` feature dimensions (the `K`
+//! Per shape class: the grasp names (they must be the scene's grasp names of that class, in the
+//! same order; one state per grasp), optionally `fine_radius_mm` (a grasp's state then emits by
+//! a second set of rates, its fine phase, while the tool is within that distance of the grasp's
+//! target, and by its approach rates elsewhere), the initial distribution, the transition
+//! matrix, and per state and phase (row `p K + g`: grasp `g` in phase `p`, 0 the approach and 1
+//! the fine phase; `K` rows without a fine radius) the truncated-exponential rate of each of the `2 K` feature dimensions (the `K`
 //! translation features, then the `K` rotation features; [`crate::intent::features`]) on
 //! `[0, upper]` of the feature map. The feature map and its noise thresholds are one setting
 //! for the whole file, not per class: the recogniser compares objects of different classes,
@@ -32,7 +35,9 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::{FeatureConfig, FeatureMap, Hmm, IntentError, TruncatedExponential};
+use super::{
+    BandedTruncatedExponential, FeatureConfig, FeatureMap, Hmm, IntentError, TruncatedExponential,
+};
 use crate::scene::{Scene, ShapeClass};
 
 /// The model file format this program reads and writes.
@@ -42,13 +47,19 @@ pub const MODEL_FORMAT_VERSION: u64 = 1;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ShapeModelFile {
-    /// The grasp names, one per state.
+    /// The grasp names, in grasp order.
     pub grasps: Vec<String>,
+    /// With a value, each grasp has a second set of rates for the fine phase of a reach, used
+    /// while the tool is within this distance of the grasp's target, mm: row `p K + g` of
+    /// `rates` is grasp `g` in phase `p` (0 the approach, 1 the fine phase). Absent (and not
+    /// written): one set of rates per grasp.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fine_radius_mm: Option<f64>,
     /// The initial distribution over grasps.
     pub startprob: Vec<f64>,
     /// The transition matrix.
     pub transmat: Vec<Vec<f64>>,
-    /// Per state, the rate of each of the `2 K` feature dimensions.
+    /// Per phase and grasp (row `p K + g`), the rate of each of the `2 K` feature dimensions.
     pub rates: Vec<Vec<f64>>,
 }
 
@@ -67,18 +78,37 @@ pub struct ModelFile {
     pub provenance: serde_json::Value,
 }
 
-/// One shape class's HMM: states are the class's grasps, observations the `2 K` features.
+/// One shape class's HMM over the `2 K` features: one state per grasp, emitting by the rates
+/// of the phase the tool is in for that grasp on each tick. With a fine radius, a grasp's state
+/// emits by its fine-phase rates while the tool is within the radius of the grasp's target and
+/// by its approach rates elsewhere; without, by one set of rates.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ShapeModel {
     grasps: Vec<String>,
-    hmm: Hmm<TruncatedExponential>,
+    fine_radius_mm: Option<f64>,
+    hmm: Hmm<BandedTruncatedExponential>,
 }
 
 impl ShapeModel {
-    /// A model from its parts; the rates are on `[0, map.upper()]`.
+    /// A model with one set of rates per grasp from its parts; the rates are on
+    /// `[0, map.upper()]`.
     pub fn new(
         class: ShapeClass,
         grasps: Vec<String>,
+        startprob: &[f64],
+        transmat: &[Vec<f64>],
+        rates: &[Vec<f64>],
+        map: FeatureMap,
+    ) -> Result<Self, IntentError> {
+        Self::with_phases(class, grasps, None, startprob, transmat, rates, map)
+    }
+
+    /// A model with, given a fine radius (mm), a set of approach rates and a set of fine-phase
+    /// rates per grasp (row `p K + g` of `rates`: grasp `g` in phase `p`), else one set.
+    pub fn with_phases(
+        class: ShapeClass,
+        grasps: Vec<String>,
+        fine_radius_mm: Option<f64>,
         startprob: &[f64],
         transmat: &[Vec<f64>],
         rates: &[Vec<f64>],
@@ -88,27 +118,50 @@ impl ShapeModel {
             class: class.name(),
             error,
         };
-        let emission = TruncatedExponential::new(rates, map.upper()).map_err(model)?;
+        let k = grasps.len();
+        let n_phases = 1 + usize::from(fine_radius_mm.is_some());
+        if k == 0 || rates.len() != k * n_phases {
+            return Err(IntentError::GraspCount {
+                class: class.name(),
+                rows: rates.len(),
+                grasps: k,
+                phases: n_phases,
+            });
+        }
+        let emission = BandedTruncatedExponential::new(rates, k, map.upper()).map_err(model)?;
         let hmm = Hmm::new(startprob, transmat, emission).map_err(model)?;
-        Self::from_hmm(class, grasps, hmm)
+        Self::from_hmm(class, grasps, fine_radius_mm, hmm)
     }
 
-    /// A model from its grasp names and an HMM over the `2 K` features (as
-    /// [`ShapeModel::new`] checks them).
+    /// A model from its grasp names, fine radius and an HMM of one state per grasp over the
+    /// `2 K` features with one band per phase (as [`ShapeModel::with_phases`] checks them).
     pub fn from_hmm(
         class: ShapeClass,
         grasps: Vec<String>,
-        hmm: Hmm<TruncatedExponential>,
+        fine_radius_mm: Option<f64>,
+        hmm: Hmm<BandedTruncatedExponential>,
     ) -> Result<Self, IntentError> {
         let k = hmm.n_states();
-        if grasps.len() != k {
+        let bands = hmm.emission().n_bands();
+        let n_phases = 1 + usize::from(fine_radius_mm.is_some());
+        if grasps.len() != k || n_phases != bands {
             return Err(IntentError::GraspCount {
                 class: class.name(),
-                expected: k,
-                got: grasps.len(),
+                rows: k * bands,
+                grasps: grasps.len(),
+                phases: n_phases,
             });
         }
-        let dims = hmm.emission().rates().first().map_or(0, Vec::len);
+        if let Some(r) = fine_radius_mm {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(IntentError::InvalidConfig {
+                    field: "fine_radius_mm",
+                    value: r,
+                    expected: "a distance above 0 mm",
+                });
+            }
+        }
+        let dims = hmm.emission().n_dims();
         if dims != 2 * k {
             return Err(IntentError::Model {
                 class: class.name(),
@@ -120,7 +173,11 @@ impl ShapeModel {
                 },
             });
         }
-        Ok(Self { grasps, hmm })
+        Ok(Self {
+            grasps,
+            fine_radius_mm,
+            hmm,
+        })
     }
 
     /// The grasp names, in state order.
@@ -133,14 +190,38 @@ impl ShapeModel {
         self.grasps.len()
     }
 
+    /// The fine phase's radius around each grasp's target, mm (none: one set of rates).
+    pub fn fine_radius_mm(&self) -> Option<f64> {
+        self.fine_radius_mm
+    }
+
+    /// The number of phases: 2 with a fine radius, else 1.
+    pub fn n_phases(&self) -> usize {
+        1 + usize::from(self.fine_radius_mm.is_some())
+    }
+
     /// The HMM.
-    pub fn hmm(&self) -> &Hmm<TruncatedExponential> {
+    pub fn hmm(&self) -> &Hmm<BandedTruncatedExponential> {
         &self.hmm
+    }
+
+    /// The HMM with plain truncated-exponential emissions, for a model without phases.
+    pub fn plain_hmm(&self) -> Option<Hmm<TruncatedExponential>> {
+        if self.n_phases() != 1 {
+            return None;
+        }
+        Hmm::new(
+            self.hmm.startprob(),
+            &self.hmm.transmat(),
+            self.hmm.emission().rows().clone(),
+        )
+        .ok()
     }
 
     fn to_file(&self) -> ShapeModelFile {
         ShapeModelFile {
             grasps: self.grasps.clone(),
+            fine_radius_mm: self.fine_radius_mm,
             startprob: self.hmm.startprob().to_vec(),
             transmat: self.hmm.transmat(),
             rates: self.hmm.emission().rates(),
@@ -207,9 +288,10 @@ impl ModelBank {
         }
         let mut shapes = BTreeMap::new();
         for (class, m) in file.shapes {
-            let model = ShapeModel::new(
+            let model = ShapeModel::with_phases(
                 class,
                 m.grasps,
+                m.fine_radius_mm,
                 &m.startprob,
                 &m.transmat,
                 &m.rates,

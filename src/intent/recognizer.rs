@@ -7,10 +7,11 @@
 //!
 //! # The HMM recogniser
 //! One HMM per shape class (states: that class's grasps); one online forward filter and one
-//! online Viterbi decoder per scene object, fed that object's `2 K` features. The object is the
-//! one with the best score, the grasp that object's current Viterbi end state, and the posterior
-//! over all targets is `P(object) P(grasp | object)` with `P(object)` the softmax of the
-//! objects' scores and `P(grasp | object)` the object's filtered state distribution.
+//! online Viterbi decoder per scene object, fed that object's `2 K` features and, for a model
+//! with phases, the phase the tool is in for each grasp. The object is the one with the best
+//! score, the grasp that object's current Viterbi end state, and the posterior over all targets
+//! is `P(object) P(grasp | object)` with `P(object)` the softmax of the objects' scores and
+//! `P(grasp | object)` the object's filtered state distribution.
 //!
 //! **Memory (assumed).** The score forgets: [`Memory::Forgetting`] with factor 0.99 by default,
 //! a memory of about 100 whole ticks (1 s of brisk motion at 100 Hz), so a change of mind shows
@@ -23,6 +24,10 @@
 //!   feature for the HMM, and one within [`super::FeatureConfig::min_reference_deg`] (5 degrees)
 //!   of its orientation no rotation feature (the direction to a point a few millimetres away is
 //!   set by the error the operator cannot see); maximum projection keeps them;
+//! - with a model that has a fine phase ([`super::ShapeModel::fine_radius_mm`], 40 mm), a
+//!   grasp's state emits by its fine-phase rates while the tool is within that radius of the
+//!   grasp's target: the corrections there point on at whatever lies beyond the target, which
+//!   the approach rates would read as heading there;
 //! - a tick counts as the fraction of a whole observation its motion is of
 //!   [`HmmRecognizerConfig::full_evidence_mm`] (0.5 mm) or `full_evidence_deg` (0.3 degrees),
 //!   whichever is larger: its log-emissions are scaled by that weight, the chain takes a lazy
@@ -72,8 +77,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::{
-    fill_log_emissions, Cosines, FeatureConfig, FeatureExtractor, IntentError, Memory, ModelBank,
-    Observation, OnlineForward, OnlineViterbi,
+    fill_log_emissions, BandedObservation, BandedTruncatedExponential, Cosines, FeatureConfig,
+    FeatureExtractor, IntentError, Memory, ModelBank, Observation, OnlineForward, OnlineViterbi,
 };
 use crate::scene::Scene;
 
@@ -243,7 +248,8 @@ struct ObjectTrack {
     n_grasps: usize,
     forward: OnlineForward,
     viterbi: OnlineViterbi,
-    obs: Vec<f64>,
+    fine_radius_mm: Option<f64>,
+    obs: BandedObservation,
     log_em: Vec<f64>,
     score: f64,
 }
@@ -253,7 +259,7 @@ struct ObjectTrack {
 pub struct HmmRecognizer {
     extractor: FeatureExtractor,
     config: HmmRecognizerConfig,
-    models: Vec<super::Hmm<super::TruncatedExponential>>,
+    models: Vec<super::Hmm<BandedTruncatedExponential>>,
     objects: Vec<ObjectTrack>,
     informative: usize,
     null_log_density: f64,
@@ -272,10 +278,8 @@ impl HmmRecognizer {
         let targets = scene.targets();
         let extractor = FeatureExtractor::new(*bank.features(), &targets)?;
         let classes = bank.classes();
-        let models: Vec<_> = classes
-            .iter()
-            .filter_map(|c| bank.shape(*c).map(|m| m.hmm().clone()))
-            .collect();
+        let shapes: Vec<_> = classes.iter().filter_map(|c| bank.shape(*c)).collect();
+        let models: Vec<_> = shapes.iter().map(|m| m.hmm().clone()).collect();
         let mut objects = Vec::with_capacity(scene.objects.len());
         for o in &scene.objects {
             let class = o.shape.class();
@@ -291,13 +295,17 @@ impl HmmRecognizer {
                 class: class.name(),
                 error,
             };
-            let k = hmm.n_states();
+            let k = shapes[model].n_grasps();
             objects.push(ObjectTrack {
                 model,
                 n_grasps: k,
                 forward: OnlineForward::for_model(hmm, config.memory).map_err(err)?,
                 viterbi: OnlineViterbi::for_model(hmm).map_err(err)?,
-                obs: Vec::with_capacity(2 * k),
+                fine_radius_mm: shapes[model].fine_radius_mm(),
+                obs: BandedObservation {
+                    values: Vec::with_capacity(2 * k),
+                    bands: Vec::with_capacity(k),
+                },
                 log_em: vec![0.0; k],
                 score: 0.0,
             });
@@ -376,10 +384,16 @@ impl HmmRecognizer {
         for (o, track) in self.objects.iter_mut().enumerate() {
             let present = self
                 .extractor
-                .hmm_object_features(observation, o, &mut track.obs);
+                .hmm_object_features(observation, o, &mut track.obs.values);
             if present == 0 {
                 continue;
             }
+            self.extractor.object_phases(
+                observation,
+                o,
+                track.fine_radius_mm,
+                &mut track.obs.bands,
+            );
             let Some(hmm) = self.models.get(track.model) else {
                 continue;
             };

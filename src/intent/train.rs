@@ -303,18 +303,56 @@ pub fn sticky_transmat(n_states: usize, p_stay: f64) -> Result<Vec<Vec<f64>>, Tr
 // ---------------------------------------------------------------------------------------------
 // Training a shape class's HMM from labelled demonstrations.
 
-use super::{baum_welch, BaumWelchConfig, FeatureMap, IntentError, ShapeModel};
+use super::{baum_welch, BandedObservation, BaumWelchConfig, FeatureMap, IntentError, ShapeModel};
 use crate::scene::ShapeClass;
 
 /// One demonstration: a sequence heading for one grasp of one object, with that object's
 /// features per tick ([`crate::intent::FeatureExtractor::observation`]: `2 K` values, NaN where
-/// missing).
+/// missing) and, for a model with phases, the phase the tool is in for each grasp on each tick.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Demonstration {
-    /// The true grasp (state) index.
+    /// The true grasp index.
     pub grasp: usize,
     /// The per-tick observations.
     pub observations: Vec<Vec<f64>>,
+    /// Per tick, the phase index of each of the `K` grasps (one entry per observation), or
+    /// empty: every grasp in phase 0 throughout.
+    pub phases: Vec<Vec<usize>>,
+}
+
+impl Demonstration {
+    /// A demonstration whose every grasp is in phase 0 throughout.
+    pub fn new(grasp: usize, observations: Vec<Vec<f64>>) -> Self {
+        Self {
+            grasp,
+            observations,
+            phases: Vec::new(),
+        }
+    }
+
+    /// The phase of grasp `grasp` on tick `tick` (0 without phase labels).
+    pub fn phase(&self, tick: usize, grasp: usize) -> usize {
+        self.phases
+            .get(tick)
+            .and_then(|p| p.get(grasp))
+            .copied()
+            .unwrap_or(0)
+    }
+
+    /// Tick `tick` as an observation of a shape model with `n_grasps` grasps.
+    pub fn banded(&self, tick: usize, n_grasps: usize) -> BandedObservation {
+        BandedObservation {
+            values: self.observations.get(tick).cloned().unwrap_or_default(),
+            bands: (0..n_grasps).map(|g| self.phase(tick, g)).collect(),
+        }
+    }
+
+    /// Every tick as observations of a shape model with `n_grasps` grasps.
+    pub fn banded_sequence(&self, n_grasps: usize) -> Vec<BandedObservation> {
+        (0..self.observations.len())
+            .map(|t| self.banded(t, n_grasps))
+            .collect()
+    }
 }
 
 /// Where a shape model's self-transition probability comes from.
@@ -345,14 +383,18 @@ impl Default for SelfTransition {
     }
 }
 
-/// Fits one shape class's HMM from demonstrations labelled by their true grasp: per state and
-/// dimension, the truncated-exponential rate on `[0, map.upper()]` by maximum likelihood
-/// ([`truncated_exponential_rate_mle`]) over every tick of the demonstrations of that state
-/// (missing values skipped); the transition matrix from `self_transition`
-/// ([`sticky_transmat`]); a uniform initial distribution.
+/// Fits one shape class's HMM from demonstrations labelled by their true grasp and, with a
+/// fine radius, the phase the tool was in for each grasp on each tick
+/// ([`crate::intent::FeatureExtractor::object_phases`] with the same radius). Per grasp, phase and dimension, the truncated-exponential rate on
+/// `[0, map.upper()]` by maximum likelihood ([`truncated_exponential_rate_mle`]) over the ticks
+/// of that grasp's demonstrations in that phase (missing values skipped); a dimension of a
+/// later phase that no tick observed gets rate 0, the uniform density (the fine phase's own
+/// translation feature, which is missing wherever the fine rates apply). The transition matrix
+/// from `self_transition` ([`sticky_transmat`]); a uniform initial distribution.
 pub fn train_shape_model(
     class: ShapeClass,
     grasps: Vec<String>,
+    fine_radius_mm: Option<f64>,
     demonstrations: &[Demonstration],
     map: FeatureMap,
     self_transition: SelfTransition,
@@ -369,17 +411,39 @@ pub fn train_shape_model(
             expected: "at least one grasp",
         }));
     }
+    let n_phases = 1 + usize::from(fine_radius_mm.is_some());
+    let rows = k * n_phases;
     let dims = 2 * k;
-    // samples[state][dim]: every value of that dimension on that state's ticks.
-    let mut samples = vec![vec![Vec::new(); dims]; k];
+    // samples[row][dim]: every value of that dimension on the ticks of that grasp and phase.
+    let mut samples = vec![vec![Vec::new(); dims]; rows];
     for (sequence, demo) in demonstrations.iter().enumerate() {
-        let Some(per_dim) = samples.get_mut(demo.grasp) else {
+        if demo.grasp >= k {
             return Err(IntentError::GraspOutOfRange {
                 sequence,
                 grasp: demo.grasp,
                 n_grasps: k,
             });
-        };
+        }
+        if !demo.phases.is_empty() && demo.phases.len() != demo.observations.len() {
+            return Err(IntentError::PhaseLabels {
+                sequence,
+                what: format!(
+                    "{} ticks of phase labels for {} ticks",
+                    demo.phases.len(),
+                    demo.observations.len()
+                ),
+            });
+        }
+        for (tick, labels) in demo.phases.iter().enumerate() {
+            if labels.len() != k || labels.iter().any(|&p| p >= n_phases) {
+                return Err(IntentError::PhaseLabels {
+                    sequence,
+                    what: format!(
+                        "tick {tick}: phases {labels:?}, expected one per grasp ({k}), each below {n_phases}"
+                    ),
+                });
+            }
+        }
         for (tick, obs) in demo.observations.iter().enumerate() {
             if obs.len() != dims {
                 return Err(IntentError::ObservationLength {
@@ -389,27 +453,32 @@ pub fn train_shape_model(
                     got: obs.len(),
                 });
             }
+            let per_dim = &mut samples[demo.phase(tick, demo.grasp) * k + demo.grasp];
             for (d, &x) in obs.iter().enumerate() {
                 per_dim[d].push(x);
             }
         }
     }
-    let mut rates = Vec::with_capacity(k);
-    for (state, per_dim) in samples.iter().enumerate() {
-        let mut row = Vec::with_capacity(dims);
+    let mut rates = Vec::with_capacity(rows);
+    for (row, per_dim) in samples.iter().enumerate() {
+        let mut out = Vec::with_capacity(dims);
         for (dim, xs) in per_dim.iter().enumerate() {
-            let rate = truncated_exponential_rate_mle(xs, map.upper()).map_err(|error| {
-                IntentError::Train {
-                    class: class.name(),
-                    state,
-                    grasp: grasps[state].clone(),
-                    dim,
-                    error,
+            let rate = match truncated_exponential_rate_mle(xs, map.upper()) {
+                Ok(rate) => rate,
+                Err(TrainError::NoSamples { .. }) if row >= k => 0.0,
+                Err(error) => {
+                    return Err(IntentError::Train {
+                        class: class.name(),
+                        state: row % k,
+                        grasp: grasps[row % k].clone(),
+                        dim,
+                        error,
+                    })
                 }
-            })?;
-            row.push(rate);
+            };
+            out.push(rate);
         }
-        rates.push(row);
+        rates.push(out);
     }
     let p_stay = match self_transition {
         SelfTransition::Fixed { p_stay } => p_stay,
@@ -423,7 +492,15 @@ pub fn train_shape_model(
     };
     let transmat = sticky_transmat(k, p_stay).map_err(param)?;
     let startprob = vec![1.0 / k as f64; k];
-    ShapeModel::new(class, grasps, &startprob, &transmat, &rates, map)
+    ShapeModel::with_phases(
+        class,
+        grasps,
+        fine_radius_mm,
+        &startprob,
+        &transmat,
+        &rates,
+        map,
+    )
 }
 
 /// How a shape model is fitted to the demonstrations.
@@ -530,7 +607,7 @@ pub fn decoded_as_own(model: &ShapeModel, demonstrations: &[Demonstration]) -> u
     demonstrations
         .iter()
         .filter(|d| {
-            let Ok(path) = model.hmm().viterbi(&d.observations) else {
+            let Ok(path) = model.hmm().viterbi(&d.banded_sequence(model.n_grasps())) else {
                 return false;
             };
             count.iter_mut().for_each(|c| *c = 0);
@@ -577,10 +654,11 @@ pub fn refine_shape_model(
     if tol.is_nan() || tol < 0.0 {
         return Err(param("tol", tol, "a number, 0 or more"));
     }
-    let sequences: Vec<&[Vec<f64>]> = demonstrations
+    let banded: Vec<Vec<BandedObservation>> = demonstrations
         .iter()
-        .map(|d| d.observations.as_slice())
+        .map(|d| d.banded_sequence(labelled.n_grasps()))
         .collect();
+    let sequences: Vec<&[BandedObservation]> = banded.iter().map(Vec::as_slice).collect();
     // One iteration at a time, so that an update that loses a grasp can be refused; the
     // history is the same as one run's.
     let one = BaumWelchConfig {
@@ -600,7 +678,12 @@ pub fn refine_shape_model(
     while kept < max_iter {
         let fit = baum_welch(model.hmm(), &sequences, &one).map_err(refine)?;
         history.extend(fit.history);
-        let next = ShapeModel::from_hmm(class, labelled.grasps().to_vec(), fit.model)?;
+        let next = ShapeModel::from_hmm(
+            class,
+            labelled.grasps().to_vec(),
+            labelled.fine_radius_mm(),
+            fit.model,
+        )?;
         if !keeps_grasps(&next, labelled) || decoded_as_own(&next, demonstrations) < decoded {
             stopped_by = RefineStop::Grasp;
             break;

@@ -21,6 +21,7 @@ use crate::operator::{
     InputSource, OperatorView, SubjectError, SubjectProfile, Surroundings, SyntheticOperator,
 };
 use crate::scene::{Scene, ShapeClass};
+use crate::study::HoldTimer;
 use crate::teleop::{FrameMapping, TeleopConfig, TeleopError, TeleopPipeline};
 
 /// How the demonstrations are made.
@@ -33,8 +34,21 @@ pub struct TrainingSettings {
     pub start_jitter_rad: f64,
     /// A demonstration ends here if it has not reached the preshape, s.
     pub timeout_s: f64,
+    /// A demonstration ends once the tool has been within the subject's task tolerances for
+    /// this long, s (default 0.5, a study's default hold).
+    pub hold_s: f64,
     /// A demonstration with fewer ticks of motion above the noise thresholds is dropped.
     pub min_informative_ticks: usize,
+    /// Whether each grasp has a second set of rates for the fine phase of a reach (default
+    /// true): there the operator corrects errors of a few millimetres and the directions to the
+    /// object's other grasps, and to the objects beyond, are mostly those corrections, which one
+    /// set of rates per grasp, learnt mostly on the approach, reads as heading there.
+    pub fine_phase: bool,
+    /// The fine phase's radius around a grasp's target, mm; none (the default): the
+    /// demonstrator's own `planning.coarse_radius_mm`, inside which the simulated person stops
+    /// the coarse approach and positions and orients in turn **(assumed the same for the
+    /// recogniser)**.
+    pub fine_radius_mm: Option<f64>,
     /// Where the HMMs' self-transition probability comes from (the label fit, and the start of
     /// a Baum-Welch fit).
     pub self_transition: SelfTransition,
@@ -53,11 +67,26 @@ impl Default for TrainingSettings {
             repetitions: 4,
             start_jitter_rad: 0.25,
             timeout_s: 30.0,
+            hold_s: 0.5,
             min_informative_ticks: 100,
+            fine_phase: true,
+            fine_radius_mm: None,
             self_transition: SelfTransition::default(),
             fit: ShapeFit::Labels,
             seed: 2013,
         }
+    }
+}
+
+impl TrainingSettings {
+    /// The shape models' fine radius for a demonstrator, mm: none without
+    /// [`TrainingSettings::fine_phase`], else [`TrainingSettings::fine_radius_mm`] or the
+    /// demonstrator's coarse radius.
+    pub fn fine_radius_for(&self, subject: &SubjectProfile) -> Option<f64> {
+        self.fine_phase.then(|| {
+            self.fine_radius_mm
+                .unwrap_or(subject.planning.coarse_radius_mm)
+        })
     }
 }
 
@@ -93,7 +122,7 @@ pub struct TrainingReport {
     pub attempted: usize,
     /// Demonstrations used (enough informative ticks).
     pub used: usize,
-    /// Demonstrations that reached the preshape within the timeout.
+    /// Demonstrations that reached the preshape and held it within the timeout.
     pub reached: usize,
     /// Ticks used.
     pub ticks: usize,
@@ -122,8 +151,14 @@ pub fn train_bank(
             continue;
         };
         let grasps: Vec<String> = first.grasps.iter().map(|g| g.name.clone()).collect();
-        let model =
-            train_shape_model(*class, grasps, list, features.map, settings.self_transition)?;
+        let model = train_shape_model(
+            *class,
+            grasps,
+            settings.fine_radius_for(subject),
+            list,
+            features.map,
+            settings.self_transition,
+        )?;
         let model = match settings.fit {
             ShapeFit::Labels => model,
             ShapeFit::BaumWelch { max_iter, tol } => {
@@ -151,8 +186,11 @@ pub fn train_bank(
 }
 
 /// The demonstrations [`train_bank`] fits: for every target of `scene`, `settings.repetitions`
-/// runs of the subject from a jittered home pose, each kept if it has at least
-/// `settings.min_informative_ticks` ticks with a feature present.
+/// runs of the subject from a jittered home pose, each ending once the tool has been held
+/// within the subject's task tolerances for `settings.hold_s` (as a trial ends) or at the timeout,
+/// and kept if it has at least `settings.min_informative_ticks` ticks with a feature present.
+/// With [`TrainingSettings::fine_phase`], each tick records the phase the tool is in for each
+/// grasp of the object ([`FeatureExtractor::object_phases`]).
 pub fn demonstrations(
     scene: &Scene,
     chain: &Chain,
@@ -163,19 +201,15 @@ pub fn demonstrations(
 ) -> Result<(Demonstrations, TrainingReport), TrainingError> {
     let targets = scene.targets();
     let extractor = FeatureExtractor::new(features, &targets)?;
-    let mapping =
-        FrameMapping::new(teleop.frame).with_scale(teleop.translation_scale, teleop.rotation_scale);
-    let dt = teleop.omni.increment_period_s;
-    let max_ticks = (settings.timeout_s / dt).ceil() as usize;
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let mut demos = Demonstrations::new();
     let mut report = TrainingReport::default();
-    let mut observation = Observation::missing(targets.len());
+    let fine_radius_mm = settings.fine_radius_for(subject);
+    let mut labels = Vec::new();
     let mut obs = Vec::new();
     for (ti, target) in targets.iter().enumerate() {
         let object = &scene.objects[target.object];
         let class = object.shape.class();
-        let surroundings = Surroundings::of_scene(scene, Some(target.object));
         let mut got = 0;
         for _ in 0..settings.repetitions {
             report.attempted += 1;
@@ -191,40 +225,25 @@ pub fn demonstrations(
                 })
                 .collect();
             let seed = rng.random::<u64>();
-            let mut op = SyntheticOperator::new(subject, &mapping, &teleop.omni, seed)?;
-            let mut pipeline = TeleopPipeline::new(chain.clone(), *teleop)?;
-            let mut q = q0;
-            let mut tool = chain.fk(&q).map_err(TeleopError::from)?;
             let mut observations = Vec::new();
-            let mut reached = false;
-            for k in 0..max_ticks {
-                let view = OperatorView {
-                    t_s: k as f64 * dt,
-                    tool,
-                    target: Some(target.pose_arm),
-                    surroundings: Some(&surroundings),
-                };
-                let Some(sample) = op.next_sample(&view) else {
-                    break;
-                };
-                let increment = pipeline.increment(&sample.pose, sample.buttons.clutch(), &tool)?;
-                if increment.clutch {
-                    extractor.observe(&tool, &increment.v_s_base, &mut observation);
-                    extractor.hmm_object_features(&observation, target.object, &mut obs);
-                    observations.push(obs.clone());
-                }
-                q.clone_from(&pipeline.command(&q, None)?.q_target);
-                tool = chain.fk(&q).map_err(TeleopError::from)?;
-                if position_error_m(&tool, &target.pose_arm)
-                    <= subject.task.position_tolerance_mm * 1e-3
-                    && orientation_error_rad(&tool, &target.pose_arm)
-                        <= subject.task.orientation_tolerance_deg.to_radians()
-                {
-                    reached = true;
-                    break;
-                }
-            }
-            let _ = ti;
+            let mut phases = Vec::new();
+            let reach = Reach {
+                scene,
+                chain,
+                subject,
+                teleop,
+                target_index: ti,
+                q0,
+                seed,
+                hold_s: settings.hold_s,
+                timeout_s: settings.timeout_s,
+            };
+            let reached = kinematic_reach(&reach, &extractor, |observation| {
+                extractor.hmm_object_features(observation, target.object, &mut obs);
+                observations.push(obs.clone());
+                extractor.object_phases(observation, target.object, fine_radius_mm, &mut labels);
+                phases.push(labels.clone());
+            })?;
             // The demonstrator heads for this grasp throughout, whether or not the arm gets
             // there in time: every demonstration with enough motion counts.
             report.reached += reached as usize;
@@ -239,6 +258,7 @@ pub fn demonstrations(
                 demos.entry(class).or_default().push(Demonstration {
                     grasp: target.grasp,
                     observations,
+                    phases,
                 });
             }
         }
@@ -251,4 +271,86 @@ pub fn demonstrations(
         }
     }
     Ok((demos, report))
+}
+
+/// One reach of a synthetic operator on the kinematic arm (the joint targets taken as
+/// reached), as training makes its demonstrations.
+#[derive(Debug, Clone)]
+pub struct Reach<'a> {
+    /// The scene.
+    pub scene: &'a Scene,
+    /// The arm.
+    pub chain: &'a Chain,
+    /// The operator.
+    pub subject: &'a SubjectProfile,
+    /// The teleoperation settings.
+    pub teleop: &'a TeleopConfig,
+    /// The target's position in [`Scene::targets`].
+    pub target_index: usize,
+    /// The start pose, rad.
+    pub q0: Vec<f64>,
+    /// The operator's seed.
+    pub seed: u64,
+    /// The reach ends once the tool has been within the subject's task tolerances this long, s.
+    pub hold_s: f64,
+    /// ... or after this long, s.
+    pub timeout_s: f64,
+}
+
+/// Runs `reach`, calling `on_tick` with every tick's observation ([`FeatureExtractor::observe`]
+/// of the tool pose and the slave increment) while the clutch is engaged. Returns whether the
+/// tool reached and held the target.
+pub fn kinematic_reach(
+    reach: &Reach<'_>,
+    extractor: &FeatureExtractor,
+    mut on_tick: impl FnMut(&Observation),
+) -> Result<bool, TrainingError> {
+    let Reach {
+        scene,
+        chain,
+        subject,
+        teleop,
+        ..
+    } = *reach;
+    let targets = scene.targets();
+    let Some(target) = targets.get(reach.target_index) else {
+        return Ok(false);
+    };
+    let surroundings = Surroundings::of_scene(scene, Some(target.object));
+    let mapping =
+        FrameMapping::new(teleop.frame).with_scale(teleop.translation_scale, teleop.rotation_scale);
+    let dt = teleop.omni.increment_period_s;
+    let max_ticks = (reach.timeout_s / dt).ceil() as usize;
+    let mut op = SyntheticOperator::new(subject, &mapping, &teleop.omni, reach.seed)?;
+    let mut pipeline = TeleopPipeline::new(chain.clone(), *teleop)?;
+    let mut q = reach.q0.clone();
+    let mut tool = chain.fk(&q).map_err(TeleopError::from)?;
+    let mut observation = Observation::missing(targets.len());
+    let mut hold = HoldTimer::new(reach.hold_s);
+    for k in 0..max_ticks {
+        let view = OperatorView {
+            t_s: k as f64 * dt,
+            tool,
+            target: Some(target.pose_arm),
+            surroundings: Some(&surroundings),
+        };
+        let Some(sample) = op.next_sample(&view) else {
+            break;
+        };
+        let increment = pipeline.increment(&sample.pose, sample.buttons.clutch(), &tool)?;
+        if increment.clutch {
+            extractor.observe(&tool, &increment.v_s_base, &mut observation);
+            on_tick(&observation);
+        }
+        q.clone_from(&pipeline.command(&q, None)?.q_target);
+        tool = chain.fk(&q).map_err(TeleopError::from)?;
+        let within = position_error_m(&tool, &target.pose_arm)
+            <= subject.task.position_tolerance_mm * 1e-3
+            && orientation_error_rad(&tool, &target.pose_arm)
+                <= subject.task.orientation_tolerance_deg.to_radians();
+        if hold.update((k + 1) as f64 * dt, within) {
+            return Ok(true);
+        }
+    }
+    Ok(false)
 }

@@ -13,8 +13,15 @@ use super::super::scene::load as load_scene;
 use super::*;
 
 const TRAIN_HELP: &str = "\
-Fits: `labels` (the default) estimates each state's rates from the demonstrations of its grasp
-(maximum likelihood) with the self-transition 0.95; `baum-welch` starts there and refines the
+Each demonstration runs until the tool has held the preshape for 0.5 s, as a trial ends. Each
+grasp's state has two sets of rates: its approach, and its fine phase, used while the tool is
+within --fine-radius-mm of the grasp's target (by default the demonstrator's coarse radius, 40 mm
+for the shipped subjects), where the operator corrects small errors and the directions to the
+object's other grasps and to the objects beyond are mostly those corrections; --one-phase keeps
+one set per grasp.
+
+Fits: `labels` (the default) estimates each state's rates from the demonstrations of its grasp,
+in each phase (maximum likelihood), with the self-transition 0.999; `baum-welch` starts there and refines the
 start probabilities, transitions and rates by Baum-Welch on the same demonstrations without
 their labels, for at most --fit-iterations iterations, stopping after one that gains less than
 --fit-tol in total log-likelihood, or before an update that would cost a state its grasp (the
@@ -55,6 +62,13 @@ pub struct TrainArgs {
     /// Seed of the start poses and the demonstrator.
     #[arg(long, default_value_t = 2013, allow_negative_numbers = true)]
     seed: u64,
+    /// One set of rates per grasp, without a fine phase.
+    #[arg(long, conflicts_with = "fine_radius_mm")]
+    one_phase: bool,
+    /// The fine phase's radius around each grasp's target, mm [default: the demonstrator's
+    /// planning.coarse_radius_mm].
+    #[arg(long, allow_negative_numbers = true)]
+    fine_radius_mm: Option<f64>,
     /// How the shape models are fitted.
     #[arg(long, value_enum, default_value_t = FitArg::Labels)]
     fit: FitArg,
@@ -75,6 +89,7 @@ pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
         &args.out,
         args.repetitions,
         args.seed,
+        (!args.one_phase).then_some(args.fine_radius_mm),
         fit,
     )?;
     println!("{summary}");
@@ -106,8 +121,14 @@ pub fn train_model(
     out: &Path,
     repetitions: usize,
     seed: u64,
+    fine_phase: Option<Option<f64>>,
     fit: ShapeFit,
 ) -> anyhow::Result<String> {
+    if let Some(Some(r)) = fine_phase {
+        if !(r.is_finite() && r > 0.0) {
+            bail!("--fine-radius-mm {r}: expected a distance above 0 mm");
+        }
+    }
     use intent_teleop::study::training::{train_bank, TrainingSettings};
     let scene = load_scene(scene_path)?;
     let subject = load_subject(subject_path)?;
@@ -115,6 +136,8 @@ pub fn train_model(
         repetitions,
         seed,
         fit,
+        fine_phase: fine_phase.is_some(),
+        fine_radius_mm: fine_phase.flatten(),
         ..TrainingSettings::default()
     };
     let (bank, report) = train_bank(
@@ -135,6 +158,11 @@ pub fn train_model(
     let mut file = bank.to_file();
     // Say how it was made: the command that makes it again.
     if let serde_json::Value::Object(map) = &mut file.provenance {
+        let phase_flag = match fine_phase {
+            None => " --one-phase".to_string(),
+            Some(None) => String::new(),
+            Some(Some(r)) => format!(" --fine-radius-mm {r}"),
+        };
         let fit_flags = match fit {
             ShapeFit::Labels => String::new(),
             ShapeFit::BaumWelch { max_iter, tol } => {
@@ -144,7 +172,7 @@ pub fn train_model(
         map.insert(
             "command".into(),
             json!(format!(
-                "intent-teleop train --scene {} --subject {} --out {} --repetitions {repetitions} --seed {seed}{fit_flags}",
+                "intent-teleop train --scene {} --subject {} --out {} --repetitions {repetitions} --seed {seed}{phase_flag}{fit_flags}",
                 scene_path.display(),
                 subject_path.display(),
                 out.display()
@@ -157,7 +185,7 @@ pub fn train_model(
         Ok(())
     })?;
     Ok(format!(
-        "trained {} shape models ({}) on {} of {} demonstrations ({} reached the preshape in time; {} ticks); model: {}",
+        "trained {} shape models ({}) on {} of {} demonstrations ({} reached and held the preshape in time; {} ticks); model: {}",
         bank.classes().len(),
         fit_summary(&bank),
         report.used,

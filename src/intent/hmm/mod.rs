@@ -12,7 +12,7 @@
 //! - [`OnlineViterbi`]: the current best end state, one observation at a time;
 //! - [`baum_welch`]: EM re-estimation of a model from several sequences, for every emission
 //!   model that implements [`Reestimate`] ([`Categorical`], [`Exponential`],
-//!   [`TruncatedExponential`]).
+//!   [`TruncatedExponential`], [`BandedTruncatedExponential`]).
 //!
 //! # Numerics
 //! Every probability is handled as its natural logarithm. The forward recursion keeps the
@@ -41,6 +41,8 @@
 //! - `emission.rs`: the [`Emission`] and [`PerDimension`] traits and [`fill_log_emissions`],
 //!   the check and log-emission fill of one observation that every algorithm uses;
 //! - `categorical.rs`, `exponential.rs`, `truncated_exponential.rs`: the emission models;
+//! - `banded.rs`: [`BandedTruncatedExponential`], truncated exponentials whose rates depend
+//!   on a band every state is in on each tick (a covariate the observation carries);
 //! - `model.rs`: [`Hmm`], its parameters and the log-emissions of a whole sequence;
 //! - `recursion.rs`: the per-step forward and Viterbi recursions;
 //! - `forward_backward.rs`: the batch forward and backward algorithms;
@@ -49,6 +51,7 @@
 //! - `reestimate.rs`: [`Reestimate`], the emission models' M-steps;
 //! - `baum_welch.rs`: [`baum_welch`].
 
+mod banded;
 mod baum_welch;
 mod categorical;
 mod emission;
@@ -63,6 +66,7 @@ mod reestimate;
 mod truncated_exponential;
 mod viterbi;
 
+pub use banded::{BandedObservation, BandedTruncatedExponential};
 pub use baum_welch::{baum_welch, BaumWelchConfig, BaumWelchFit};
 pub use categorical::Categorical;
 pub use emission::{fill_log_emissions, Emission, PerDimension};
