@@ -112,6 +112,11 @@ fn bad_recogniser_settings_name_the_field() {
             "\n[recognizer.hmm]\nmemory = { kind = \"forgetting\", factor = 0.0 }\n",
             "memory.factor",
         ),
+        (
+            "\n[recognizer.hmm]\nmemory = { kind = \"forgetting\", factor = 0.49 }\n",
+            "[0.5, 1]",
+        ),
+        ("\n[assist]\nhmm = \"oracle\"\n", "unknown variant `oracle`"),
         ("\n[recognizer.hmm]\nthreshold = 0.5\n", "threshold"),
         ("\n[recognizer.goal]\nbeta = 1.0\n", "goal"),
         ("\n[output]\nscore = true\n", "score"),

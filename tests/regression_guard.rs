@@ -36,7 +36,15 @@ fn the_guard_study_holds_its_committed_baseline() {
     );
 
     // The same results against a baseline asking for better recognition than measured fail.
-    let stricter = baseline.replacen("at_least = ", "at_least = 0.99 # was ", 1);
+    let accuracy = baseline
+        .find("metric = \"hmm_accuracy\"")
+        .expect("an HMM accuracy floor");
+    let floor = accuracy + baseline[accuracy..].find("at_least = ").expect("a floor");
+    let stricter = format!(
+        "{}at_least = 0.99 # was {}",
+        &baseline[..floor],
+        &baseline[floor + "at_least = ".len()..]
+    );
     let path = common::scratch_file("guard-stricter.toml", &stricter);
     let (code, stdout, stderr) = common::run_cli(&[
         "check",

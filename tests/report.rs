@@ -62,6 +62,9 @@ fn trial(
         hmm_late_object_accuracy: 0.95,
         max_projection_late_accuracy: 0.45,
         max_projection_late_object_accuracy: 0.55,
+        assisted_fraction: 0.5,
+        assist_follows_hmm: 1.0,
+        assist_follows_max_projection: 0.25,
     }
 }
 
@@ -518,7 +521,7 @@ fn check_measures_each_bound_and_names_the_miss() {
     assert_eq!(code, 1, "{stdout}{stderr}");
     assert!(stdout.contains("success_rate [unskilled]") && stdout.contains("FAILED"));
     assert!(stderr.contains("1 of 4 checks failed"), "{stderr}");
-    let passing = BASELINE.replace("at_most = 0.5", "at_most = 1.0");
+    let passing = BASELINE.replace("at_most = 0.5", "at_most = 0.9");
     let path = common::scratch_file("baseline-agree-ok.toml", &passing);
     let (code, stdout, _) = common::run_cli(&[
         "check",
@@ -546,6 +549,133 @@ fn check_measures_each_bound_and_names_the_miss() {
     let (code, stdout, stderr) = common::run_cli(&["check", "--list-metrics"]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("hmm_object_accuracy") && stdout.contains("success_rate"));
+}
+
+#[test]
+fn paired_and_ratio_checks_summarise_per_person_and_per_trial() {
+    let dir = agreeing_folder("agree-paired");
+    let results = Results::load(&dir).expect("results");
+    let text = r#"study = "agree-paired"
+
+[[check]]
+metric = "completion_time_s"
+mode = "max-projection"
+paired_with = "hmm"
+statistic = "median"
+at_least = 1.0
+
+[[check]]
+metric = "completion_time_s"
+mode = "max-projection"
+paired_with = "hmm"
+at_most = 100.0
+
+[[check]]
+metric = "max_projection_fluctuations"
+ratio_to = "hmm_fluctuations"
+statistic = "median"
+at_most = 100.0
+
+[[check]]
+metric = "clutches"
+ratio_to = "master_path_m"
+at_most = 1000.0
+"#;
+    let baseline = Baseline::parse(Path::new("b.toml"), text).expect("baseline");
+    let out = check(&results, &baseline).expect("checks");
+    // The same differences worked out here, person by person.
+    let mut d: Vec<f64> = results
+        .trials
+        .iter()
+        .filter(|t| t.mode == Mode::MaxProjection)
+        .map(|a| {
+            let b = results
+                .trials
+                .iter()
+                .find(|b| b.mode == Mode::Hmm && b.subject == a.subject && b.target == a.target)
+                .expect("a pair");
+            a.completion_time_s - b.completion_time_s
+        })
+        .collect();
+    d.sort_by(f64::total_cmp);
+    let median = (d[2] + d[3]) / 2.0;
+    let mean = d.iter().sum::<f64>() / d.len() as f64;
+    assert_eq!(out[0].values, 6);
+    assert_eq!(out[0].unit(), "pairs");
+    assert!(
+        (out[0].measured - median).abs() < 1e-12,
+        "{} vs {median}",
+        out[0].measured
+    );
+    assert!((out[1].measured - mean).abs() < 1e-12);
+    assert!(out[0].requirement().starts_with("median >="));
+    assert!(out[0].check.name.contains("- hmm") && out[0].check.name.starts_with("median"));
+    let mut r: Vec<f64> = results
+        .trials
+        .iter()
+        .filter(|t| t.hmm_fluctuations != 0)
+        .map(|t| t.max_projection_fluctuations as f64 / t.hmm_fluctuations as f64)
+        .collect();
+    r.sort_by(f64::total_cmp);
+    assert_eq!(out[2].values, r.len());
+    let mid = r.len() / 2;
+    let want = if r.len() % 2 == 0 {
+        (r[mid - 1] + r[mid]) / 2.0
+    } else {
+        r[mid]
+    };
+    assert!(
+        (out[2].measured - want).abs() < 1e-12,
+        "{} vs {want}",
+        out[2].measured
+    );
+    let ratios: Vec<f64> = results
+        .trials
+        .iter()
+        .filter(|t| t.master_path_m != 0.0)
+        .map(|t| t.clutches as f64 / t.master_path_m)
+        .collect();
+    assert_eq!(out[3].values, ratios.len());
+    assert!((out[3].measured - ratios.iter().sum::<f64>() / ratios.len() as f64).abs() < 1e-9);
+}
+
+#[test]
+fn checks_that_could_not_fail_are_refused() {
+    let bad = |check: &str| match Baseline::parse(
+        Path::new("b.toml"),
+        &format!("study = \"x\"\n[[check]]\n{check}"),
+    ) {
+        Ok(_) => panic!("accepted: {check}"),
+        Err(e) => e.to_string(),
+    };
+    let e = bad("metric = \"success_rate\"\nat_least = 0.0\n");
+    assert!(e.contains("b.toml:2") && e.contains("cannot fail"), "{e}");
+    let e = bad("metric = \"hmm_accuracy\"\nat_most = 1.0\n");
+    assert!(e.contains("a ceiling of 1"), "{e}");
+    let e = bad("metric = \"hmm_fluctuations\"\nat_least = -1.0\n");
+    assert!(e.contains("[0, inf]"), "{e}");
+    // A difference of fractions lies in [-1, 1]; a ratio of amounts in [0, inf).
+    let e = bad(
+        "metric = \"hmm_accuracy\"\nmode = \"hmm\"\npaired_with = \"unassisted\"\nat_least = -1.0\n",
+    );
+    assert!(e.contains("[-1, 1]"), "{e}");
+    let e = bad(
+        "metric = \"hmm_fluctuations\"\nratio_to = \"max_projection_fluctuations\"\nat_least = 0.0\n",
+    );
+    assert!(e.contains("cannot fail"), "{e}");
+    let e = bad("metric = \"hmm_accuracy\"\npaired_with = \"unassisted\"\nat_least = 0.1\n");
+    assert!(e.contains("needs `mode`"), "{e}");
+    let e = bad("metric = \"hmm_accuracy\"\nstatistic = \"mode\"\nat_least = 0.1\n");
+    assert!(e.contains("`mean` or `median`"), "{e}");
+    // Within the range, the same checks are read.
+    for ok in [
+        "metric = \"success_rate\"\nat_least = 0.01\n",
+        "metric = \"hmm_accuracy\"\nat_most = 0.99\n",
+        "metric = \"hmm_accuracy\"\nmode = \"hmm\"\npaired_with = \"unassisted\"\nat_least = -0.5\n",
+    ] {
+        Baseline::parse(Path::new("b.toml"), &format!("study = \"x\"\n[[check]]\n{ok}"))
+            .unwrap_or_else(|e| panic!("{ok}: {e}"));
+    }
 }
 
 #[test]

@@ -13,7 +13,7 @@ use intent_teleop::intent::{
 };
 use intent_teleop::kinematics::{desired_directions, ControlFrame, DhTable, Pose, Twist};
 use intent_teleop::sim::{SimConfig, SimWorld};
-use intent_teleop::study::{HoldTimer, LoadedScene, Mode};
+use intent_teleop::study::{AssistSettings, HoldTimer, LoadedScene, Mode};
 use intent_teleop::teleop::{TeleopConfig, TeleopPipeline};
 use nalgebra::{Rotation3, Vector3};
 use rand::RngExt;
@@ -104,19 +104,31 @@ fn answer(target: Option<usize>, confident: bool) -> Recognition {
 }
 
 #[test]
-fn the_mode_alone_chooses_the_target() {
+fn the_mode_and_the_recogniser_it_follows_choose_the_target() {
     let mut answers = vec![answer(None, false); RecognizerKind::ALL.len()];
     answers[RecognizerKind::Hmm.index()] = answer(Some(2), false);
     answers[RecognizerKind::MaxProjection.index()] = answer(Some(4), true);
-    assert_eq!(Mode::Unassisted.choose(1, &answers), None);
-    assert_eq!(Mode::Oracle.choose(1, &answers), Some(1));
-    assert_eq!(Mode::MaxProjection.choose(1, &answers), Some(4));
+    let assist = AssistSettings::default();
+    let choose = |m: Mode, a: &[_]| m.choose(assist.follows(m), 1, a);
+    assert_eq!(choose(Mode::Unassisted, &answers), None);
+    assert_eq!(choose(Mode::Oracle, &answers), Some(1));
+    assert_eq!(choose(Mode::MaxProjection, &answers), Some(4));
     // The HMM's answer counts only once it is confident.
-    assert_eq!(Mode::Hmm.choose(1, &answers), None);
+    assert_eq!(choose(Mode::Hmm, &answers), None);
     answers[RecognizerKind::Hmm.index()].confident = true;
-    assert_eq!(Mode::Hmm.choose(1, &answers), Some(2));
+    assert_eq!(choose(Mode::Hmm, &answers), Some(2));
     assert_eq!(Mode::Hmm.recognizer(), Some(RecognizerKind::Hmm));
     assert_eq!(Mode::Oracle.recognizer(), None);
+    // A study's `[assist]` may make `hmm` mode follow maximum projection.
+    let swapped = AssistSettings {
+        hmm: RecognizerKind::MaxProjection,
+        ..AssistSettings::default()
+    };
+    assert_eq!(
+        Mode::Hmm.choose(swapped.follows(Mode::Hmm), 1, &answers),
+        Some(4)
+    );
+    assert_eq!(swapped.follows(Mode::Oracle), None);
 }
 
 #[test]

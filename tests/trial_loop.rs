@@ -102,6 +102,7 @@ fn run(mode: Mode) -> (Collect, usize, usize) {
         teleop: TeleopConfig::default(),
         physics: SimConfig::default(),
         task: TaskCriterion::default(),
+        assist: intent_teleop::study::AssistSettings::default(),
     };
     let file =
         std::fs::File::open(common::path("data/recordings/wpi_geomagic_touch_pose.csv")).unwrap();

@@ -29,26 +29,70 @@ OUT = os.path.join(ROOT, "results", "baselines", "guard.toml")
 SEEDS = [101, 102, 103, 104, 105, 106, 107, 108]
 K = 2.0
 
-# (metric, mode, skill, direction): "floor" = must stay at least, "ceiling" = at most,
-# "near" = within the margin either way. Every check is one-sided where better is one way, so a
-# change that improves recognition or assistance passes (and the baseline is then re-measured).
-CHECKS = [
-    ("hmm_accuracy", None, None, "floor"),
-    ("hmm_object_accuracy", None, None, "floor"),
-    ("hmm_accuracy", None, "skilled", "floor"),
-    ("hmm_accuracy", None, "unskilled", "floor"),
-    ("hmm_fluctuations", None, None, "ceiling"),
-    ("hmm_fluctuations", None, "unskilled", "ceiling"),
-    ("max_projection_accuracy", None, None, "floor"),
-    ("success_rate", None, None, "floor"),
-    ("success_rate", "hmm", None, "floor"),
-    ("success_rate", "oracle", None, "floor"),
-    # Mean completion time, a timed-out trial counting at the timeout: a ceiling, since only
-    # slower assistance (or fewer successes) raises it.
-    ("completion_time_s", "hmm", None, "ceiling"),
-    ("completion_time_s", "max-projection", None, "ceiling"),
-    ("completion_time_s", "oracle", None, "ceiling"),
-]
+# Each check: the metric, and optionally the mode and skill it selects, `paired_with` (per
+# simulated person, this mode minus that one), `ratio_to` (per trial, this metric over that
+# one), the statistic over the per-trial or per-pair values ("mean" or "median"), and the side
+# that means worse: "floor" (must stay at least), "ceiling" (at most). Success floors come from
+# a binomial bound instead of the seed-to-seed spread (see success_floor).
+MODES = ["unassisted", "max-projection", "hmm", "oracle"]
+CHECKS = (
+    [dict(metric="success_rate", mode=m, direction="floor") for m in MODES]
+    + [dict(metric="completion_time_s", mode=m, direction="ceiling") for m in MODES]
+    + [
+        # Assistance makes the same person faster (median of the per-person differences).
+        dict(metric="completion_time_s", mode=m, paired_with="unassisted", statistic="median",
+             direction="ceiling", below_zero=True)
+        for m in ["hmm", "oracle"]
+    ]
+    + [
+        dict(metric="hmm_accuracy", skill=k, direction="floor") for k in ["skilled", "unskilled"]
+    ]
+    + [
+        dict(metric="hmm_object_accuracy", skill=k, direction="floor")
+        for k in ["skilled", "unskilled"]
+    ]
+    + [
+        dict(metric="hmm_late_accuracy", mode="hmm", direction="floor"),
+        dict(metric="hmm_accuracy", mode="hmm", direction="floor"),
+        # The HMM changes its answer a fraction as often as maximum projection on the same
+        # motion (median over trials of the per-trial ratio).
+        dict(metric="hmm_fluctuations", ratio_to="max_projection_fluctuations",
+             statistic="median", direction="ceiling"),
+        dict(metric="hmm_fluctuations", direction="ceiling"),
+        dict(metric="hmm_time_to_stable_s", direction="ceiling"),
+        dict(metric="max_projection_accuracy", direction="floor"),
+        # Assistance acts, and towards its own recogniser's answer.
+        dict(metric="assisted_fraction", mode="hmm", direction="floor"),
+        dict(metric="assisted_fraction", mode="max-projection", direction="floor"),
+        dict(metric="assist_follows_hmm", mode="hmm", direction="floor", exact=True),
+        dict(metric="assist_follows_max_projection", mode="max-projection", direction="floor",
+             exact=True),
+    ]
+)
+# One-sided confidence of the success floors.
+SUCCESS_CONFIDENCE = 0.99
+
+
+def success_floor(k, n):
+    """The one-sided Clopper-Pearson lower bound on a success probability after k of n: the p
+    at which k or more successes have probability 1 - SUCCESS_CONFIDENCE (found by bisection on
+    the binomial tail). A run whose rate falls below it is unlikely (at that confidence) to come
+    from a program as good as the measured one."""
+    if k == 0:
+        return 0.0
+    alpha = 1.0 - SUCCESS_CONFIDENCE
+
+    def tail(p):
+        return sum(math.comb(n, i) * p**i * (1 - p) ** (n - i) for i in range(k, n + 1))
+
+    lo, hi = 0.0, k / n
+    for _ in range(100):
+        mid = (lo + hi) / 2
+        if tail(mid) < alpha:
+            lo = mid
+        else:
+            hi = mid
+    return lo
 
 
 def run(study_text, name):
@@ -65,13 +109,46 @@ def run(study_text, name):
         return list(csv.DictReader(f))
 
 
-def value(rows, metric, mode, skill):
-    sel = [r for r in rows if (mode is None or r["mode"] == mode)
-           and (skill is None or r["skill"] == skill)]
+def selected(rows, c):
+    return [r for r in rows if (c.get("mode") is None or r["mode"] == c["mode"])
+            and (c.get("skill") is None or r["skill"] == c["skill"])]
+
+
+def number(r, metric):
     if metric == "success_rate":
-        v = [float(r["success"]) for r in sel]
-    else:
-        v = [float(r[metric]) for r in sel if r[metric] != "NaN"]
+        return float(r["success"])
+    v = float(r[metric])
+    return v
+
+
+def values(rows, c):
+    """The per-trial or per-pair values a check summarises (NaN left out)."""
+    metric = c["metric"]
+    sel = selected(rows, c)
+    out = []
+    for r in sel:
+        x = number(r, metric)
+        if c.get("paired_with"):
+            key = (r["scene"], r["subject"], r["target"], r["repetition"])
+            other = [o for o in rows if o["mode"] == c["paired_with"]
+                     and (o["scene"], o["subject"], o["target"], o["repetition"]) == key]
+            if not other:
+                continue
+            x = x - number(other[0], metric)
+        elif c.get("ratio_to"):
+            y = number(r, c["ratio_to"])
+            if y == 0 or math.isnan(y):
+                continue
+            x = x / y
+        if not math.isnan(x):
+            out.append(x)
+    return out
+
+
+def value(rows, c):
+    v = values(rows, c)
+    if c.get("statistic") == "median":
+        return statistics.median(v)
     return sum(v) / len(v)
 
 
@@ -94,51 +171,88 @@ def main():
         "# deterministic for one build, so the margin is for floating-point rounding that another",
         "# compiler or libm may do differently and that the closed loop amplifies like a change of",
         "# seed). A margin of 2 sd lets a real loss smaller than that pass: the guard catches",
-        "# regressions of about a seed's spread or more.",
+        "# regressions of about a seed's spread or more. Success floors are instead the one-sided",
+        f"# {SUCCESS_CONFIDENCE:.0%} Clopper-Pearson lower bound on the measured successes, and the",
+        "# assist_follows checks hold by construction (no margin). `check` refuses any threshold",
+        "# that could not fail.",
+        "#",
+        "# What it catches (tests/guard_sabotage.rs makes each with a study or model file setting",
+        "# and shows `check` exit 1): the HMM never confident (assisted_fraction [hmm], the HMM",
+        "# time checks); no assistance, s_u = s_d = 1 (every assisted mode's time ceiling, both",
+        "# paired time checks); HMM mode assisting towards maximum projection's answer",
+        "# (assist_follows_hmm [hmm], the HMM time checks); the emission rates permuted among each",
+        "# shape's grasps (HMM accuracy per skill and in HMM mode, time to stable); a forgetting",
+        "# factor of 0.5, the smallest the settings accept (accuracy, object accuracy, the change",
+        "# ratio, assisted_fraction [hmm]).",
+        "# What it cannot: a forgetting factor of 1 (nothing forgotten) passes every check at seed",
+        "# 7, most HMM ones better (skilled HMM accuracy 0.845 against 0.800, object accuracy 0.961",
+        "# against 0.907, median change ratio 0.091 against 0.100, HMM 4.5 s faster than",
+        "# unassisted against 3.9 s), the rest within their margins (unskilled object accuracy",
+        "# 0.743 against 0.748, time to stable 6.94 against 6.63 s): no simulated person changes",
+        "# their mind, so a memory of the whole trial mostly helps, and a one-sided guard lets an",
+        "# improvement pass; catching a recogniser that",
+        "# cannot follow a change of mind needs trials whose people change theirs. Whether",
+        "# maximum-projection assistance is slower than HMM assistance (SPEC section 13) is a",
+        "# finding to measure, not a check: a sabotage caught only by it is not guarded.",
         'study = "guard"',
         f"seed = {seed}",
         f"trials = {len(measured)}",
-        f'note = "thresholds: value at seed {seed} -+ {K:g} sd over {len(SEEDS)} other seeds (make_guard.py)"',
-        "",
-        "[[check]]",
-        'metric = "hmm_fluctuations"',
-        'below = "max_projection_fluctuations"',
+        f'note = "thresholds: value at seed {seed} -+ {K:g} sd over {len(SEEDS)} other seeds; success floors binomial (make_guard.py)"',
     ]
-    for metric, mode, skill, direction in CHECKS:
-        v = value(measured, metric, mode, skill)
-        sd = statistics.stdev([value(r, metric, mode, skill) for r in spreads])
-        m = K * sd
+    for c in CHECKS:
+        metric, direction = c["metric"], c["direction"]
+        v = value(measured, c)
+        n = len(values(measured, c))
+        unit = "pairs" if c.get("paired_with") else "trials"
+        statistic = c.get("statistic", "mean")
+        what = (f"{metric}" + (f" - [{c['paired_with']}]" if c.get("paired_with") else "")
+                + (f" / {c['ratio_to']}" if c.get("ratio_to") else "")
+                + (f" [{c['mode']}]" if c.get("mode") else "")
+                + (f" [{c['skill']}]" if c.get("skill") else ""))
         lines.append("")
-        lines.append(f"# measured {v:.4f}, seed-to-seed sd {sd:.4f}")
-        bound = v - m if direction == "floor" else v + m
-        what = f"{metric}" + (f" [{mode}]" if mode else "") + (f" [{skill}]" if skill else "")
+        if metric == "success_rate":
+            k = round(v * n)
+            bound = success_floor(k, n)
+            lines.append(f"# {what}: {k} of {n} trials; floor the one-sided "
+                         f"{SUCCESS_CONFIDENCE:.0%} Clopper-Pearson lower bound")
+        elif c.get("exact"):
+            bound = v
+            lines.append(f"# {what}: {statistic} of {n} {unit}, {v:.4f}; holds by construction "
+                         "(every assisted tick towards the mode's recogniser), no margin")
+        else:
+            sd = statistics.stdev([value(r, c) for r in spreads])
+            m = K * sd
+            bound = v - m if direction == "floor" else v + m
+            lines.append(f"# {what}: {statistic} of {n} {unit}, measured {v:.4f}, "
+                         f"seed-to-seed sd {sd:.4f}")
+            if c.get("below_zero") and bound >= 0.0:
+                lines.append(f"# the ceiling {bound:.4f} would let assistance be no faster: "
+                             "held at 0 instead")
+                bound = 0.0
         if direction == "floor" and bound <= 0.0:
-            lines.append(f"# {what}: a floor {bound:.4f} is no floor at all; not checked")
+            lines.append(f"# a floor {bound:.4f} is no floor at all; not checked")
             continue
-        if direction == "ceiling" and metric == "completion_time_s" and bound >= timeout:
-            lines.append(f"# {what}: a ceiling {bound:.4f} s at or above the {timeout:g} s "
+        if direction == "ceiling" and metric == "completion_time_s" and not c.get(
+                "paired_with") and bound >= timeout:
+            lines.append(f"# a ceiling {bound:.4f} s at or above the {timeout:g} s "
                          "timeout cannot fail; not checked")
             continue
+        if metric.endswith("accuracy") or metric == "success_rate" or "follows" in metric \
+                or metric == "assisted_fraction":
+            if direction == "ceiling" and bound >= 1.0 or direction == "floor" and bound <= 0.0:
+                continue
         lines.append("[[check]]")
         lines.append(f'metric = "{metric}"')
-        if mode:
-            lines.append(f'mode = "{mode}"')
-        if skill:
-            lines.append(f'skill = "{skill}"')
+        for key in ["mode", "skill", "paired_with", "ratio_to"]:
+            if c.get(key):
+                lines.append(f'{key} = "{c[key]}"')
+        if c.get("statistic"):
+            lines.append(f'statistic = "{c["statistic"]}"')
         digits = 4
-        if sd == 0.0:
-            # No seed moved it (a rate every seed gives the same): a margin of one trial's
-            # worth, so the check is not stricter than the study can resolve.
-            n = sum(1 for r in measured if (mode is None or r["mode"] == mode)
-                    and (skill is None or r["skill"] == skill))
-            m = 1.0 / n if metric == "success_rate" else 0.0
         if direction == "floor":
-            lines.append(f"at_least = {round(v - m, digits)}")
-        elif direction == "ceiling":
-            lines.append(f"at_most = {round(v + m, digits)}")
+            lines.append(f"at_least = {math.floor(bound * 10**digits) / 10**digits}")
         else:
-            lines.append(f"near = {round(v, digits)}")
-            lines.append(f"tolerance = {round(m, digits)}")
+            lines.append(f"at_most = {math.ceil(bound * 10**digits) / 10**digits}")
     with open(OUT, "w") as f:
         f.write("\n".join(lines) + "\n")
     print(f"wrote {OUT}", file=sys.stderr)

@@ -137,8 +137,14 @@ pub fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
         .max()
         .unwrap_or(11)
         .max(11);
+    let names = outcomes
+        .iter()
+        .map(|o| o.check.name.len())
+        .max()
+        .unwrap_or(5)
+        .max(5);
     println!(
-        "{:44} {:>7} {:>width$} {:>9}  result",
+        "{:names$}  {:>12} {:>width$} {:>9}  result",
         "check", "values", "requirement", "measured"
     );
     for (o, req) in outcomes.iter().zip(&requirements) {
@@ -152,9 +158,9 @@ pub fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
             ""
         };
         println!(
-            "{:44} {:>7} {req:>width$} {:>9.4}  {}{why}",
+            "{:names$}  {:>12} {req:>width$} {:>9.4}  {}{why}",
             o.check.name,
-            format!("{}/{}", o.values, o.trials),
+            format!("{}/{} {}", o.values, o.trials, o.unit()),
             o.measured,
             if o.passed { "ok" } else { "FAILED" }
         );

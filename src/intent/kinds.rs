@@ -23,7 +23,10 @@ impl RecognizerSettings {
 }
 
 /// A recogniser of the trial.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "kebab-case")]
 pub enum RecognizerKind {
     /// The per-shape HMM bank (SPEC section 7).
     Hmm,

@@ -37,7 +37,7 @@ pub use kinds::{build_recognizers, RecognizerKind, RecognizerSettings};
 pub use model::{ModelBank, ModelFile, ShapeModel, ShapeModelFile, MODEL_FORMAT_VERSION};
 pub use recognizer::{
     Fairness, HmmRecognizer, HmmRecognizerConfig, MaxProjection, Recognition, Recognizer,
-    TargetIndex,
+    TargetIndex, MIN_FORGETTING_FACTOR,
 };
 pub use train::{
     decoded_as_own, exponential_rate_mle, keeps_grasps, nearest_states, refine_shape_model,

@@ -161,6 +161,10 @@ pub enum Fairness {
     Raw,
 }
 
+/// The smallest forgetting factor the recogniser's settings accept: a memory of two ticks.
+/// Below it the HMM is all but memoryless, which is maximum projection's part.
+pub const MIN_FORGETTING_FACTOR: f64 = 0.5;
+
 /// Settings of the HMM recogniser.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -215,11 +219,11 @@ impl HmmRecognizerConfig {
             }
         }
         match self.memory {
-            Memory::Forgetting { factor } if !(factor > 0.0 && factor <= 1.0) => {
+            Memory::Forgetting { factor } if !(MIN_FORGETTING_FACTOR..=1.0).contains(&factor) => {
                 return Err(IntentError::InvalidConfig {
                     field: "memory.factor",
                     value: factor,
-                    expected: "a forgetting factor in (0, 1]",
+                    expected: "a forgetting factor in [0.5, 1] (a memory of at least two ticks)",
                 });
             }
             Memory::Window { ticks: 0 } => {

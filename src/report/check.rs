@@ -11,7 +11,23 @@
 //! mode = "hmm"                   # optional: only this mode's trials (default: every trial)
 //! skill = "skilled"              # optional: only this skill's trials
 //! at_least = 0.40                # or at_most, or near + tolerance, or below = "other metric"
+//!
+//! [[check]]                      # paired: per simulated person, this mode minus another
+//! metric = "completion_time_s"
+//! mode = "hmm"
+//! paired_with = "unassisted"
+//! statistic = "median"           # of the per-pair values (default: mean)
+//! at_most = -1.0
+//!
+//! [[check]]                      # per trial: one metric over another of the same trial
+//! metric = "hmm_fluctuations"
+//! ratio_to = "max_projection_fluctuations"
+//! statistic = "median"
+//! at_most = 0.25
 //! ```
+//!
+//! A floor at or below the lowest value the checked quantity can take, or a ceiling at or
+//! above its highest, is refused: such a check could not fail.
 
 use std::path::{Path, PathBuf};
 
@@ -21,39 +37,54 @@ use toml::Spanned;
 use crate::study::Mode;
 
 use super::results::{Results, TrialRow};
-use super::stats::mean;
+use super::stats::{mean, median};
 use super::ReportError;
 
-/// A metric a check can name: its name, what it means, and its value for one trial (NaN: the
-/// trial has none, as a trial that never reached a stable answer has no time to it).
+/// A metric a check can name: its name, what it means, the range of its per-trial values, and
+/// its value for one trial (NaN: the trial has none, as a trial that never reached a stable
+/// answer has no time to it).
 #[derive(Debug, Clone, Copy)]
 pub struct Metric {
     /// The name baselines use.
     pub name: &'static str,
     /// What it means.
     pub meaning: &'static str,
+    /// The smallest and largest value a trial can have (a floor at or below the first, or a
+    /// ceiling at or above the second, cannot fail).
+    pub range: (f64, f64),
     /// Its value for one trial; a check takes the mean over the trials it selects.
     pub value: fn(&TrialRow) -> f64,
 }
 
-const fn metric(name: &'static str, meaning: &'static str, value: fn(&TrialRow) -> f64) -> Metric {
+const FRACTION: (f64, f64) = (0.0, 1.0);
+const AMOUNT: (f64, f64) = (0.0, f64::INFINITY);
+
+const fn metric(
+    name: &'static str,
+    meaning: &'static str,
+    range: (f64, f64),
+    value: fn(&TrialRow) -> f64,
+) -> Metric {
     Metric {
         name,
         meaning,
+        range,
         value,
     }
 }
 
 /// Every metric a check can name.
-pub const METRICS: [Metric; 22] = [
+pub const METRICS: [Metric; 25] = [
     metric(
         "success_rate",
         "fraction of trials meeting the task criterion",
+        FRACTION,
         |t| t.success as u8 as f64,
     ),
     metric(
         "successful_time_s",
         "mean completion time of the successful trials, s",
+        AMOUNT,
         |t| {
             if t.success {
                 t.completion_time_s
@@ -65,93 +96,136 @@ pub const METRICS: [Metric; 22] = [
     metric(
         "completion_time_s",
         "mean completion time, timeouts counted at the timeout, s",
+        AMOUNT,
         |t| t.completion_time_s,
     ),
     metric(
         "hmm_accuracy",
         "HMM fraction of its answered ticks on the true target",
+        FRACTION,
         |t| t.hmm_accuracy,
     ),
     metric(
         "hmm_object_accuracy",
         "HMM fraction of its answered ticks on the true object",
+        FRACTION,
         |t| t.hmm_object_accuracy,
     ),
     metric(
         "max_projection_accuracy",
         "maximum-projection fraction of its answered ticks on the true target",
+        FRACTION,
         |t| t.max_projection_accuracy,
     ),
     metric(
         "max_projection_object_accuracy",
         "maximum-projection fraction of its answered ticks on the true object",
+        FRACTION,
         |t| t.max_projection_object_accuracy,
     ),
     metric(
         "hmm_coverage",
         "HMM fraction of ticks with an answer",
+        FRACTION,
         |t| t.hmm_coverage,
     ),
     metric(
         "max_projection_coverage",
         "maximum-projection fraction of ticks with an answer",
+        FRACTION,
         |t| t.max_projection_coverage,
     ),
     metric(
         "hmm_late_accuracy",
         "HMM accuracy over the second half of each trial's ticks",
+        FRACTION,
         |t| t.hmm_late_accuracy,
     ),
     metric(
         "hmm_late_object_accuracy",
         "HMM object accuracy over the second half of each trial's ticks",
+        FRACTION,
         |t| t.hmm_late_object_accuracy,
     ),
     metric(
         "max_projection_late_accuracy",
         "maximum-projection accuracy over the second half of each trial's ticks",
+        FRACTION,
         |t| t.max_projection_late_accuracy,
     ),
     metric(
         "max_projection_late_object_accuracy",
         "maximum-projection object accuracy over the second half of each trial's ticks",
+        FRACTION,
         |t| t.max_projection_late_object_accuracy,
     ),
-    metric("hmm_fluctuations", "HMM changes of answer per trial", |t| {
-        t.hmm_fluctuations as f64
-    }),
+    metric(
+        "hmm_fluctuations",
+        "HMM changes of answer per trial",
+        AMOUNT,
+        |t| t.hmm_fluctuations as f64,
+    ),
     metric(
         "max_projection_fluctuations",
         "maximum-projection changes of answer per trial",
+        AMOUNT,
         |t| t.max_projection_fluctuations as f64,
     ),
     metric(
         "hmm_time_to_stable_s",
         "HMM time to its final stable correct answer (trials that have one), s",
+        AMOUNT,
         |t| t.hmm_time_to_stable_s,
     ),
     metric(
         "max_projection_time_to_stable_s",
         "the same for maximum projection, s",
+        AMOUNT,
         |t| t.max_projection_time_to_stable_s,
     ),
-    metric("clutches", "clutch openings per trial", |t| {
+    metric("clutches", "clutch openings per trial", AMOUNT, |t| {
         t.clutches as f64
     }),
-    metric("slave_path_m", "tool path length per trial, m", |t| {
-        t.slave_path_m
-    }),
-    metric("master_path_m", "stylus path length per trial, m", |t| {
-        t.master_path_m
-    }),
+    metric(
+        "slave_path_m",
+        "tool path length per trial, m",
+        AMOUNT,
+        |t| t.slave_path_m,
+    ),
+    metric(
+        "master_path_m",
+        "stylus path length per trial, m",
+        AMOUNT,
+        |t| t.master_path_m,
+    ),
     metric(
         "final_position_error_m",
         "final distance to the target, m",
+        AMOUNT,
         |t| t.final_position_error_m,
+    ),
+    metric(
+        "assisted_fraction",
+        "fraction of the ticks on which assistance acted",
+        FRACTION,
+        |t| t.assisted_fraction,
+    ),
+    metric(
+        "assist_follows_hmm",
+        "of the assisted ticks, the fraction towards the HMM's confident answer",
+        FRACTION,
+        |t| t.assist_follows_hmm,
+    ),
+    metric(
+        "assist_follows_max_projection",
+        "of the assisted ticks, the fraction towards maximum projection's answer",
+        FRACTION,
+        |t| t.assist_follows_max_projection,
     ),
     metric(
         "objects_knocked",
         "objects moved more than 5 mm per trial",
+        AMOUNT,
         |t| t.objects_knocked as f64,
     ),
 ];
@@ -159,6 +233,17 @@ pub const METRICS: [Metric; 22] = [
 /// The metric called `name`.
 pub fn find_metric(name: &str) -> Option<&'static Metric> {
     METRICS.iter().find(|m| m.name == name)
+}
+
+/// The range of the values a check of `metric` summarises: the metric's own, the range of a
+/// difference of two of them, or that of a ratio of non-negative amounts.
+fn value_range(metric: &Metric, comparison: &Comparison) -> (f64, f64) {
+    let (lo, hi) = metric.range;
+    match comparison {
+        Comparison::Each => (lo, hi),
+        Comparison::PairedWith(_) => (lo - hi, hi - lo),
+        Comparison::RatioTo(_) => (0.0, f64::INFINITY),
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -185,6 +270,9 @@ struct RawCheck {
     near: Option<f64>,
     tolerance: Option<f64>,
     below: Option<String>,
+    paired_with: Option<String>,
+    ratio_to: Option<String>,
+    statistic: Option<String>,
 }
 
 /// What a check requires of the measured value.
@@ -205,6 +293,38 @@ pub enum Bound {
     Below(String),
 }
 
+/// What a check measures per trial (or pair of trials) before its statistic.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Comparison {
+    /// The metric of each selected trial.
+    Each,
+    /// Per simulated person (scene, subject, target, repetition): the metric in the check's
+    /// mode minus the metric in this mode (`paired_with`).
+    PairedWith(Mode),
+    /// Per trial: the metric divided by another metric of the same trial (`ratio_to`); a trial
+    /// where the other is 0 has no value.
+    RatioTo(String),
+}
+
+/// How a check summarises the per-trial (or per-pair) values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Statistic {
+    /// Their mean (the default).
+    Mean,
+    /// Their median.
+    Median,
+}
+
+impl Statistic {
+    /// Its name in baselines.
+    pub fn name(self) -> &'static str {
+        match self {
+            Statistic::Mean => "mean",
+            Statistic::Median => "median",
+        }
+    }
+}
+
 /// One check of a baseline.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Check {
@@ -216,6 +336,10 @@ pub struct Check {
     pub mode: Option<Mode>,
     /// Only trials of this skill.
     pub skill: Option<String>,
+    /// What is measured per trial or pair.
+    pub comparison: Comparison,
+    /// How those values are summarised.
+    pub statistic: Statistic,
     /// The requirement.
     pub bound: Bound,
     /// Line of the check in the baseline file.
@@ -313,8 +437,66 @@ impl Baseline {
                     ))
                 }
             };
+            let statistic = match c.statistic.as_deref() {
+                None | Some("mean") => Statistic::Mean,
+                Some("median") => Statistic::Median,
+                Some(other) => {
+                    return Err(err(
+                        line,
+                        format!("statistic `{other}`: expected `mean` or `median`"),
+                    ))
+                }
+            };
+            let comparison = match (&c.paired_with, &c.ratio_to) {
+                (None, None) => Comparison::Each,
+                (Some(b), None) => {
+                    let b = b.parse::<Mode>().map_err(|e| err(line, e))?;
+                    if mode.is_none() || mode == Some(b) {
+                        return Err(err(
+                            line,
+                            "`paired_with` needs `mode`, another mode than it".into(),
+                        ));
+                    }
+                    Comparison::PairedWith(b)
+                }
+                (None, Some(o)) if known(o) => Comparison::RatioTo(o.clone()),
+                (None, Some(o)) => {
+                    return Err(err(line, format!("unknown metric `{o}` in `ratio_to`")))
+                }
+                (Some(_), Some(_)) => {
+                    return Err(err(
+                        line,
+                        "a check has `paired_with` or `ratio_to`, not both".into(),
+                    ))
+                }
+            };
+            if let Some(range) = find_metric(&c.metric).map(|m| value_range(m, &comparison)) {
+                let (lo, hi) = range;
+                let cannot_fail = match bound {
+                    Bound::AtLeast(v) => (v <= lo).then(|| format!("a floor of {v}")),
+                    Bound::AtMost(v) => (v >= hi).then(|| format!("a ceiling of {v}")),
+                    _ => None,
+                };
+                if let Some(what) = cannot_fail {
+                    return Err(err(
+                        line,
+                        format!(
+                            "{what} on `{}` cannot fail: its values lie in [{lo}, {hi}]",
+                            c.metric
+                        ),
+                    ));
+                }
+            }
             let name = c.name.clone().unwrap_or_else(|| {
                 let mut n = c.metric.clone();
+                match &comparison {
+                    Comparison::Each => {}
+                    Comparison::PairedWith(b) => n.push_str(&format!(" - {}", b.name())),
+                    Comparison::RatioTo(o) => n.push_str(&format!(" / {o}")),
+                }
+                if statistic == Statistic::Median {
+                    n = format!("median {n}");
+                }
                 if let Some(m) = &mode {
                     n.push_str(&format!(" [{}]", m.name()));
                 }
@@ -328,6 +510,8 @@ impl Baseline {
                 metric: c.metric,
                 mode,
                 skill: c.skill,
+                comparison,
+                statistic,
                 bound,
                 line,
             });
@@ -365,9 +549,13 @@ pub struct Outcome {
 }
 
 impl Outcome {
-    /// The requirement as text (`>= 0.400`).
+    /// The requirement as text (`>= 0.400`, `median <= 0.25`).
     pub fn requirement(&self) -> String {
-        match &self.check.bound {
+        let statistic = match self.check.statistic {
+            Statistic::Mean => "",
+            Statistic::Median => "median ",
+        };
+        let bound = match &self.check.bound {
             Bound::AtLeast(v) => format!(">= {v}"),
             Bound::AtMost(v) => format!("<= {v}"),
             Bound::Near { value, tolerance } => format!("{value} +- {tolerance}"),
@@ -375,6 +563,15 @@ impl Outcome {
                 "< {o} ({})",
                 self.other.map_or("–".into(), |v| format!("{v:.4}"))
             ),
+        };
+        format!("{statistic}{bound}")
+    }
+
+    /// What the values are: `trials` or `pairs`.
+    pub fn unit(&self) -> &'static str {
+        match self.check.comparison {
+            Comparison::PairedWith(_) => "pairs",
+            _ => "trials",
         }
     }
 }
@@ -430,9 +627,16 @@ pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, Rep
                 .collect()
         };
         let mean_of = |name: &str| mean(&values_of(name));
-        let own = values_of(&c.metric);
+        let own = match &c.comparison {
+            Comparison::Each => values_of(&c.metric),
+            Comparison::PairedWith(b) => paired_differences(results, &sel, &c.metric, *b),
+            Comparison::RatioTo(o) => ratios(&sel, &c.metric, o),
+        };
         let values = own.len();
-        let measured = mean(&own);
+        let measured = match c.statistic {
+            Statistic::Mean => mean(&own),
+            Statistic::Median => median(&own),
+        };
         let (passed, other) = match &c.bound {
             Bound::AtLeast(v) => (measured >= *v, None),
             Bound::AtMost(v) => (measured <= *v, None),
@@ -452,4 +656,40 @@ pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, Rep
         });
     }
     Ok(out)
+}
+
+/// Per selected trial (of mode A), its metric minus the metric of the trial of mode `b` for the
+/// same simulated person (scene, subject, target, repetition); pairs where either is NaN are
+/// left out.
+fn paired_differences(results: &Results, sel: &[&TrialRow], metric: &str, b: Mode) -> Vec<f64> {
+    let Some(m) = find_metric(metric) else {
+        return Vec::new();
+    };
+    sel.iter()
+        .filter_map(|a| {
+            let other = results.trials.iter().find(|t| {
+                t.mode == b
+                    && t.scene == a.scene
+                    && t.subject == a.subject
+                    && t.target == a.target
+                    && t.repetition == a.repetition
+            })?;
+            let d = (m.value)(a) - (m.value)(other);
+            (!d.is_nan()).then_some(d)
+        })
+        .collect()
+}
+
+/// Per selected trial, `metric / other`; a trial where either is NaN or `other` is 0 is left
+/// out.
+fn ratios(sel: &[&TrialRow], metric: &str, other: &str) -> Vec<f64> {
+    let (Some(m), Some(o)) = (find_metric(metric), find_metric(other)) else {
+        return Vec::new();
+    };
+    sel.iter()
+        .filter_map(|t| {
+            let (x, y) = ((m.value)(t), (o.value)(t));
+            (y != 0.0 && (x / y).is_finite()).then_some(x / y)
+        })
+        .collect()
 }

@@ -64,6 +64,12 @@ pub struct TrialRow {
     pub max_projection_late_accuracy: f64,
     /// `max_projection_object_accuracy` over the second half.
     pub max_projection_late_object_accuracy: f64,
+    /// The fraction of ticks assistance acted on (NaN in older results).
+    pub assisted_fraction: f64,
+    /// Of the assisted ticks, the fraction towards the HMM's confident answer.
+    pub assist_follows_hmm: f64,
+    /// The same for maximum projection's.
+    pub assist_follows_max_projection: f64,
     /// HMM time to its final stable correct answer, s (NaN: none).
     pub hmm_time_to_stable_s: f64,
     /// The same for maximum projection, s.
@@ -332,6 +338,12 @@ fn check_values(path: &Path, line: u64, t: &TrialRow) -> Result<(), ReportError>
             "max_projection_late_object_accuracy",
             t.max_projection_late_object_accuracy,
         ),
+        ("assisted_fraction", t.assisted_fraction),
+        ("assist_follows_hmm", t.assist_follows_hmm),
+        (
+            "assist_follows_max_projection",
+            t.assist_follows_max_projection,
+        ),
     ] {
         // NaN: no answered tick (or a column older results do not have).
         if !(v.is_nan() || (0.0..=1.0).contains(&v)) {
@@ -424,6 +436,10 @@ impl Results {
                     .later_number(&rec, "max_projection_late_accuracy")?,
                 max_projection_late_object_accuracy: cols
                     .later_number(&rec, "max_projection_late_object_accuracy")?,
+                assisted_fraction: cols.later_number(&rec, "assisted_fraction")?,
+                assist_follows_hmm: cols.later_number(&rec, "assist_follows_hmm")?,
+                assist_follows_max_projection: cols
+                    .later_number(&rec, "assist_follows_max_projection")?,
                 hmm_time_to_stable_s: cols.number(&rec, "hmm_time_to_stable_s")?,
                 max_projection_time_to_stable_s: cols
                     .number(&rec, "max_projection_time_to_stable_s")?,

@@ -228,6 +228,7 @@ impl LoadedStudy {
             teleop: self.study.teleop,
             physics: self.study.physics,
             task: self.study.task,
+            assist: self.study.assist,
         })
     }
 

@@ -52,14 +52,19 @@ impl Mode {
 
     /// The target assistance scales towards this tick (an index into the scene's targets), or
     /// none: nothing when unassisted, the true target `truth` for the oracle, and otherwise the
-    /// mode's recogniser's answer when it is confident enough to act on. `answers` are every
-    /// recogniser's, in [`RecognizerKind::ALL`] order.
-    pub fn choose(&self, truth: usize, answers: &[Recognition]) -> Option<usize> {
+    /// answer of the recogniser the mode follows (`follows`, [`AssistSettings::follows`]) when
+    /// it is confident enough to act on. `answers` are every recogniser's, in
+    /// [`RecognizerKind::ALL`] order.
+    pub fn choose(
+        &self,
+        follows: Option<RecognizerKind>,
+        truth: usize,
+        answers: &[Recognition],
+    ) -> Option<usize> {
         match self {
             Mode::Unassisted => None,
             Mode::Oracle => Some(truth),
-            Mode::MaxProjection | Mode::Hmm => self
-                .recognizer()
+            Mode::MaxProjection | Mode::Hmm => follows
                 .and_then(|r| answers.get(r.index()))
                 .and_then(Recognition::confident_target),
         }
@@ -154,11 +159,17 @@ impl HoldTimer {
     }
 }
 
+/// The target rule that takes one grasp of each object: object `j` (in the scene file's order)
+/// its grasp `j mod K_j`, so that the grasps differ from object to object (on the default scene
+/// `C1/top`, `B1/side`, `P1/right`, `P2/top`, `C2/top`, `B2/side`).
+pub const ONE_GRASP_PER_OBJECT: &str = "one-grasp-per-object";
+
 /// Which targets a study runs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum TargetSelection {
-    /// `"all"`: every grasp of every object of each scene.
+    /// A rule: `"all"`, every grasp of every object of each scene, or
+    /// `"one-grasp-per-object"` ([`ONE_GRASP_PER_OBJECT`]).
     All(String),
     /// Labels such as `C2/top`, which every scene must have.
     List(Vec<String>),
@@ -187,6 +198,46 @@ struct RawStudy {
     recognizer: Spanned<crate::intent::RecognizerSettings>,
     #[serde(default)]
     output: OutputSettings,
+    #[serde(default)]
+    assist: AssistSettings,
+}
+
+/// Which recogniser each assisted mode follows (`[assist]`): by default each mode its own
+/// namesake. A study may point one elsewhere (`hmm = "max-projection"`), which is how the
+/// regression guard's test shows that the guard notices assistance that follows the wrong
+/// recogniser.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default, rename_all = "kebab-case")]
+pub struct AssistSettings {
+    /// The recogniser `hmm` mode assists towards.
+    pub hmm: RecognizerKind,
+    /// The recogniser `max-projection` mode assists towards.
+    pub max_projection: RecognizerKind,
+}
+
+impl Default for AssistSettings {
+    fn default() -> Self {
+        Self {
+            hmm: RecognizerKind::Hmm,
+            max_projection: RecognizerKind::MaxProjection,
+        }
+    }
+}
+
+impl AssistSettings {
+    /// The recogniser `mode` assists towards (none: unassisted, or the oracle's truth).
+    pub fn follows(&self, mode: Mode) -> Option<RecognizerKind> {
+        match mode {
+            Mode::Hmm => Some(self.hmm),
+            Mode::MaxProjection => Some(self.max_projection),
+            Mode::Unassisted | Mode::Oracle => None,
+        }
+    }
+
+    /// Whether every assisted mode follows its namesake.
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
 }
 
 /// What a study writes beyond `trials.csv`, `ticks.csv` and the manifest (`[output]`).
@@ -250,6 +301,10 @@ pub struct Study {
     /// What the study writes besides trials and ticks (`[output]`).
     #[serde(default)]
     pub output: OutputSettings,
+    /// Which recogniser each assisted mode follows (`[assist]`); written only when not the
+    /// default.
+    #[serde(default, skip_serializing_if = "AssistSettings::is_default")]
+    pub assist: AssistSettings,
 }
 
 fn all_targets() -> TargetSelection {
@@ -358,11 +413,13 @@ impl Study {
             ));
         }
         match raw.targets.get_ref() {
-            TargetSelection::All(s) if s != "all" => {
+            TargetSelection::All(s) if s != "all" && s != ONE_GRASP_PER_OBJECT => {
                 return Err(invalid(
                     raw.targets.span(),
                     "targets",
-                    format!("`{s}`: give \"all\" or a list of labels such as [\"C2/top\"]"),
+                    format!(
+                        "`{s}`: give \"all\", \"{ONE_GRASP_PER_OBJECT}\" or a list of labels such as [\"C2/top\"]"
+                    ),
                 ));
             }
             TargetSelection::List(l) if l.is_empty() => {
@@ -429,6 +486,7 @@ impl Study {
             physics: raw.physics,
             recognizer: raw.recognizer.into_inner(),
             output: raw.output,
+            assist: raw.assist,
         })
     }
 
@@ -447,6 +505,9 @@ impl Study {
         let mut out = Vec::new();
         for (si, scene_targets) in targets.iter().enumerate() {
             let labels: Vec<String> = match &self.targets {
+                TargetSelection::All(rule) if rule == ONE_GRASP_PER_OBJECT => {
+                    one_grasp_per_object(scene_targets)
+                }
                 TargetSelection::All(_) => scene_targets.clone(),
                 TargetSelection::List(l) => {
                     for label in l {
@@ -595,4 +656,23 @@ impl FromStr for Shard {
         }
         Ok(Shard { index, count })
     }
+}
+
+/// [`ONE_GRASP_PER_OBJECT`] over a scene's target labels (`object/grasp`, objects in order, each
+/// object's grasps together).
+fn one_grasp_per_object(labels: &[String]) -> Vec<String> {
+    let object_of = |l: &String| l.split('/').next().unwrap_or_default().to_string();
+    let mut objects: Vec<(String, Vec<String>)> = Vec::new();
+    for l in labels {
+        let o = object_of(l);
+        match objects.last_mut() {
+            Some((last, grasps)) if *last == o => grasps.push(l.clone()),
+            _ => objects.push((o, vec![l.clone()])),
+        }
+    }
+    objects
+        .iter()
+        .enumerate()
+        .filter_map(|(j, (_, grasps))| grasps.get(j % grasps.len().max(1)).cloned())
+        .collect()
 }

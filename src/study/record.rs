@@ -126,6 +126,13 @@ pub struct TrialRecord {
     pub max_projection_late_accuracy: f64,
     /// `max_projection_object_accuracy` over the second half of the trial's ticks.
     pub max_projection_late_object_accuracy: f64,
+    /// The fraction of the trial's ticks on which assistance scaled towards a target.
+    pub assisted_fraction: f64,
+    /// Of the assisted ticks, the fraction whose target was the HMM's confident answer (NaN
+    /// without an assisted tick).
+    pub assist_follows_hmm: f64,
+    /// The same for maximum projection's.
+    pub assist_follows_max_projection: f64,
 }
 
 /// The `ticks.csv` header.
@@ -139,7 +146,7 @@ pub fn tick_header(n_joints: usize) -> String {
 }
 
 /// The `trials.csv` header.
-pub const TRIAL_HEADER: &str = "trial_id,scene,subject,skill,target,mode,repetition,seed,success,completion_time_s,master_path_m,master_rotation_rad,slave_path_m,slave_rotation_rad,clutches,hmm_fluctuations,max_projection_fluctuations,hmm_accuracy,hmm_object_accuracy,max_projection_accuracy,max_projection_object_accuracy,hmm_time_to_stable_s,max_projection_time_to_stable_s,final_position_error_m,final_orientation_error_rad,contact_ticks,max_object_displacement_m,objects_knocked,target_object_displacement_m,hmm_coverage,max_projection_coverage,hmm_late_accuracy,hmm_late_object_accuracy,max_projection_late_accuracy,max_projection_late_object_accuracy";
+pub const TRIAL_HEADER: &str = "trial_id,scene,subject,skill,target,mode,repetition,seed,success,completion_time_s,master_path_m,master_rotation_rad,slave_path_m,slave_rotation_rad,clutches,hmm_fluctuations,max_projection_fluctuations,hmm_accuracy,hmm_object_accuracy,max_projection_accuracy,max_projection_object_accuracy,hmm_time_to_stable_s,max_projection_time_to_stable_s,final_position_error_m,final_orientation_error_rad,contact_ticks,max_object_displacement_m,objects_knocked,target_object_displacement_m,hmm_coverage,max_projection_coverage,hmm_late_accuracy,hmm_late_object_accuracy,max_projection_late_accuracy,max_projection_late_object_accuracy,assisted_fraction,assist_follows_hmm,assist_follows_max_projection";
 
 fn b(v: bool) -> u8 {
     v as u8
@@ -191,7 +198,7 @@ impl TrialRecord {
     pub fn write_csv(&self, out: &mut dyn Write) -> std::io::Result<()> {
         writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{:.3},{:.6},{:.6},{:.6},{:.6},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.3},{:.3},{:.6},{:.6},{},{:.6},{},{:.6},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4}",
+            "{},{},{},{},{},{},{},{},{},{:.3},{:.6},{:.6},{:.6},{:.6},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.3},{:.3},{:.6},{:.6},{},{:.6},{},{:.6},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4}",
             self.trial_id,
             self.scene,
             self.subject,
@@ -226,7 +233,10 @@ impl TrialRecord {
             self.hmm_late_accuracy,
             self.hmm_late_object_accuracy,
             self.max_projection_late_accuracy,
-            self.max_projection_late_object_accuracy
+            self.max_projection_late_object_accuracy,
+            self.assisted_fraction,
+            self.assist_follows_hmm,
+            self.assist_follows_max_projection
         )
     }
 }

@@ -12,7 +12,7 @@ use crate::scene::{Scene, Target};
 use crate::sim::{SimConfig, SimError, SimWorld};
 use crate::teleop::{TeleopConfig, TeleopError, TeleopPipeline};
 
-use super::plan::{HoldTimer, Mode, TaskCriterion};
+use super::plan::{AssistSettings, HoldTimer, Mode, TaskCriterion};
 use super::record::{Tick, TrialObserver, TrialRecord};
 
 /// Errors of a trial.
@@ -83,6 +83,8 @@ pub struct TrialSetup<'a> {
     pub physics: SimConfig,
     /// When the task is done.
     pub task: TaskCriterion,
+    /// Which recogniser each assisted mode follows.
+    pub assist: AssistSettings,
 }
 
 /// Who the trial is for and what it is.
@@ -209,6 +211,8 @@ pub struct TrialMetrics {
     clutches: u32,
     was_clutched: bool,
     contact_ticks: u64,
+    assisted_ticks: u64,
+    assist_follows: Vec<u64>,
     ticks: u64,
     end_s: f64,
     success: bool,
@@ -229,6 +233,8 @@ impl TrialMetrics {
             clutches: 0,
             was_clutched: false,
             contact_ticks: 0,
+            assisted_ticks: 0,
+            assist_follows: vec![0; RecognizerKind::ALL.len()],
             ticks: 0,
             end_s: 0.0,
             success: false,
@@ -248,6 +254,12 @@ impl TrialMetrics {
         self.slave_rotation_rad += orientation_error_rad(&self.last_tool, tick.tool);
         self.last_tool = *tick.tool;
         self.contact_ticks += tick.contact as u64;
+        if let Some(target) = tick.assist_target {
+            self.assisted_ticks += 1;
+            for (n, answer) in self.assist_follows.iter_mut().zip(tick.answers) {
+                *n += u64::from(answer.confident_target() == Some(target));
+            }
+        }
         for (stats, answer) in self.answers.iter_mut().zip(tick.answers) {
             stats.add(
                 answer.target_position,
@@ -285,6 +297,14 @@ impl TrialMetrics {
         let stable = |s: &AnswerStats| s.stable_since.unwrap_or(f64::NAN);
         let (hmm_all, mp_all) = (hmm.whole(), mp.whole());
         let (hmm_late, mp_late) = (hmm.second_half(), mp.second_half());
+        let follows = |k: RecognizerKind| {
+            let n = self.assist_follows.get(k.index()).copied().unwrap_or(0);
+            if self.assisted_ticks == 0 {
+                f64::NAN
+            } else {
+                n as f64 / self.assisted_ticks as f64
+            }
+        };
         TrialRecord {
             trial_id: labels.trial_id,
             scene: scene.to_string(),
@@ -324,6 +344,13 @@ impl TrialMetrics {
             hmm_late_object_accuracy: hmm_late.object_accuracy,
             max_projection_late_accuracy: mp_late.accuracy,
             max_projection_late_object_accuracy: mp_late.object_accuracy,
+            assisted_fraction: if self.ticks == 0 {
+                0.0
+            } else {
+                self.assisted_ticks as f64 / self.ticks as f64
+            },
+            assist_follows_hmm: follows(RecognizerKind::Hmm),
+            assist_follows_max_projection: follows(RecognizerKind::MaxProjection),
         }
     }
 }
@@ -453,7 +480,9 @@ pub fn run_trial(
         for (answer, r) in answers.iter_mut().zip(recognizers.iter_mut()) {
             answer.clone_from(r.observe(&observation));
         }
-        let chosen = labels.mode.choose(truth, &answers);
+        let chosen = labels
+            .mode
+            .choose(setup.assist.follows(labels.mode), truth, &answers);
         let target = chosen
             .and_then(|i| setup.targets.get(i))
             .map(|t| &t.pose_arm);
