@@ -118,7 +118,11 @@ fn bad_recogniser_settings_name_the_field() {
         ),
         ("\n[assist]\nhmm = \"oracle\"\n", "unknown variant `oracle`"),
         ("\n[recognizer.hmm]\nthreshold = 0.5\n", "threshold"),
-        ("\n[recognizer.goal]\nbeta = 1.0\n", "goal"),
+        (
+            "\n[recognizer.goal]\nbeta_per_m = -1.0\n",
+            "goal.beta_per_m",
+        ),
+        ("\n[recognizer.goal]\nbeta = 1.0\n", "beta"),
         ("\n[output]\nscore = true\n", "score"),
     ] {
         let (file, out) = study("bad", extra);

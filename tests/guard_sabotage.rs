@@ -130,32 +130,57 @@ fn the_guard_passes_the_program_and_fails_each_sabotage() {
         "never-confident",
         "\n[recognizer.hmm]\nmin_informative_ticks = 1000000000\n",
         None,
-        &["assisted_fraction [hmm]"],
+        &[
+            "assisted_fraction [hmm]",
+            "completion_time_s [hmm]",
+            "median completion_time_s - unassisted [hmm]",
+        ],
     );
     assert_fails(
         "no-assistance",
         "\n[teleop.gains]\ns_u = 1.0\ns_d = 1.0\n",
         None,
-        &["median completion_time_s - unassisted [oracle]"],
+        &[
+            "completion_time_s [max-projection]",
+            "completion_time_s [hmm]",
+            "completion_time_s [oracle]",
+            "median completion_time_s - unassisted [hmm]",
+            "median completion_time_s - unassisted [max-projection]",
+            "median completion_time_s - unassisted [oracle]",
+        ],
     );
     assert_fails(
         "hmm-follows-max-projection",
         "\n[assist]\nhmm = \"max-projection\"\n",
         None,
-        &["assist_follows_hmm [hmm]"],
+        &[
+            "assist_follows_hmm [hmm]",
+            "completion_time_s [hmm]",
+            "median completion_time_s - unassisted [hmm]",
+        ],
     );
     let model = permuted_model();
     assert_fails(
         "permuted-emissions",
         "",
         Some(&model),
-        &["hmm_accuracy [skilled]"],
+        &[
+            "hmm_accuracy [skilled]",
+            "hmm_accuracy [unskilled]",
+            "hmm_accuracy [hmm]",
+            "hmm_time_to_stable_s",
+        ],
     );
     assert_fails(
         "forgets-nearly-everything",
         "\n[recognizer.hmm]\nmemory = { kind = \"forgetting\", factor = 0.5 }\n",
         None,
-        &["median hmm_fluctuations / max_projection_fluctuations"],
+        &[
+            "hmm_accuracy [skilled]",
+            "hmm_object_accuracy [skilled]",
+            "median hmm_fluctuations / max_projection_fluctuations",
+            "assisted_fraction [hmm]",
+        ],
     );
     // Forgetting nothing is not worse on these trials: no simulated person changes their mind,
     // so a memory of the whole trial only helps, and the guard (one-sided, better passes)

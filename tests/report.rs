@@ -667,6 +667,33 @@ fn checks_that_could_not_fail_are_refused() {
     assert!(e.contains("needs `mode`"), "{e}");
     let e = bad("metric = \"hmm_accuracy\"\nstatistic = \"mode\"\nat_least = 0.1\n");
     assert!(e.contains("`mean` or `median`"), "{e}");
+    let e = bad("metric = \"hmm_accuracy\"\nat_least = nan\n");
+    assert!(e.contains("finite"), "{e}");
+    // A time ceiling at or above the study's timeout (30 s in these results) cannot fail.
+    let dir = agreeing_folder("agree-timeout");
+    let results = Results::load(&dir).expect("results");
+    let late = Baseline::parse(
+        Path::new("b.toml"),
+        "study = \"agree-timeout\"\n[[check]]\nmetric = \"completion_time_s\"\nat_most = 30.0\n",
+    )
+    .expect("read");
+    let e = check(&results, &late).expect_err("refused").to_string();
+    assert!(e.contains("b.toml:2") && e.contains("timeout"), "{e}");
+    // The share of trials whose last HMM answer is right counts the trials without one.
+    let right = Baseline::parse(
+        Path::new("b.toml"),
+        "study = \"agree-timeout\"\n[[check]]\nmetric = \"hmm_final_right\"\nat_least = 0.01\n",
+    )
+    .expect("read");
+    let out = check(&results, &right).expect("checks");
+    let want = results
+        .trials
+        .iter()
+        .filter(|t| !t.hmm_time_to_stable_s.is_nan())
+        .count() as f64
+        / results.trials.len() as f64;
+    assert_eq!(out[0].values, results.trials.len());
+    assert!((out[0].measured - want).abs() < 1e-12);
     // Within the range, the same checks are read.
     for ok in [
         "metric = \"success_rate\"\nat_least = 0.01\n",

@@ -210,3 +210,39 @@ fn bad_study_files_name_line_and_field() {
         .to_string();
     assert!(err.contains("Z9/top") && err.contains("C1/side0"), "{err}");
 }
+
+#[test]
+fn one_grasp_per_object_takes_the_objects_grasps_in_turn() {
+    let text = STUDY.replace(
+        "targets = [\"C1/top\", \"P2/front\", \"B1/side\"]",
+        "targets = \"one-grasp-per-object\"",
+    );
+    let study = Study::from_toml_str(&text).unwrap();
+    // Three objects of 2, 3 and 2 grasps: object 0 takes grasp 0, object 1 grasp 1, object 2
+    // grasp 2 mod 2 = 0.
+    let labels: Vec<String> = [
+        "C1/top", "C1/side", "P2/top", "P2/front", "P2/right", "B1/top", "B1/side",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let plan = study
+        .plan(&[labels], &scene_names(), &subject_ids())
+        .unwrap();
+    let chosen: BTreeSet<&str> = plan.iter().map(|t| t.target.as_str()).collect();
+    assert_eq!(
+        chosen,
+        ["C1/top", "P2/front", "B1/top"].into_iter().collect()
+    );
+    assert_eq!(plan.len(), 2 * 3 * 4 * 2);
+    // Any other rule name is refused with the field.
+    let bad = STUDY.replace(
+        "targets = [\"C1/top\", \"P2/front\", \"B1/side\"]",
+        "targets = \"some\"",
+    );
+    let e = Study::from_toml_str(&bad).unwrap_err().to_string();
+    assert!(
+        e.contains("targets") && e.contains("one-grasp-per-object"),
+        "{e}"
+    );
+}

@@ -42,7 +42,7 @@ CHECKS = (
         # Assistance makes the same person faster (median of the per-person differences).
         dict(metric="completion_time_s", mode=m, paired_with="unassisted", statistic="median",
              direction="ceiling", below_zero=True)
-        for m in ["hmm", "oracle"]
+        for m in ["hmm", "max-projection", "oracle"]
     ]
     + [
         dict(metric="hmm_accuracy", skill=k, direction="floor") for k in ["skilled", "unskilled"]
@@ -52,8 +52,19 @@ CHECKS = (
         for k in ["skilled", "unskilled"]
     ]
     + [
+        dict(metric=m, mode="hmm", skill=k, direction="floor")
+        for m in ["hmm_accuracy", "hmm_object_accuracy"]
+        for k in ["skilled", "unskilled"]
+    ]
+    + [
         dict(metric="hmm_late_accuracy", mode="hmm", direction="floor"),
         dict(metric="hmm_accuracy", mode="hmm", direction="floor"),
+        dict(metric="hmm_object_accuracy", mode="hmm", direction="floor"),
+        # The last answer right (so a time to stable recognition exists) and the coverage:
+        # the means over trials with a value are blind to trials that lose theirs.
+        dict(metric="hmm_final_right", direction="floor"),
+        dict(metric="hmm_final_right", mode="hmm", direction="floor"),
+        dict(metric="hmm_coverage", direction="floor"),
         # The HMM changes its answer a fraction as often as maximum projection on the same
         # motion (median over trials of the per-trial ratio).
         dict(metric="hmm_fluctuations", ratio_to="max_projection_fluctuations",
@@ -117,6 +128,8 @@ def selected(rows, c):
 def number(r, metric):
     if metric == "success_rate":
         return float(r["success"])
+    if metric == "hmm_final_right":
+        return 0.0 if r["hmm_time_to_stable_s"] == "NaN" else 1.0
     v = float(r[metric])
     return v
 
@@ -152,6 +165,11 @@ def value(rows, c):
     return sum(v) / len(v)
 
 
+def mean_time(rows, mode):
+    v = [float(r["completion_time_s"]) for r in rows if r["mode"] == mode]
+    return sum(v) / len(v)
+
+
 def main():
     text = open(STUDY).read()
     seed = int(re.search(r"^seed = (\d+)", text, re.M).group(1))
@@ -178,8 +196,8 @@ def main():
         "#",
         "# What it catches (tests/guard_sabotage.rs makes each with a study or model file setting",
         "# and shows `check` exit 1): the HMM never confident (assisted_fraction [hmm], the HMM",
-        "# time checks); no assistance, s_u = s_d = 1 (every assisted mode's time ceiling, both",
-        "# paired time checks); HMM mode assisting towards maximum projection's answer",
+        "# time checks); no assistance, s_u = s_d = 1 (every assisted mode's time ceiling and",
+        "# paired time check); HMM mode assisting towards maximum projection's answer",
         "# (assist_follows_hmm [hmm], the HMM time checks); the emission rates permuted among each",
         "# shape's grasps (HMM accuracy per skill and in HMM mode, time to stable); a forgetting",
         "# factor of 0.5, the smallest the settings accept (accuracy, object accuracy, the change",
@@ -193,7 +211,9 @@ def main():
         "# improvement pass; catching a recogniser that",
         "# cannot follow a change of mind needs trials whose people change theirs. Whether",
         "# maximum-projection assistance is slower than HMM assistance (SPEC section 13) is a",
-        "# finding to measure, not a check: a sabotage caught only by it is not guarded.",
+        "# finding to measure, not a check: a sabotage caught only by it is not guarded (at seed",
+        f"# {seed}: maximum-projection assistance {mean_time(measured, 'max-projection'):.2f} s against HMM "
+        f"assistance {mean_time(measured, 'hmm'):.2f} s, mean completion time).",
         'study = "guard"',
         f"seed = {seed}",
         f"trials = {len(measured)}",
@@ -237,8 +257,9 @@ def main():
             lines.append(f"# a ceiling {bound:.4f} s at or above the {timeout:g} s "
                          "timeout cannot fail; not checked")
             continue
-        if metric.endswith("accuracy") or metric == "success_rate" or "follows" in metric \
-                or metric == "assisted_fraction":
+        if metric.endswith("accuracy") or metric in ("success_rate", "assisted_fraction",
+                                                     "hmm_final_right", "hmm_coverage") \
+                or "follows" in metric:
             if direction == "ceiling" and bound >= 1.0 or direction == "floor" and bound <= 0.0:
                 continue
         lines.append("[[check]]")

@@ -13,12 +13,15 @@ use crate::scene::Scene;
 pub struct RecognizerSettings {
     /// `[recognizer.hmm]`.
     pub hmm: HmmRecognizerConfig,
+    /// `[recognizer.goal]`: the goal-inference recogniser's settings.
+    pub goal: super::GoalInferenceConfig,
 }
 
 impl RecognizerSettings {
     /// Checks every recogniser's settings.
     pub fn validate(&self) -> Result<(), IntentError> {
-        self.hmm.validate()
+        self.hmm.validate()?;
+        self.goal.validate()
     }
 }
 

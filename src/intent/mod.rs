@@ -8,6 +8,7 @@
 //!   re-estimation ([`baum_welch`]) of every emission model that implements [`Reestimate`].
 //! - [`features`]: reference vectors to every grasp, per-tick cosines and the feature maps.
 //! - [`recognizer`]: the [`Recognizer`] trait, [`HmmRecognizer`] and [`MaxProjection`].
+//! - [`goal`]: [`GoalInference`], Bayesian goal inference over every target.
 //! - [`train`]: closed-form and 1-D maximum-likelihood estimates (exponential and truncated
 //!   exponential rates, the self-transition probability), [`train_shape_model`] from labels
 //!   and [`refine_shape_model`] by Baum-Welch.
@@ -18,6 +19,7 @@
 
 mod error;
 pub mod features;
+pub mod goal;
 pub mod hmm;
 mod kinds;
 pub mod model;
@@ -26,6 +28,7 @@ pub mod train;
 
 pub use error::IntentError;
 pub use features::{Cosines, FeatureConfig, FeatureExtractor, FeatureMap, Observation};
+pub use goal::{GoalInference, GoalInferenceConfig, MAX_BETA_PER_M};
 pub use hmm::{
     baum_welch, fill_log_emissions, truncated_exponential_log_normaliser, BandedObservation,
     BandedTruncatedExponential, BaumWelchConfig, BaumWelchFit, Categorical, DimensionCounts,

@@ -226,11 +226,11 @@ impl HmmRecognizerConfig {
                     expected: "a forgetting factor in [0.5, 1] (a memory of at least two ticks)",
                 });
             }
-            Memory::Window { ticks: 0 } => {
+            Memory::Window { ticks } if ticks < 2 => {
                 return Err(IntentError::InvalidConfig {
                     field: "memory.ticks",
-                    value: 0.0,
-                    expected: "a window of at least one tick",
+                    value: ticks as f64,
+                    expected: "a window of at least two ticks",
                 });
             }
             _ => {}

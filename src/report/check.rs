@@ -74,7 +74,7 @@ const fn metric(
 }
 
 /// Every metric a check can name.
-pub const METRICS: [Metric; 25] = [
+pub const METRICS: [Metric; 26] = [
     metric(
         "success_rate",
         "fraction of trials meeting the task criterion",
@@ -170,6 +170,12 @@ pub const METRICS: [Metric; 25] = [
         "maximum-projection changes of answer per trial",
         AMOUNT,
         |t| t.max_projection_fluctuations as f64,
+    ),
+    metric(
+        "hmm_final_right",
+        "fraction of trials whose last HMM answer is the true target (those with a time to stable recognition)",
+        FRACTION,
+        |t| f64::from(u8::from(!t.hmm_time_to_stable_s.is_nan())),
     ),
     metric(
         "hmm_time_to_stable_s",
@@ -415,6 +421,13 @@ impl Baseline {
                     ));
                 }
             }
+            if [c.at_least, c.at_most, c.near, c.tolerance]
+                .iter()
+                .flatten()
+                .any(|v| !v.is_finite())
+            {
+                return Err(err(line, "a threshold must be a finite number".into()));
+            }
             let bound = match (c.at_least, c.at_most, c.near, c.tolerance, &c.below) {
                 (Some(v), None, None, None, None) => Bound::AtLeast(v),
                 (None, Some(v), None, None, None) => Bound::AtMost(v),
@@ -606,6 +619,29 @@ pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, Rep
                 results.dir.display(),
                 results.trials.len()
             )));
+        }
+    }
+    // A time ceiling at or above the study's timeout cannot fail: every trial ends by then.
+    let timeout = results.manifest.study.task.timeout_s;
+    for c in &baseline.checks {
+        let is_time = matches!(
+            c.metric.as_str(),
+            "completion_time_s"
+                | "successful_time_s"
+                | "hmm_time_to_stable_s"
+                | "max_projection_time_to_stable_s"
+        );
+        if let (true, Comparison::Each, Bound::AtMost(v)) = (is_time, &c.comparison, &c.bound) {
+            if *v >= timeout {
+                return Err(ReportError::Baseline {
+                    path: baseline.path.clone(),
+                    line: c.line,
+                    message: format!(
+                        "a ceiling of {v} s on `{}` cannot fail: the study's trials end by its {timeout} s timeout",
+                        c.metric
+                    ),
+                });
+            }
         }
     }
     let mut out = Vec::new();

@@ -160,8 +160,8 @@ impl HoldTimer {
 }
 
 /// The target rule that takes one grasp of each object: object `j` (in the scene file's order)
-/// its grasp `j mod K_j`, so that the grasps differ from object to object (on the default scene
-/// `C1/top`, `B1/side`, `P1/right`, `P2/top`, `C2/top`, `B2/side`).
+/// its grasp `j mod K_j`, taking the objects' grasps in turn rather than always the first (on
+/// the default scene `C1/top`, `B1/side`, `P1/right`, `P2/top`, `C2/top`, `B2/side`).
 pub const ONE_GRASP_PER_OBJECT: &str = "one-grasp-per-object";
 
 /// Which targets a study runs.

@@ -126,7 +126,8 @@ pub struct TrialRecord {
     pub max_projection_late_accuracy: f64,
     /// `max_projection_object_accuracy` over the second half of the trial's ticks.
     pub max_projection_late_object_accuracy: f64,
-    /// The fraction of the trial's ticks on which assistance scaled towards a target.
+    /// The fraction of the trial's ticks on which assistance had a target to scale towards
+    /// (with `s_u = s_d = 1` the scaling then changes nothing).
     pub assisted_fraction: f64,
     /// Of the assisted ticks, the fraction whose target was the HMM's confident answer (NaN
     /// without an assisted tick).
