@@ -302,9 +302,10 @@ impl Workload for OperatorTick {
 /// front, left and right), for the recogniser workload.
 pub const SIX_BY_FOUR_SCENE_TOML: &str = include_str!("../scenes/six-by-four.toml");
 
-/// A model bank for `scene` in which every state `s` of a shape with `K` grasps has rate 6 on
-/// every translation dimension and on its own rotation dimension and rate 1 on the other
-/// rotation dimensions: a stand-in for trained models, for timing.
+/// A model bank for `scene` in which every state `s` of a shape with `K` grasps has, on its
+/// approach, rate 6 on every translation dimension and on its own rotation dimension and rate 1
+/// on the other rotation dimensions, and rate 1 everywhere in its fine phase (within 40 mm, as
+/// the trained models have): a stand-in for trained models, for timing.
 pub fn synthetic_model_bank(
     scene: &crate::scene::Scene,
 ) -> Result<crate::intent::ModelBank, crate::intent::IntentError> {
@@ -317,10 +318,16 @@ pub fn synthetic_model_bank(
             continue;
         }
         let k = o.grasps.len();
-        let rates: Vec<Vec<f64>> = (0..k)
-            .map(|s| {
+        let rates: Vec<Vec<f64>> = (0..2 * k)
+            .map(|row| {
                 (0..2 * k)
-                    .map(|d| if d < k || d == k + s { 6.0 } else { 1.0 })
+                    .map(|d| {
+                        if row < k && (d < k || d == k + row) {
+                            6.0
+                        } else {
+                            1.0
+                        }
+                    })
                     .collect()
             })
             .collect();
@@ -330,9 +337,10 @@ pub fn synthetic_model_bank(
                 error,
             }
         })?;
-        let model = ShapeModel::new(
+        let model = ShapeModel::with_phases(
             class,
             o.grasps.iter().map(|g| g.name.clone()).collect(),
+            Some(40.0),
             &vec![1.0 / k.max(1) as f64; k],
             &transmat,
             &rates,
@@ -343,14 +351,15 @@ pub fn synthetic_model_bank(
     ModelBank::new(features, shapes, serde_json::json!({"synthetic": true}))
 }
 
-/// One recognition tick of both recognisers (the HMM bank and maximum projection) for six
-/// objects with four grasps each: features to all 24 targets, six online forward and Viterbi
-/// updates, the posterior; on a seeded stream of tool poses and increments.
+/// One recognition tick of the three recognisers (the HMM bank, maximum projection and goal
+/// inference) for six objects with four grasps each: features to all 24 targets, six online
+/// forward and Viterbi updates, the posteriors; on a seeded stream of tool poses and increments.
 pub struct RecognizerUpdate {
     features: crate::intent::FeatureExtractor,
     observation: crate::intent::Observation,
     hmm: crate::intent::HmmRecognizer,
     max_projection: crate::intent::MaxProjection,
+    goal: crate::intent::GoalInference,
     tools: Vec<Pose>,
     increments: Vec<Twist>,
     i: usize,
@@ -367,6 +376,12 @@ impl RecognizerUpdate {
             .expect("the synthetic models fit the scene");
         let max_projection =
             MaxProjection::new(*bank.features(), &scene).expect("the scene has targets");
+        let goal = crate::intent::GoalInference::new(
+            *bank.features(),
+            &scene,
+            crate::intent::GoalInferenceConfig::default(),
+        )
+        .expect("the default settings are valid");
         let targets = scene.targets();
         let features = crate::intent::FeatureExtractor::new(*bank.features(), &targets)
             .expect("the scene has targets");
@@ -395,6 +410,7 @@ impl RecognizerUpdate {
             features,
             hmm,
             max_projection,
+            goal,
             tools,
             increments,
             i: 0,
@@ -419,6 +435,7 @@ impl Workload for RecognizerUpdate {
         self.features.observe(tool, inc, &mut self.observation);
         black_box(self.hmm.observe(&self.observation).target);
         black_box(self.max_projection.observe(&self.observation).target);
+        black_box(self.goal.observe(&self.observation).target);
     }
 }
 

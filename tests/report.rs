@@ -610,11 +610,18 @@ at_most = 1000.0
     assert!((out[1].measured - mean).abs() < 1e-12);
     assert!(out[0].requirement().starts_with("median >="));
     assert!(out[0].check.name.contains("- hmm") && out[0].check.name.starts_with("median"));
+    // A zero denominator counts as infinite unless the numerator is 0 too.
     let mut r: Vec<f64> = results
         .trials
         .iter()
-        .filter(|t| t.hmm_fluctuations != 0)
-        .map(|t| t.max_projection_fluctuations as f64 / t.hmm_fluctuations as f64)
+        .filter(|t| t.hmm_fluctuations != 0 || t.max_projection_fluctuations != 0)
+        .map(|t| {
+            if t.hmm_fluctuations == 0 {
+                f64::INFINITY
+            } else {
+                t.max_projection_fluctuations as f64 / t.hmm_fluctuations as f64
+            }
+        })
         .collect();
     r.sort_by(f64::total_cmp);
     assert_eq!(out[2].values, r.len());
@@ -625,7 +632,7 @@ at_most = 1000.0
         r[mid]
     };
     assert!(
-        (out[2].measured - want).abs() < 1e-12,
+        out[2].measured == want || (out[2].measured - want).abs() < 1e-12,
         "{} vs {want}",
         out[2].measured
     );

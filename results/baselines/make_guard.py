@@ -150,9 +150,9 @@ def values(rows, c):
             x = x - number(other[0], metric)
         elif c.get("ratio_to"):
             y = number(r, c["ratio_to"])
-            if y == 0 or math.isnan(y):
+            if math.isnan(y) or math.isnan(x) or (x == 0 and y == 0):
                 continue
-            x = x / y
+            x = math.inf if y == 0 else x / y
         if not math.isnan(x):
             out.append(x)
     return out

@@ -716,8 +716,10 @@ fn paired_differences(results: &Results, sel: &[&TrialRow], metric: &str, b: Mod
         .collect()
 }
 
-/// Per selected trial, `metric / other`; a trial where either is NaN or `other` is 0 is left
-/// out.
+/// Per selected trial, `metric / other`: a trial where either is NaN, or both are 0, is left
+/// out; one where only `other` is 0 counts as infinite (the HMM changing its answer where
+/// maximum projection never does is the worst ratio, not no ratio; a median takes it in its
+/// place).
 fn ratios(sel: &[&TrialRow], metric: &str, other: &str) -> Vec<f64> {
     let (Some(m), Some(o)) = (find_metric(metric), find_metric(other)) else {
         return Vec::new();
@@ -725,7 +727,13 @@ fn ratios(sel: &[&TrialRow], metric: &str, other: &str) -> Vec<f64> {
     sel.iter()
         .filter_map(|t| {
             let (x, y) = ((m.value)(t), (o.value)(t));
-            (y != 0.0 && (x / y).is_finite()).then_some(x / y)
+            if x.is_nan() || y.is_nan() || (x == 0.0 && y == 0.0) {
+                None
+            } else if y == 0.0 {
+                Some(f64::INFINITY)
+            } else {
+                Some(x / y)
+            }
         })
         .collect()
 }
