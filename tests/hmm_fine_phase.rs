@@ -25,12 +25,6 @@ use intent_teleop::study::LoadedScene;
 use intent_teleop::teleop::TeleopConfig;
 use rand::RngExt;
 
-/// Inverse-CDF draw from `rate exp(-rate x) / (1 - exp(-rate upper))` on `[0, upper]`.
-fn draw(rng: &mut impl rand::Rng, rate: f64, upper: f64) -> f64 {
-    let u: f64 = rng.random();
-    (-(u * (-rate * upper).exp_m1()).ln_1p() / rate).clamp(0.0, upper)
-}
-
 #[test]
 fn training_recovers_the_approach_and_the_fine_rates() {
     // Sphere: grasps top and side; rows 0-1 the approach, rows 2-3 the fine phase. In the fine
@@ -59,7 +53,7 @@ fn training_recovers_the_approach_and_the_fine_rates() {
                         f64::NAN
                     } else {
                         counts[row][d] += 1;
-                        draw(&mut rng, truth[row][d], upper)
+                        common::truncated_exponential_draw(&mut rng, truth[row][d], upper)
                     }
                 })
                 .collect();
@@ -123,32 +117,27 @@ fn training_recovers_the_approach_and_the_fine_rates() {
     );
 
     // Phase labels that do not fit the demonstration are named.
+    let refuse = |bad: Demonstration| {
+        train_shape_model(
+            ShapeClass::Sphere,
+            names(),
+            Some(40.0),
+            &[bad],
+            FeatureMap::Deviation,
+            SelfTransition::default(),
+        )
+        .unwrap_err()
+    };
     let mut bad = demos[0].clone();
     bad.phases.pop();
-    let e = train_shape_model(
-        ShapeClass::Sphere,
-        names(),
-        Some(40.0),
-        &[bad],
-        FeatureMap::Deviation,
-        SelfTransition::default(),
-    )
-    .unwrap_err();
+    let e = refuse(bad);
     assert!(
         matches!(e, IntentError::PhaseLabels { sequence: 0, .. }),
         "{e}"
     );
     let mut bad = demos[1].clone();
     bad.phases[3] = vec![0, 2];
-    let e = train_shape_model(
-        ShapeClass::Sphere,
-        names(),
-        Some(40.0),
-        &[bad],
-        FeatureMap::Deviation,
-        SelfTransition::default(),
-    )
-    .unwrap_err();
+    let e = refuse(bad);
     assert!(e.to_string().contains("tick 3"), "{e}");
 }
 

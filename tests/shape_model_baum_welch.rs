@@ -18,12 +18,6 @@ use intent_teleop::scene::ShapeClass;
 use intent_teleop::study::training::{demonstrations, TrainingSettings};
 use rand::RngExt;
 
-/// Inverse-CDF draw from `rate exp(-rate x) / (1 - exp(-rate upper))` on `[0, upper]`.
-fn draw(rng: &mut impl rand::Rng, rate: f64, upper: f64) -> f64 {
-    let u: f64 = rng.random();
-    (-(u * (-rate * upper).exp_m1()).ln_1p() / rate).clamp(0.0, upper)
-}
-
 /// The same model with states 0 and 1 swapped (names kept).
 fn swapped(model: &ShapeModel, class: ShapeClass) -> ShapeModel {
     let hmm = model.hmm();
@@ -55,7 +49,7 @@ fn synthetic_demonstrations_keep_their_grasps() {
                             if rng.random::<f64>() < 0.1 {
                                 f64::NAN
                             } else {
-                                draw(&mut rng, truth[grasp][d], upper)
+                                common::truncated_exponential_draw(&mut rng, truth[grasp][d], upper)
                             }
                         })
                         .collect()

@@ -13,12 +13,6 @@ use intent_teleop::intent::{
 use intent_teleop::scene::ShapeClass;
 use rand::RngExt;
 
-/// Inverse-CDF draw from `rate exp(-rate x) / (1 - exp(-rate upper))` on `[0, upper]`.
-fn draw(rng: &mut impl rand::Rng, rate: f64, upper: f64) -> f64 {
-    let u: f64 = rng.random();
-    (-(u * (-rate * upper).exp_m1()).ln_1p() / rate).clamp(0.0, upper)
-}
-
 #[test]
 fn rates_are_recovered_within_four_standard_errors() {
     let truth = [[6.0, 2.0, 5.0, 0.5], [1.5, 7.0, -0.5, 4.0]];
@@ -36,7 +30,7 @@ fn rates_are_recovered_within_four_standard_errors() {
                             f64::NAN
                         } else {
                             counts[grasp][d] += 1;
-                            draw(&mut rng, truth[grasp][d], upper)
+                            common::truncated_exponential_draw(&mut rng, truth[grasp][d], upper)
                         }
                     })
                     .collect()

@@ -117,8 +117,8 @@ fn the_mode_and_the_recogniser_it_follows_choose_the_target() {
     assert_eq!(choose(Mode::Hmm, &answers), None);
     answers[RecognizerKind::Hmm.index()].confident = true;
     assert_eq!(choose(Mode::Hmm, &answers), Some(2));
-    assert_eq!(Mode::Hmm.recognizer(), Some(RecognizerKind::Hmm));
-    assert_eq!(Mode::Oracle.recognizer(), None);
+    assert_eq!(assist.follows(Mode::Hmm), Some(RecognizerKind::Hmm));
+    assert_eq!(assist.follows(Mode::Oracle), None);
     // A study's `[assist]` may make `hmm` mode follow maximum projection.
     let swapped = AssistSettings {
         hmm: RecognizerKind::MaxProjection,

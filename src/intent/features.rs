@@ -408,6 +408,17 @@ impl FeatureExtractor {
         out.iter().filter(|x| !x.is_nan()).count()
     }
 
+    /// The (object, grasp) of the target at `position` in the target list, if there is one.
+    pub fn target_index(&self, position: usize) -> Option<super::TargetIndex> {
+        (0..self.n_objects()).find_map(|o| {
+            let r = self.object_targets(o);
+            r.contains(&position).then(|| super::TargetIndex {
+                object: o,
+                grasp: position - r.start,
+            })
+        })
+    }
+
     /// The phase of the reach the tool is in for each of object `object`'s grasps, written into
     /// `out` (one per grasp): 1 (fine) while the tool is within `fine_radius_mm` of the grasp's
     /// target, 0 (approach) elsewhere, where the distance is not known, or with no fine radius.

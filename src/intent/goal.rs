@@ -23,9 +23,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{
-    FeatureConfig, FeatureExtractor, IntentError, Observation, Recognition, Recognizer, TargetIndex,
-};
+use super::{FeatureConfig, FeatureExtractor, IntentError, Observation, Recognition, Recognizer};
 use crate::scene::Scene;
 
 /// The largest `beta` the settings accept, per m: beyond it one micrometre of progress decides.
@@ -202,15 +200,7 @@ impl GoalInference {
         let tied = best.0 - second <= TIE;
         let position = (!tied && best.1 != usize::MAX).then_some(best.1);
         self.out.target_position = position;
-        self.out.target = position.and_then(|p| {
-            (0..self.extractor.n_objects()).find_map(|o| {
-                let r = self.extractor.object_targets(o);
-                r.contains(&p).then(|| TargetIndex {
-                    object: o,
-                    grasp: p - r.start,
-                })
-            })
-        });
+        self.out.target = position.and_then(|p| self.extractor.target_index(p));
         let p = position
             .and_then(|i| self.out.scores.get(i))
             .copied()

@@ -554,15 +554,7 @@ impl MaxProjection {
         }
         let position = if any { best.map(|(i, _)| i) } else { None };
         self.out.target_position = position;
-        self.out.target = position.and_then(|p| {
-            (0..self.extractor.n_objects()).find_map(|o| {
-                let r = self.extractor.object_targets(o);
-                r.contains(&p).then(|| TargetIndex {
-                    object: o,
-                    grasp: p - r.start,
-                })
-            })
-        });
+        self.out.target = position.and_then(|p| self.extractor.target_index(p));
         self.out.confident = self.out.target.is_some();
     }
 }

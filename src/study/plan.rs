@@ -41,15 +41,6 @@ impl Mode {
         }
     }
 
-    /// The recogniser whose answer this mode assists towards, if any.
-    pub fn recognizer(&self) -> Option<RecognizerKind> {
-        match self {
-            Mode::MaxProjection => Some(RecognizerKind::MaxProjection),
-            Mode::Hmm => Some(RecognizerKind::Hmm),
-            Mode::Unassisted | Mode::Oracle => None,
-        }
-    }
-
     /// The target assistance scales towards this tick (an index into the scene's targets), or
     /// none: nothing when unassisted, the true target `truth` for the oracle, and otherwise the
     /// answer of the recogniser the mode follows (`follows`, [`AssistSettings::follows`]) when

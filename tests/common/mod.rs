@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use intent_teleop::kinematics::Pose;
 use nalgebra::{Matrix4, Matrix6xX};
 use rand::rngs::ChaCha8Rng;
-use rand::SeedableRng;
+use rand::{RngExt as _, SeedableRng};
 use serde_json::Value;
 
 /// A path inside the package.
@@ -225,4 +225,11 @@ pub fn sticky_bank(own: f64, other: f64) -> intent_teleop::intent::ModelBank {
         serde_json::json!({"made_by": "tests/common"}),
     )
     .unwrap()
+}
+
+/// Inverse-CDF draw from `rate exp(-rate x) / (1 - exp(-rate upper))` on `[0, upper]`.
+#[allow(dead_code)]
+pub fn truncated_exponential_draw(rng: &mut impl rand::Rng, rate: f64, upper: f64) -> f64 {
+    let u: f64 = rng.random();
+    (-(u * (-rate * upper).exp_m1()).ln_1p() / rate).clamp(0.0, upper)
 }
