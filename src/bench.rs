@@ -441,7 +441,7 @@ impl Workload for RecognizerUpdate {
 
 /// A 30-simulated-second closed-loop trial on the default scene: the default skilled subject
 /// reaching for `C1/top` unassisted (the criterion made unreachable so every trial lasts the full
-/// 30 s), both recognisers every tick, physics at 1 kHz. Target: 0.5 s (60 times real time).
+/// 30 s), every recogniser every tick, physics at 1 kHz. Target: 0.5 s (60 times real time).
 pub struct Trial30s {
     study: crate::study::LoadedStudy,
     seed: u64,
@@ -593,7 +593,7 @@ impl Workload for Trial30s {
 }
 
 /// A study of 100 trials (the default subject, cycling through every target of the default
-/// scene and the four modes, 5 simulated seconds at most each) on a pool of `threads` threads.
+/// scene and the five modes, 5 simulated seconds at most each) on a pool of `threads` threads.
 /// Targets: 100 trials at 60 times real time on one thread, and 1.8 times that throughput on two.
 pub struct StudyThroughput {
     trials: Trial30s,
@@ -651,7 +651,7 @@ impl Workload for StudyThroughput {
             (0..100u64)
                 .into_par_iter()
                 .map(|i| {
-                    let mode = crate::study::Mode::ALL[(i % 4) as usize];
+                    let mode = crate::study::Mode::ALL[i as usize % crate::study::Mode::ALL.len()];
                     let target = &targets[(i as usize / 4) % targets.len()];
                     trials.trial(crate::study::splitmix64(seed ^ i), target, mode, 5.0, 10.0)
                 })
@@ -680,7 +680,7 @@ pub fn study_peak_memory_bytes(trials: usize, threads: usize, seed: u64) -> Opti
             chunk
                 .par_iter()
                 .map(|&i| {
-                    let mode = crate::study::Mode::ALL[(i % 4) as usize];
+                    let mode = crate::study::Mode::ALL[i as usize % crate::study::Mode::ALL.len()];
                     let target = &targets[(i as usize / 4) % targets.len()];
                     w.trial_rows(crate::study::splitmix64(seed ^ i), target, mode, 1.0)
                 })

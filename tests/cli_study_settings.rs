@@ -176,6 +176,7 @@ fn scores_csv_holds_every_score_of_every_tick() {
         col("max_projection_score"),
         col("hmm_posterior"),
     );
+    let (gt, gp) = (col("goal_target"), col("goal_probability"));
     let mut n = 0;
     for l in tl {
         let f: Vec<&str> = l.split(',').collect();
@@ -188,7 +189,15 @@ fn scores_csv_holds_every_score_of_every_tick() {
         };
         let hmm = &by_tick[&key("hmm")];
         let mp = &by_tick[&key("max-projection")];
-        assert_eq!((hmm.len(), mp.len()), (18, 18));
+        let goal = &by_tick[&key("goal")];
+        assert_eq!((hmm.len(), mp.len(), goal.len()), (18, 18, 18));
+        // Goal inference's rows are its posterior; its answer, when it has one, the best.
+        assert!((goal.iter().map(|(_, s)| s).sum::<f64>() - 1.0).abs() < 1e-4);
+        if !f[gt].is_empty() {
+            let best = goal.iter().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+            assert_eq!(best.0, f[gt]);
+            assert!((best.1 - f[gp].parse::<f64>().unwrap()).abs() <= 5.1e-5);
+        }
         assert_eq!(hmm[0].0, "C1/top");
         // The HMM's rows are its posterior (ticks.csv rounds it to 4 places).
         let posterior: Vec<f64> = f[post].split(';').map(|p| p.parse().unwrap()).collect();
@@ -207,5 +216,5 @@ fn scores_csv_holds_every_score_of_every_tick() {
         }
         n += 1;
     }
-    assert_eq!(by_tick.len(), 2 * n, "one HMM and one MP block per tick");
+    assert_eq!(by_tick.len(), 3 * n, "one block per recogniser and tick");
 }

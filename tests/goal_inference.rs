@@ -7,12 +7,16 @@
 //! - heading straight at a target makes it the argmax, and the log-odds between two targets is
 //!   `beta` times the difference of their progress (twice the `beta`, twice the log-odds);
 //! - two targets on one line from the start stay tied (no answer) until the path leaves the
-//!   line.
+//!   line;
+//! - the maximum-likelihood fit of `beta` and `rho`: the largest `beta` for paths that only ever
+//!   near their target, a maximum (no nearby setting does better) where paths turn, and model
+//!   files that carry it.
 
 mod common;
 
 use intent_teleop::intent::{
-    FeatureConfig, FeatureExtractor, GoalInference, GoalInferenceConfig, Recognizer,
+    fit_goal_inference, FeatureConfig, FeatureExtractor, GoalInference, GoalInferenceConfig,
+    GoalTrace, Recognizer, MAX_BETA_PER_M,
 };
 use intent_teleop::kinematics::{Pose, Twist};
 use intent_teleop::study::LoadedScene;
@@ -259,4 +263,140 @@ fn bad_settings_are_refused() {
         &w
     )
     .is_err());
+}
+
+/// A trace of `ticks` 2 mm steps from the home position straight at `via`, then `turn_ticks`
+/// steps on towards `truth`, the tool in `truth`'s orientation throughout.
+fn trace(via: usize, truth: usize, ticks: usize, turn_ticks: usize) -> GoalTrace {
+    let loaded = scene();
+    let targets = loaded.scene.targets();
+    let fx = FeatureExtractor::new(FeatureConfig::default(), &targets).unwrap();
+    let home = loaded.chain.fk(&loaded.scene.arm.home_q).unwrap();
+    let rotation = targets[truth].pose_arm.rotation;
+    let mut p = home.translation;
+    let mut t = GoalTrace::new(truth, targets.len());
+    for k in 0..ticks + turn_ticks {
+        let aim = if k < ticks { via } else { truth };
+        let to = targets[aim].pose_arm.translation - p;
+        let v = if to.norm() > 1e-12 {
+            to.normalize() * 0.002f64.min(to.norm())
+        } else {
+            Vector3::zeros()
+        };
+        t.push(&fx.observation_of(
+            &Pose::new(rotation, p),
+            &Twist::new(v.x, v.y, v.z, 0.0, 0.0, 0.0),
+        ));
+        p += v;
+    }
+    t
+}
+
+fn likelihood(traces: &[GoalTrace], beta: f64, rho: f64) -> f64 {
+    let loaded = scene();
+    let config = GoalInferenceConfig {
+        beta_per_m: beta,
+        rho_m_per_rad: rho,
+        ..GoalInferenceConfig::default()
+    };
+    GoalInference::new(FeatureConfig::default(), &loaded.scene, config)
+        .unwrap()
+        .mean_log_likelihood(traces)
+}
+
+#[test]
+fn a_path_only_ever_nearing_its_target_fits_the_largest_beta() {
+    // Straight at P1/front: no target comes nearer than it does, so the log posterior of the
+    // truth, `beta a_truth - logsumexp(beta a)`, only grows with beta.
+    let loaded = scene();
+    let traces = [trace(7, 7, 120, 0)];
+    let fit = fit_goal_inference(
+        FeatureConfig::default(),
+        &loaded.scene,
+        GoalInferenceConfig::default(),
+        &traces,
+    )
+    .unwrap();
+    assert!(
+        fit.config.beta_per_m > 0.99 * MAX_BETA_PER_M,
+        "beta {}",
+        fit.config.beta_per_m
+    );
+    assert!(fit.mean_log_likelihood > fit.start_mean_log_likelihood);
+    assert_eq!((fit.demonstrations, fit.ticks), (1, 120));
+    let again = fit_goal_inference(
+        FeatureConfig::default(),
+        &loaded.scene,
+        GoalInferenceConfig::default(),
+        &traces,
+    )
+    .unwrap();
+    assert_eq!(fit, again, "the same traces give the same fit");
+}
+
+#[test]
+fn the_fit_is_a_maximum_of_the_likelihood_where_paths_turn() {
+    // Half the demonstrations head for one target first and turn to another (C1/top then
+    // P2/top, P2/top then P1/front); the other half go straight. A large beta is punished on
+    // the turns, a small one everywhere.
+    let loaded = scene();
+    let traces = [
+        trace(0, 9, 80, 120),
+        trace(0, 0, 150, 0),
+        trace(9, 7, 60, 150),
+        trace(7, 7, 150, 0),
+    ];
+    let start = GoalInferenceConfig::default();
+    let fit = fit_goal_inference(FeatureConfig::default(), &loaded.scene, start, &traces).unwrap();
+    let (beta, rho) = (fit.config.beta_per_m, fit.config.rho_m_per_rad);
+    assert!(beta > 0.2 && beta < 0.9 * MAX_BETA_PER_M, "beta {beta}");
+    assert_eq!(fit.config.memory_m, start.memory_m);
+    assert_eq!(fit.config.confidence, start.confidence);
+    let at = likelihood(&traces, beta, rho);
+    assert!((at - fit.mean_log_likelihood).abs() < 1e-12);
+    assert!((likelihood(&traces, 50.0, 0.1) - fit.start_mean_log_likelihood).abs() < 1e-12);
+    for (b, r) in [
+        (beta * 1.05, rho),
+        (beta / 1.05, rho),
+        (beta, rho * 1.1 + 1e-3),
+        (beta, rho / 1.1),
+    ] {
+        let ll = likelihood(&traces, b, r);
+        assert!(
+            ll <= at + 1e-9,
+            "beta {b}, rho {r}: {ll} above the fit's {at}"
+        );
+    }
+}
+
+#[test]
+fn a_model_file_carries_the_fit_and_a_study_table_overrides_it() {
+    use intent_teleop::intent::{ModelBank, RecognizerSettings};
+    let text = std::fs::read_to_string(common::path("results/models/default.json")).unwrap();
+    let bank = ModelBank::from_json_str(&text).unwrap();
+    let fit = *bank
+        .goal_fit()
+        .expect("the shipped model fits goal inference");
+    assert_eq!(
+        bank.to_json_string(),
+        text,
+        "the file round-trips byte for byte"
+    );
+    assert!(fit.mean_log_likelihood > fit.start_mean_log_likelihood);
+    let settings = RecognizerSettings::default();
+    assert_eq!(settings.goal_for(&bank), fit.config);
+    let table = GoalInferenceConfig {
+        beta_per_m: 7.0,
+        ..GoalInferenceConfig::default()
+    };
+    let settings = RecognizerSettings {
+        goal: Some(table),
+        ..RecognizerSettings::default()
+    };
+    assert_eq!(settings.goal_for(&bank), table);
+    // A fit that could not be run is refused when the file is read.
+    let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
+    value["goal_inference"]["config"]["beta_per_m"] = serde_json::json!(-1.0);
+    let err = ModelBank::from_json_str(&value.to_string()).unwrap_err();
+    assert!(err.to_string().contains("goal.beta_per_m"), "{err}");
 }

@@ -5,13 +5,15 @@
 //!    assists;
 //! 2. no assistance at all (`s_u = s_d = 1`);
 //! 3. HMM mode assists towards maximum projection's answer (`[assist] hmm = "max-projection"`);
-//! 4. the model's emission rates permuted among the grasps of each shape;
-//! 5. the recogniser forgets nearly everything (forgetting factor 0.5, the smallest the settings
+//! 4. goal-inference mode assists towards the HMM's answer (`[assist] goal = "hmm"`);
+//! 5. goal inference blind to rotation (`rho_m_per_rad = 0` at the fitted `beta`);
+//! 6. the model's emission rates permuted among the grasps of each shape;
+//! 7. the recogniser forgets nearly everything (forgetting factor 0.5, the smallest the settings
 //!    accept), or nothing (factor 1).
 //!
 //! The unsabotaged study passes the same baseline. Forgetting nothing is the one the guard
 //! cannot catch, and the test shows why: no simulated person changes their mind, so on these
-//! trials a memory of the whole trial is mostly better (skilled HMM accuracy 0.845 against 0.800),
+//! trials a memory of the whole trial is mostly better (skilled HMM accuracy 0.846 against 0.804),
 //! and a guard that lets improvements pass lets it pass.
 
 mod common;
@@ -143,9 +145,11 @@ fn the_guard_passes_the_program_and_fails_each_sabotage() {
         &[
             "completion_time_s [max-projection]",
             "completion_time_s [hmm]",
+            "completion_time_s [goal]",
             "completion_time_s [oracle]",
             "median completion_time_s - unassisted [hmm]",
             "median completion_time_s - unassisted [max-projection]",
+            "median completion_time_s - unassisted [goal]",
             "median completion_time_s - unassisted [oracle]",
         ],
     );
@@ -157,6 +161,30 @@ fn the_guard_passes_the_program_and_fails_each_sabotage() {
             "assist_follows_hmm [hmm]",
             "completion_time_s [hmm]",
             "median completion_time_s - unassisted [hmm]",
+        ],
+    );
+    assert_fails(
+        "goal-follows-hmm",
+        "\n[assist]\ngoal = \"hmm\"\n",
+        None,
+        &["assist_follows_goal [goal]"],
+    );
+    // Goal inference at the model's fitted rationality, but blind to rotation: grasps of one
+    // object differ mostly in orientation.
+    let beta = common::json("results/models/default.json")["goal_inference"]["config"]
+        ["beta_per_m"]
+        .as_f64()
+        .expect("the shipped model fits goal inference");
+    assert_fails(
+        "goal-ignores-rotation",
+        &format!("\n[recognizer.goal]\nbeta_per_m = {beta}\nrho_m_per_rad = 0.0\n"),
+        None,
+        &[
+            "goal_accuracy [skilled]",
+            "goal_accuracy [unskilled]",
+            "goal_final_right",
+            "assisted_fraction [goal]",
+            "completion_time_s [goal]",
         ],
     );
     let model = permuted_model();

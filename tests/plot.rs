@@ -5,6 +5,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use intent_teleop::intent::RecognizerKind;
 use intent_teleop::report::plot::{
     accuracy_curve, completion_summary, default_timeline_trials, draw_all, fluctuation_summary,
     is_figure_file, timelines, tool_paths, PathSelection, PlotError, PlotOptions,
@@ -171,42 +172,46 @@ fn accuracy_curve_bins_equal_a_hand_computation() {
     let curve = accuracy_curve(&results, 5).unwrap();
     assert_eq!(curve.trials, 8);
     assert_eq!(curve.bins, 5);
+    // The fixture's files are older than goal inference: it has no curve.
+    assert!(curve.of(RecognizerKind::Goal).is_none());
+    let h = curve.of(RecognizerKind::Hmm).expect("the HMM's curve");
+    let m = curve.of(RecognizerKind::MaxProjection).expect("MP's curve");
     // HMM: even trials right from tick 4 (bins 2-4) and on the other grasp before; odd ones
     // silent in bins 0-1 (left out there: a tick without an answer is not wrong), on another
     // object in bins 2-3, right in bin 4.
-    let hmm: Vec<f64> = curve.hmm.iter().map(|m| m.mean).collect();
+    let hmm: Vec<f64> = h.target.iter().map(|m| m.mean).collect();
     assert_eq!(hmm, vec![0.0, 0.0, 0.5, 0.5, 1.0]);
     assert_eq!(
-        curve.hmm[0],
+        h.target[0],
         MeanInterval::of(&[0.0; 4]),
         "bin 0: the four even trials"
     );
     // Bin 2 holds four ones and four zeros: s = sqrt(2/7), t(0.975, 7) = 2.364624.
     let half = 2.364624 * (2.0f64 / 7.0).sqrt() / 8f64.sqrt();
     assert!(
-        close(curve.hmm[2].low, 0.5 - half, 1e-5),
+        close(h.target[2].low, 0.5 - half, 1e-5),
         "{:?}",
-        curve.hmm[2]
+        h.target[2]
     );
     assert!(
-        close(curve.hmm[2].high, 0.5 + half, 1e-5),
+        close(h.target[2].high, 0.5 + half, 1e-5),
         "{:?}",
-        curve.hmm[2]
+        h.target[2]
     );
     assert_eq!(
-        curve.hmm[2],
+        h.target[2],
         MeanInterval::of(&[1., 1., 1., 1., 0., 0., 0., 0.])
     );
     // Every trial agrees in bin 4: no width.
-    assert_eq!(curve.hmm[4].low, 1.0);
-    assert_eq!(curve.hmm[4].high, 1.0);
+    assert_eq!(h.target[4].low, 1.0);
+    assert_eq!(h.target[4].high, 1.0);
     // HMM, true object: even trials always on the object, odd ones only in bin 4.
-    let obj: Vec<f64> = curve.hmm_object.iter().map(|m| m.mean).collect();
+    let obj: Vec<f64> = h.object.iter().map(|m| m.mean).collect();
     assert_eq!(obj, vec![1.0, 1.0, 0.5, 0.5, 1.0]);
     // Maximum projection: right on the last tick only, one of bin 4's two ticks.
-    let mp: Vec<f64> = curve.max_projection.iter().map(|m| m.mean).collect();
+    let mp: Vec<f64> = m.target.iter().map(|m| m.mean).collect();
     assert_eq!(mp, vec![0.0, 0.0, 0.0, 0.0, 0.5]);
-    let mp_obj: Vec<f64> = curve.max_projection_object.iter().map(|m| m.mean).collect();
+    let mp_obj: Vec<f64> = m.object.iter().map(|m| m.mean).collect();
     assert_eq!(mp_obj, mp);
     assert!(close(curve.bin_centre(0), 0.1, 1e-12));
 }
@@ -261,9 +266,12 @@ fn fluctuation_summary_groups_by_skill_and_mode() {
     assert_eq!(groups[0].skill, "skilled");
     assert_eq!(groups[0].mode, Mode::MaxProjection);
     // Trials 0 (even: 1 change) and 1 (odd: none).
-    assert_eq!(groups[0].hmm_values, vec![1.0, 0.0]);
-    assert!(close(groups[0].hmm.mean, 0.5, 1e-12));
-    assert_eq!(groups[0].max_projection, MeanInterval::of(&[1.0, 1.0]));
+    let hmm = groups[0].of(RecognizerKind::Hmm).expect("HMM");
+    assert_eq!(hmm.values, vec![1.0, 0.0]);
+    assert!(close(hmm.mean.mean, 0.5, 1e-12));
+    let mp = groups[0].of(RecognizerKind::MaxProjection).expect("MP");
+    assert_eq!(mp.mean, MeanInterval::of(&[1.0, 1.0]));
+    assert!(groups[0].of(RecognizerKind::Goal).is_none());
     assert_eq!(groups[3].skill, "unskilled");
     assert_eq!(groups[3].mode, Mode::Hmm);
 }
@@ -278,13 +286,20 @@ fn timelines_and_paths_pick_the_first_skilled_subject() {
     assert_eq!(tl.targets, TARGETS);
     assert_eq!(tl.true_target, 0);
     // Trial 2: C1/side (index 1) for ticks 0-3, then C1/top to the end.
-    let runs: Vec<usize> = tl.hmm.iter().map(|r| r.target).collect();
+    let hmm = tl.runs(RecognizerKind::Hmm).expect("HMM runs");
+    let runs: Vec<usize> = hmm.iter().map(|r| r.target).collect();
     assert_eq!(runs, vec![1, 0]);
     let t = |i: usize| (i as f64 + 0.5) / 10.0 * 2.0;
-    assert!(close(tl.hmm[0].start_s, t(0), 1e-12));
-    assert!(close(tl.hmm[0].end_s, t(4), 1e-12));
-    assert!(close(tl.hmm[1].end_s, t(9), 1e-12));
-    let mp: Vec<usize> = tl.max_projection.iter().map(|r| r.target).collect();
+    assert!(close(hmm[0].start_s, t(0), 1e-12));
+    assert!(close(hmm[0].end_s, t(4), 1e-12));
+    assert!(close(hmm[1].end_s, t(9), 1e-12));
+    assert!(tl.runs(RecognizerKind::Goal).is_none(), "no goal columns");
+    let mp: Vec<usize> = tl
+        .runs(RecognizerKind::MaxProjection)
+        .expect("MP runs")
+        .iter()
+        .map(|r| r.target)
+        .collect();
     assert_eq!(mp, vec![2, 0]);
 
     let selection = PathSelection::default_for(&results).unwrap();
@@ -336,7 +351,7 @@ fn draw_all_draws_every_figure_as_svg_and_png() {
         "time (s)",
         "target (object/grasp)",
         "HMM answer",
-        "maximum-projection answer",
+        "maximum projection answer",
         "true target",
         "C1/top",
         "C1/side",
@@ -369,7 +384,7 @@ fn draw_all_draws_every_figure_as_svg_and_png() {
         "changes of recognised target per trial",
         "skilled subjects",
         "unskilled subjects",
-        "HMM recogniser",
+        "HMM: mean, 95% CI",
     ] {
         assert!(
             fluct.contains(text),

@@ -5,6 +5,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
+use intent_teleop::intent::RecognizerKind;
 use intent_teleop::report::check::{check, Baseline};
 use intent_teleop::report::markdown::{
     assess_findings, pairs, phase_counts, render, ReportInputs, Verdict,
@@ -65,11 +66,21 @@ fn trial(
         assisted_fraction: 0.5,
         assist_follows_hmm: 1.0,
         assist_follows_max_projection: 0.25,
+        goal_fluctuations: 1,
+        goal_accuracy: 0.7,
+        goal_object_accuracy: 0.8,
+        goal_time_to_stable_s: 0.07,
+        goal_coverage: 0.7,
+        goal_late_accuracy: 0.9,
+        goal_late_object_accuracy: 0.95,
+        assist_follows_goal: 0.0,
     }
 }
 
 /// Ticks: ten per trial; the HMM answers the true target throughout, maximum projection
-/// alternates between it and another; the last four ticks are within the fine phase.
+/// alternates between it and another, goal inference gives no answer for three ticks, then
+/// another object's target, then from tick 6 the true target; the last four ticks are within
+/// the fine phase.
 fn ticks(t: &TrialRecord) -> Vec<TickRecord> {
     (0..10)
         .map(|k| TickRecord {
@@ -94,6 +105,13 @@ fn ticks(t: &TrialRecord) -> Vec<TickRecord> {
             contact: false,
             hmm_posterior: vec![0.5, 0.5],
             max_projection_score: 1.5,
+            goal_target: match k {
+                0..=2 => String::new(),
+                3..=5 => "C2/top".into(),
+                _ => t.target.clone(),
+            },
+            goal_probability: 0.7,
+            goal_confident: k >= 6,
         })
         .collect()
 }
@@ -189,6 +207,7 @@ fn phases_and_changes_are_counted_as_the_spec_defines() {
         hmm_target: h.into(),
         hmm_probability: 0.5,
         max_projection_target: String::new(),
+        goal_target: if k >= 4 { h.into() } else { String::new() },
         assist_target: String::new(),
         contact: false,
     };
@@ -203,8 +222,15 @@ fn phases_and_changes_are_counted_as_the_spec_defines() {
         row(5, 0.03, "A"),
     ];
     let c = phase_counts(&ticks);
-    assert_eq!((c.hmm_coarse, c.hmm_fine), (0, 2));
-    assert_eq!((c.mp_coarse, c.mp_fine), (0, 0));
+    let (hmm, mp, goal) = (
+        RecognizerKind::Hmm,
+        RecognizerKind::MaxProjection,
+        RecognizerKind::Goal,
+    );
+    assert_eq!((c.coarse_changes(hmm), c.fine_changes(hmm)), (0, 2));
+    assert_eq!((c.coarse_changes(mp), c.fine_changes(mp)), (0, 0));
+    // Goal inference answers from tick 4 (B, A): one change, at tick 5.
+    assert_eq!((c.coarse_changes(goal), c.fine_changes(goal)), (0, 1));
     assert!((c.coarse_s - 0.03).abs() < 1e-12, "{}", c.coarse_s);
     assert!((c.fine_s - 0.03).abs() < 1e-12, "{}", c.fine_s);
 }
@@ -222,12 +248,11 @@ fn report_tables_and_comparisons_hold_the_numbers_put_in() {
     }
     let inputs = ReportInputs::new(&results, Vec::new()).expect("ticks");
     // Each fixture trial: maximum projection alternates over ten ticks (nine changes: five in
-    // the coarse six ticks, four in the fine four); the HMM never changes.
+    // the coarse six ticks, four in the fine four); the HMM never changes; goal inference
+    // changes once, at tick 6, the first in the fine phase.
     for ph in &inputs.phases {
-        assert_eq!(
-            (ph.mp_coarse, ph.mp_fine, ph.hmm_coarse, ph.hmm_fine),
-            (5, 4, 0, 0)
-        );
+        assert_eq!(ph.coarse, [0, 5, 0]);
+        assert_eq!(ph.fine, [0, 4, 1]);
     }
     let text = render(&inputs).expect("report");
     // HMM times over its six trials are 10,12,14,11,13,15 s: mean 12.5 s.
@@ -245,6 +270,20 @@ fn report_tables_and_comparisons_hold_the_numbers_put_in() {
             && time_row.ends_with("| 0.0312 |"),
         "{time_row}"
     );
+    // The three recognisers on the same motion: HMM against goal inference, 12 trials, the
+    // HMM's counts put in (mean 13.5) against goal inference's 1 in every row.
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("| all | fluctuations per trial | GI | 12 |"))
+        .expect("the HMM against goal inference row");
+    assert!(row.contains("| 12 | 13.5 | 1.0 | 12.5 ["), "{row}");
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("| all | fluctuations per s, fine | GI | 12 |"))
+        .expect("the fine-phase row");
+    // One change in the 0.04 s of fine positioning: 25 per s.
+    assert!(row.contains("| 0.00 | 25.00 |"), "{row}");
+    assert!(text.contains("| goal inference (`[recognizer.goal]`) | beta 50 per m"));
     assert!(text.contains("## Against the excerpt's findings"));
     let f = assess_findings(&inputs, &TARGETS);
     assert_eq!(f.len(), 4);
@@ -261,6 +300,33 @@ fn report_tables_and_comparisons_hold_the_numbers_put_in() {
     assert!(f[2].evidence.contains("2.00x"), "{}", f[2].evidence);
     // Unskilled subjects were given more fluctuations.
     assert_eq!(f[3].verdict, Verdict::Agrees, "{:?}", f[3]);
+}
+
+#[test]
+fn figures_draw_goal_inference_from_its_columns() {
+    use intent_teleop::report::plot::{accuracy_curve, fluctuation_summary, timelines};
+    let dir = agreeing_folder("goal-figures");
+    let results = Results::load(&dir).expect("results");
+    for g in fluctuation_summary(&results) {
+        let goal = g
+            .of(RecognizerKind::Goal)
+            .expect("goal inference's fluctuations");
+        assert!(goal.values.iter().all(|v| *v == 1.0), "{:?}", goal.values);
+    }
+    // Every fixture tick falls in the first bin (ticks end at 0.1 s of 10 s or more): goal
+    // inference answered 7 of the 10 ticks and was right on 4.
+    let curve = accuracy_curve(&results, 4).expect("curve");
+    let goal = curve.of(RecognizerKind::Goal).expect("goal curve");
+    assert!(
+        (goal.target[0].mean - 4.0 / 7.0).abs() < 1e-12,
+        "{:?}",
+        goal.target[0]
+    );
+    assert!(goal.target[1].mean.is_nan());
+    let tl = timelines(&results, &[0]).expect("timeline");
+    let runs = tl[0].runs(RecognizerKind::Goal).expect("goal runs");
+    assert_eq!(runs.len(), 2, "{runs:?}");
+    assert!((runs[1].start_s - 0.07).abs() < 1e-12);
 }
 
 #[test]

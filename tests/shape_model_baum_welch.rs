@@ -116,7 +116,7 @@ fn the_default_scenes_demonstrations_keep_their_grasps() {
         &settings,
     )
     .unwrap();
-    for (class, list) in &demos {
+    for (class, list) in &demos.shapes {
         let object = loaded
             .scene
             .objects

@@ -1,5 +1,5 @@
 //! The closed trial loop, driven open loop by a real recording (the Geomagic session): every
-//! sample becomes a tick, both recognisers are asked every tick in every mode, the mode alone
+//! sample becomes a tick, all three recognisers are asked every tick in every mode, the mode alone
 //! decides where assistance points (none unassisted; the truth for the oracle), the tool pose is
 //! FK of the joints measured in the physics world, and the same inputs give the same records.
 
@@ -84,7 +84,7 @@ impl TrialObserver for Collect {
     }
 }
 
-fn run(mode: Mode) -> (Collect, usize, usize) {
+fn run(mode: Mode) -> (Collect, usize, usize, usize) {
     let scene = Scene::from_toml_str(
         &std::fs::read_to_string(common::path("scenes/default.toml")).unwrap(),
     )
@@ -110,8 +110,10 @@ fn run(mode: Mode) -> (Collect, usize, usize) {
     let n = targets.len();
     let (hmm, hmm_calls) = Fixed::new(3, n);
     let (mp, mp_calls) = Fixed::new(5, n);
-    // In the order of RecognizerKind::ALL: the HMM, then maximum projection.
-    let mut recognizers: Vec<Box<dyn Recognizer + Send>> = vec![Box::new(hmm), Box::new(mp)];
+    let (goal, goal_calls) = Fixed::new(8, n);
+    // In the order of RecognizerKind::ALL: the HMM, maximum projection, goal inference.
+    let mut recognizers: Vec<Box<dyn Recognizer + Send>> =
+        vec![Box::new(hmm), Box::new(mp), Box::new(goal)];
     let labels = TrialLabels {
         trial_id: 7,
         subject: "recording".into(),
@@ -133,6 +135,7 @@ fn run(mode: Mode) -> (Collect, usize, usize) {
         out,
         hmm_calls.load(Ordering::SeqCst),
         mp_calls.load(Ordering::SeqCst),
+        goal_calls.load(Ordering::SeqCst),
     )
 }
 
@@ -146,17 +149,23 @@ fn a_recording_drives_every_mode_tick_by_tick() {
     let urdf = std::fs::read_to_string(common::path("scenes/robots/wmra7.urdf")).unwrap();
     let chain = Chain::from_urdf_str(&urdf, "base_link", "tool").unwrap();
     for mode in Mode::ALL {
-        let (out, hmm_calls, mp_calls) = run(mode);
+        let (out, hmm_calls, mp_calls, goal_calls) = run(mode);
         // 2743 samples at 100 Hz: no success, so every sample is a tick.
         assert_eq!(out.ticks.len(), 2743, "{mode}");
         assert_eq!(
-            (hmm_calls, mp_calls),
-            (2743, 2743),
-            "both recognisers, every tick, in {mode}"
+            (hmm_calls, mp_calls, goal_calls),
+            (2743, 2743, 2743),
+            "every recogniser, every tick, in {mode}"
         );
         let rec = &out.trials[0];
         assert_eq!(rec.hmm_fluctuations, 0);
         assert_eq!(rec.hmm_accuracy, 0.0);
+        assert_eq!((rec.goal_fluctuations, rec.goal_accuracy), (0, 0.0));
+        assert_eq!(rec.goal_coverage, 1.0);
+        let follows_goal = if mode == Mode::Goal { 1.0 } else { 0.0 };
+        if rec.assisted_fraction > 0.0 && mode != Mode::Oracle {
+            assert_eq!(rec.assist_follows_goal, follows_goal, "{mode}");
+        }
         assert!(
             rec.slave_path_m > 0.05,
             "{mode}: the arm hardly moved ({} m)",
@@ -170,11 +179,14 @@ fn a_recording_drives_every_mode_tick_by_tick() {
                 Mode::Unassisted => "",
                 Mode::MaxProjection => labels[5].as_str(),
                 Mode::Hmm => labels[3].as_str(),
+                Mode::Goal => labels[8].as_str(),
                 Mode::Oracle => "C1/top",
             };
             assert_eq!(t.assist_target, want, "{mode} at tick {}", t.tick);
             assert_eq!(t.hmm_target, labels[3]);
             assert_eq!(t.max_projection_target, labels[5]);
+            assert_eq!(t.goal_target, labels[8]);
+            assert!(t.goal_confident);
             assert_eq!(t.hmm_posterior.len(), labels.len());
         }
     }
@@ -182,14 +194,14 @@ fn a_recording_drives_every_mode_tick_by_tick() {
 
 #[test]
 fn same_inputs_same_bytes() {
-    let (a, _, _) = run(Mode::Oracle);
-    let (b, _, _) = run(Mode::Oracle);
+    let (a, ..) = run(Mode::Oracle);
+    let (b, ..) = run(Mode::Oracle);
     assert!(
         a.bytes == b.bytes,
         "two runs of the same trial wrote different bytes"
     );
     // The recording is the same in both modes: only assistance can move the tool differently.
-    let (c, _, _) = run(Mode::Unassisted);
+    let (c, ..) = run(Mode::Unassisted);
     assert_eq!(a.ticks.len(), c.ticks.len());
     let apart = a
         .ticks

@@ -34,7 +34,7 @@ K = 2.0
 # one), the statistic over the per-trial or per-pair values ("mean" or "median"), and the side
 # that means worse: "floor" (must stay at least), "ceiling" (at most). Success floors come from
 # a binomial bound instead of the seed-to-seed spread (see success_floor).
-MODES = ["unassisted", "max-projection", "hmm", "oracle"]
+MODES = ["unassisted", "max-projection", "hmm", "goal", "oracle"]
 CHECKS = (
     [dict(metric="success_rate", mode=m, direction="floor") for m in MODES]
     + [dict(metric="completion_time_s", mode=m, direction="ceiling") for m in MODES]
@@ -42,7 +42,7 @@ CHECKS = (
         # Assistance makes the same person faster (median of the per-person differences).
         dict(metric="completion_time_s", mode=m, paired_with="unassisted", statistic="median",
              direction="ceiling", below_zero=True)
-        for m in ["hmm", "max-projection", "oracle"]
+        for m in ["hmm", "max-projection", "goal", "oracle"]
     ]
     + [
         dict(metric="hmm_accuracy", skill=k, direction="floor") for k in ["skilled", "unskilled"]
@@ -78,6 +78,16 @@ CHECKS = (
         dict(metric="assist_follows_hmm", mode="hmm", direction="floor", exact=True),
         dict(metric="assist_follows_max_projection", mode="max-projection", direction="floor",
              exact=True),
+        # Goal inference on the same motion, and its assistance.
+        dict(metric="goal_accuracy", skill="skilled", direction="floor"),
+        dict(metric="goal_accuracy", skill="unskilled", direction="floor"),
+        dict(metric="goal_late_accuracy", direction="floor"),
+        dict(metric="goal_final_right", direction="floor"),
+        dict(metric="goal_coverage", direction="floor"),
+        dict(metric="goal_fluctuations", direction="ceiling"),
+        dict(metric="goal_time_to_stable_s", direction="ceiling"),
+        dict(metric="assisted_fraction", mode="goal", direction="floor"),
+        dict(metric="assist_follows_goal", mode="goal", direction="floor", exact=True),
     ]
 )
 # One-sided confidence of the success floors.
@@ -128,8 +138,9 @@ def selected(rows, c):
 def number(r, metric):
     if metric == "success_rate":
         return float(r["success"])
-    if metric == "hmm_final_right":
-        return 0.0 if r["hmm_time_to_stable_s"] == "NaN" else 1.0
+    if metric in ("hmm_final_right", "goal_final_right"):
+        stable = r[metric.replace("final_right", "time_to_stable_s")]
+        return 0.0 if stable == "NaN" else 1.0
     v = float(r[metric])
     return v
 
@@ -198,15 +209,18 @@ def main():
         "# and shows `check` exit 1): the HMM never confident (assisted_fraction [hmm], the HMM",
         "# time checks); no assistance, s_u = s_d = 1 (every assisted mode's time ceiling and",
         "# paired time check); HMM mode assisting towards maximum projection's answer",
-        "# (assist_follows_hmm [hmm], the HMM time checks); the emission rates permuted among each",
+        "# (assist_follows_hmm [hmm], the HMM time checks); goal-inference mode assisting towards",
+        "# the HMM's answer (assist_follows_goal [goal]); goal inference blind to rotation, rho 0 at",
+        "# the fitted beta (goal accuracy per skill, its last answer right, assisted_fraction [goal],",
+        "# the goal time ceiling); the emission rates permuted among each",
         "# shape's grasps (HMM accuracy per skill and in HMM mode, time to stable); a forgetting",
         "# factor of 0.5, the smallest the settings accept (accuracy, object accuracy, the change",
         "# ratio, assisted_fraction [hmm]).",
         "# What it cannot: a forgetting factor of 1 (nothing forgotten) passes every check at seed",
-        "# 7, most HMM ones better (skilled HMM accuracy 0.845 against 0.800, object accuracy 0.961",
-        "# against 0.907, median change ratio 0.091 against 0.100, HMM 4.5 s faster than",
+        "# 7, most HMM ones better (skilled HMM accuracy 0.846 against 0.804, object accuracy 0.961",
+        "# against 0.912, median change ratio 0.098 against 0.101, HMM 4.5 s faster than",
         "# unassisted against 3.9 s), the rest within their margins (unskilled object accuracy",
-        "# 0.743 against 0.748, time to stable 6.94 against 6.63 s): no simulated person changes",
+        "# 0.753 against 0.756, time to stable 6.71 against 6.46 s): no simulated person changes",
         "# their mind, so a memory of the whole trial mostly helps, and a one-sided guard lets an",
         "# improvement pass; catching a recogniser that",
         "# cannot follow a change of mind needs trials whose people change theirs. Whether",
@@ -258,7 +272,8 @@ def main():
                          "timeout cannot fail; not checked")
             continue
         if metric.endswith("accuracy") or metric in ("success_rate", "assisted_fraction",
-                                                     "hmm_final_right", "hmm_coverage") \
+                                                     "hmm_final_right", "hmm_coverage",
+                                                     "goal_final_right", "goal_coverage") \
                 or "follows" in metric:
             if direction == "ceiling" and bound >= 1.0 or direction == "floor" and bound <= 0.0:
                 continue

@@ -1,7 +1,7 @@
 //! `intent-teleop demo`: a small study on the default scene, end to end.
 //!
 //! Trains the HMM bank if no model exists, runs `studies/demo.toml` (skilled and unskilled
-//! synthetic subjects, three targets, all four modes) in the physics world, draws the figures,
+//! synthetic subjects, three targets, all five modes) in the physics world, draws the figures,
 //! writes the report, and prints a summary per mode and where everything is.
 
 use std::io::Write;
@@ -16,7 +16,7 @@ use intent_teleop::report::{Results, TrialRow};
 use intent_teleop::study::Mode;
 
 use super::report::figures_and_report;
-use super::study::{run_study_into, train_model};
+use super::study::{run_study_into, train_model, TrainRequest};
 
 #[derive(Debug, Args)]
 pub struct DemoArgs {
@@ -41,15 +41,16 @@ pub fn run(args: DemoArgs) -> anyhow::Result<ExitCode> {
             stdout,
             "No model at {MODEL}: training one on the skilled subject's demonstrations..."
         )?;
-        let summary = train_model(
-            Path::new("scenes/default.toml"),
-            Path::new("subjects/s1-skilled.toml"),
-            Path::new(MODEL),
-            4,
-            2013,
-            Some(None),
-            intent_teleop::intent::ShapeFit::Labels,
-        )?;
+        let summary = train_model(&TrainRequest {
+            scene: Path::new("scenes/default.toml"),
+            subject: Path::new("subjects/s1-skilled.toml"),
+            out: Path::new(MODEL),
+            repetitions: 4,
+            seed: 2013,
+            fine_phase: Some(None),
+            fit: intent_teleop::intent::ShapeFit::Labels,
+            fit_goal: true,
+        })?;
         writeln!(stdout, "{summary}")?;
     }
     writeln!(
@@ -64,8 +65,16 @@ pub fn run(args: DemoArgs) -> anyhow::Result<ExitCode> {
     let mut out = std::io::stdout().lock();
     writeln!(
         out,
-        "\n{:<16} {:>8} {:>14} {:>12} {:>12} {:>10} {:>10}",
-        "mode", "success", "mean time (s)", "HMM fluct.", "MP fluct.", "HMM acc.", "MP acc."
+        "\n{:<16} {:>8} {:>14} {:>11} {:>10} {:>10} {:>9} {:>8} {:>8}",
+        "mode",
+        "success",
+        "mean time (s)",
+        "HMM fluct.",
+        "MP fluct.",
+        "GI fluct.",
+        "HMM acc.",
+        "MP acc.",
+        "GI acc."
     )?;
     for mode in Mode::ALL {
         let sel: Vec<_> = results.trials.iter().filter(|t| t.mode == mode).collect();
@@ -85,16 +94,18 @@ pub fn run(args: DemoArgs) -> anyhow::Result<ExitCode> {
         };
         writeln!(
             out,
-            "{:<16} {:>8} {time:>14} {:>12.1} {:>12.1} {:>10.2} {:>10.2}",
+            "{:<16} {:>8} {time:>14} {:>11.1} {:>10.1} {:>10.1} {:>9.2} {:>8.2} {:>8.2}",
             mode.name(),
             format!("{}/{}", ok.len(), sel.len()),
             avg(|t| t.hmm_fluctuations as f64),
             avg(|t| t.max_projection_fluctuations as f64),
+            avg(|t| t.goal_fluctuations as f64),
             avg(|t| t.hmm_accuracy),
             avg(|t| t.max_projection_accuracy),
+            avg(|t| t.goal_accuracy),
         )?;
     }
-    writeln!(out, "\n(mean time over successful trials; fluctuations = changes of the recognised target per trial; accuracy = fraction of the answered ticks on the true target)")?;
+    writeln!(out, "\n(mean time over successful trials; MP = maximum projection, GI = goal inference; fluctuations = changes of the recognised target per trial; accuracy = fraction of the answered ticks on the true target)")?;
     drop(out);
     let (figures, report) = figures_and_report(&results, true)?;
     let mut out = std::io::stdout().lock();
@@ -110,7 +121,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<ExitCode> {
         "  manifest.json  the resolved study, seeds, program version and git commit"
     )?;
     writeln!(out, "  trials.csv     one row per trial: success, times, path lengths, clutches, recognition metrics")?;
-    writeln!(out, "  ticks.csv      one row per 10 ms tick: tool pose, joints, both recognisers' answers, the HMM posterior")?;
+    writeln!(out, "  ticks.csv      one row per 10 ms tick: tool pose, joints, the three recognisers' answers, the HMM posterior")?;
     writeln!(
         out,
         "  figures/       {} figures, SVG and PNG: recognised target over time, completion time, fluctuations, accuracy, tool path",

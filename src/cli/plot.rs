@@ -15,9 +15,9 @@ use super::output::write_atomic;
 pub const LONG_ABOUT: &str = "Draw the study's figures from a results folder (manifest.json, \
 trials.csv, ticks.csv), each as SVG and PNG, into RESULTS/figures (or --out):
 
-  recognition-trial-<id>  recognised target over time, HMM and maximum projection side by side
+  recognition-trial-<id>  recognised target over time, HMM, maximum projection and goal inference
   completion-time         completion time per subject and mode: mean, 95% interval, every trial
-  fluctuations            changes of the recognised target per mode, both recognisers, per skill
+  fluctuations            changes of the recognised target per mode, every recogniser, per skill
   accuracy                recognition accuracy against normalised trial time, with a 95% band
   tool-path               the tool path from above and from the side, every mode, objects to scale
 

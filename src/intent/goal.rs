@@ -209,17 +209,28 @@ impl GoalInference {
     }
 
     fn step(&mut self, observation: &Observation) {
+        let inc = &observation.increment;
+        self.step_costs(
+            &observation.distance_m,
+            &observation.angle_rad,
+            inc.fixed_rows::<3>(0).norm(),
+            inc.fixed_rows::<3>(3).norm(),
+        );
+    }
+
+    /// One tick from what the recogniser reads of an observation: every target's distance (m)
+    /// and angle (rad) from the tool, and the increment's translation (m) and rotation (rad).
+    /// A tick with a distance or angle unknown changes nothing.
+    fn step_costs(&mut self, distance_m: &[f64], angle_rad: &[f64], v_m: f64, w_rad: f64) {
         let rho = self.config.rho_m_per_rad;
-        let known = observation
-            .distance_m
+        let known = distance_m
             .iter()
-            .zip(&observation.angle_rad)
+            .zip(angle_rad)
             .all(|(d, a)| d.is_finite() && a.is_finite());
-        if !known {
+        if !known || distance_m.len() != self.cost.len() || angle_rad.len() != self.cost.len() {
             return;
         }
-        let inc = &observation.increment;
-        let path = inc.fixed_rows::<3>(0).norm() + rho * inc.fixed_rows::<3>(3).norm();
+        let path = v_m + rho * w_rad;
         let keep = match self.config.memory_m {
             Some(m) if path.is_finite() => (-path / m).exp(),
             _ => 1.0,
@@ -228,7 +239,7 @@ impl GoalInference {
             .cost
             .iter_mut()
             .zip(self.progress.iter_mut())
-            .zip(observation.distance_m.iter().zip(&observation.angle_rad))
+            .zip(distance_m.iter().zip(angle_rad))
         {
             let v = d + rho * th;
             if self.started {
@@ -239,6 +250,203 @@ impl GoalInference {
         self.started = true;
         self.posterior();
     }
+
+    /// The mean over every tick of `traces` of the log posterior of the trace's true target,
+    /// each trace from a reset: the log-likelihood of the true targets, per tick.
+    pub fn mean_log_likelihood(&mut self, traces: &[GoalTrace]) -> f64 {
+        let (mut total, mut ticks) = (0.0, 0usize);
+        let n = self.cost.len();
+        for trace in traces {
+            self.reset();
+            for k in 0..trace.len() {
+                let at = k * n..(k + 1) * n;
+                self.step_costs(
+                    &trace.distance_m[at.clone()],
+                    &trace.angle_rad[at],
+                    trace.v_m[k],
+                    trace.w_rad[k],
+                );
+                let p = self.out.scores.get(trace.truth).copied().unwrap_or(0.0);
+                total += p.max(f64::MIN_POSITIVE).ln();
+                ticks += 1;
+            }
+        }
+        if ticks == 0 {
+            f64::NAN
+        } else {
+            total / ticks as f64
+        }
+    }
+}
+
+/// What goal inference reads of one demonstration, tick by tick, with its true target: the
+/// input of [`fit_goal_inference`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct GoalTrace {
+    /// The true target's position in the scene's targets.
+    pub truth: usize,
+    n_targets: usize,
+    distance_m: Vec<f64>,
+    angle_rad: Vec<f64>,
+    v_m: Vec<f64>,
+    w_rad: Vec<f64>,
+}
+
+impl GoalTrace {
+    /// An empty trace towards target `truth` of `n_targets`.
+    pub fn new(truth: usize, n_targets: usize) -> Self {
+        Self {
+            truth,
+            n_targets,
+            ..Self::default()
+        }
+    }
+
+    /// Takes one tick's observation in (one for a different number of targets is ignored).
+    pub fn push(&mut self, observation: &Observation) {
+        if observation.len() != self.n_targets {
+            return;
+        }
+        self.distance_m.extend_from_slice(&observation.distance_m);
+        self.angle_rad.extend_from_slice(&observation.angle_rad);
+        self.v_m
+            .push(observation.increment.fixed_rows::<3>(0).norm());
+        self.w_rad
+            .push(observation.increment.fixed_rows::<3>(3).norm());
+    }
+
+    /// Ticks held.
+    pub fn len(&self) -> usize {
+        self.v_m.len()
+    }
+
+    /// Whether it holds no tick.
+    pub fn is_empty(&self) -> bool {
+        self.v_m.is_empty()
+    }
+}
+
+/// The largest `rho` the fit tries, m per rad: a turn of one radian as costly as a metre.
+pub const MAX_FIT_RHO_M_PER_RAD: f64 = 1.0;
+
+/// What [`fit_goal_inference`] found, as a model file records it (`goal_inference`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GoalInferenceFit {
+    /// The settings with the fitted `beta` and `rho` (memory and confidence as given).
+    pub config: GoalInferenceConfig,
+    /// The mean log posterior of the true target per tick at the fit.
+    pub mean_log_likelihood: f64,
+    /// The same at the settings the fit started from.
+    pub start_mean_log_likelihood: f64,
+    /// Demonstrations fitted on.
+    pub demonstrations: usize,
+    /// Ticks fitted on.
+    pub ticks: usize,
+}
+
+/// Fits `beta` (in `(0, MAX_BETA_PER_M]`) and `rho` (in `[0, MAX_FIT_RHO_M_PER_RAD]`) by
+/// maximum likelihood of the true targets on `traces` (the mean log posterior of each trace's
+/// true target over its ticks), the memory and confidence kept from `start` **(assumed)**. The
+/// search: a grid of 21 values of `beta` evenly spaced in its logarithm from 0.1 to 10^4 by 8
+/// of `rho` (0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1), then golden-section search (30 steps) on
+/// `ln beta` within a grid step of the best and on `rho` within half to twice it, in turn, two
+/// rounds; a step is kept only if it raises the likelihood. Deterministic.
+pub fn fit_goal_inference(
+    features: FeatureConfig,
+    scene: &Scene,
+    start: GoalInferenceConfig,
+    traces: &[GoalTrace],
+) -> Result<GoalInferenceFit, IntentError> {
+    start.validate()?;
+    let mut r = GoalInference::new(features, scene, start)?;
+    let ticks: usize = traces.iter().map(GoalTrace::len).sum();
+    if ticks == 0 {
+        return Err(IntentError::InvalidConfig {
+            field: "goal.fit",
+            value: 0.0,
+            expected: "demonstrations with at least one tick",
+        });
+    }
+    let mut score = |beta: f64, rho: f64| {
+        r.config.beta_per_m = beta.clamp(f64::MIN_POSITIVE, MAX_BETA_PER_M);
+        r.config.rho_m_per_rad = rho.clamp(0.0, MAX_FIT_RHO_M_PER_RAD);
+        r.mean_log_likelihood(traces)
+    };
+    let start_ll = score(start.beta_per_m, start.rho_m_per_rad);
+    let (lb_lo, lb_hi) = (0.1f64.ln(), MAX_BETA_PER_M.ln());
+    const BETAS: usize = 21;
+    let rhos = [0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, MAX_FIT_RHO_M_PER_RAD];
+    let mut best = (start_ll, start.beta_per_m, start.rho_m_per_rad);
+    for i in 0..BETAS {
+        let beta = (lb_lo + (lb_hi - lb_lo) * i as f64 / (BETAS - 1) as f64).exp();
+        for &rho in &rhos {
+            let ll = score(beta, rho);
+            if ll > best.0 {
+                best = (ll, beta, rho);
+            }
+        }
+    }
+    let golden = |lo: f64, hi: f64, f: &mut dyn FnMut(f64) -> f64| -> f64 {
+        let g = (5f64.sqrt() - 1.0) / 2.0;
+        let (mut a, mut b) = (lo, hi);
+        let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+        let (mut fc, mut fd) = (f(c), f(d));
+        for _ in 0..30 {
+            if fc > fd {
+                b = d;
+                d = c;
+                fd = fc;
+                c = b - g * (b - a);
+                fc = f(c);
+            } else {
+                a = c;
+                c = d;
+                fc = fd;
+                d = a + g * (b - a);
+                fd = f(d);
+            }
+        }
+        (a + b) / 2.0
+    };
+    let step_lb = (lb_hi - lb_lo) / (BETAS - 1) as f64;
+    for _ in 0..2 {
+        let (_, beta, rho) = best;
+        let lb = golden(
+            (beta.ln() - step_lb).max(lb_lo),
+            (beta.ln() + step_lb).min(lb_hi),
+            &mut |x| score(x.exp(), rho),
+        );
+        let ll = score(lb.exp(), rho);
+        if ll > best.0 {
+            best = (ll, lb.exp(), rho);
+        }
+        let (_, beta, rho) = best;
+        let (lo, hi) = (
+            (rho * 0.5).max(0.0),
+            (rho * 2.0 + 1e-3).min(MAX_FIT_RHO_M_PER_RAD),
+        );
+        let rr = golden(lo, hi, &mut |x| score(beta, x));
+        let ll = score(beta, rr);
+        if ll > best.0 {
+            best = (ll, beta, rr);
+        }
+    }
+    let (ll, beta, rho) = best;
+    // The values the likelihood was computed at (exp(ln 10^4) may round above 10^4).
+    let config = GoalInferenceConfig {
+        beta_per_m: beta.clamp(f64::MIN_POSITIVE, MAX_BETA_PER_M),
+        rho_m_per_rad: rho.clamp(0.0, MAX_FIT_RHO_M_PER_RAD),
+        ..start
+    };
+    config.validate()?;
+    Ok(GoalInferenceFit {
+        config,
+        mean_log_likelihood: ll,
+        start_mean_log_likelihood: start_ll,
+        demonstrations: traces.len(),
+        ticks,
+    })
 }
 
 impl Recognizer for GoalInference {

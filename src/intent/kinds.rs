@@ -2,7 +2,8 @@
 //! answers are kept in [`RecognizerKind::ALL`] order.
 
 use super::{
-    HmmRecognizer, HmmRecognizerConfig, IntentError, MaxProjection, ModelBank, Recognizer,
+    GoalInference, GoalInferenceConfig, HmmRecognizer, HmmRecognizerConfig, IntentError,
+    MaxProjection, ModelBank, Recognizer,
 };
 use crate::scene::Scene;
 
@@ -13,15 +14,29 @@ use crate::scene::Scene;
 pub struct RecognizerSettings {
     /// `[recognizer.hmm]`.
     pub hmm: HmmRecognizerConfig,
-    /// `[recognizer.goal]`: the goal-inference recogniser's settings.
-    pub goal: super::GoalInferenceConfig,
+    /// `[recognizer.goal]`: the goal-inference recogniser's settings; none: the model file's
+    /// fit (`train --fit-goal-inference`), or the defaults without one. A table replaces the
+    /// fit whole: the fields it leaves out take the defaults.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goal: Option<GoalInferenceConfig>,
 }
 
 impl RecognizerSettings {
     /// Checks every recogniser's settings.
     pub fn validate(&self) -> Result<(), IntentError> {
         self.hmm.validate()?;
-        self.goal.validate()
+        match &self.goal {
+            Some(g) => g.validate(),
+            None => Ok(()),
+        }
+    }
+
+    /// The goal-inference settings trials with `bank` run: the study's table, else the bank's
+    /// fit, else the defaults.
+    pub fn goal_for(&self, bank: &ModelBank) -> GoalInferenceConfig {
+        self.goal
+            .or_else(|| bank.goal_fit().map(|f| f.config))
+            .unwrap_or_default()
     }
 }
 
@@ -35,22 +50,29 @@ pub enum RecognizerKind {
     Hmm,
     /// The maximum-projection baseline (SPEC section 8).
     MaxProjection,
+    /// Bayesian goal inference (SPEC section 7b).
+    Goal,
 }
 
 impl RecognizerKind {
     /// Every recogniser, in the order a trial keeps their answers.
-    pub const ALL: [RecognizerKind; 2] = [RecognizerKind::Hmm, RecognizerKind::MaxProjection];
+    pub const ALL: [RecognizerKind; 3] = [
+        RecognizerKind::Hmm,
+        RecognizerKind::MaxProjection,
+        RecognizerKind::Goal,
+    ];
 
     /// Its position in [`RecognizerKind::ALL`].
     pub fn index(self) -> usize {
         self as usize
     }
 
-    /// The name used in files (`hmm`, `max-projection`).
+    /// The name used in files (`hmm`, `max-projection`, `goal`).
     pub fn name(self) -> &'static str {
         match self {
             RecognizerKind::Hmm => "hmm",
             RecognizerKind::MaxProjection => "max-projection",
+            RecognizerKind::Goal => "goal",
         }
     }
 
@@ -65,6 +87,11 @@ impl RecognizerKind {
         Ok(match self {
             RecognizerKind::Hmm => Box::new(HmmRecognizer::new(bank, scene, settings.hmm)?),
             RecognizerKind::MaxProjection => Box::new(MaxProjection::new(*bank.features(), scene)?),
+            RecognizerKind::Goal => Box::new(GoalInference::new(
+                *bank.features(),
+                scene,
+                settings.goal_for(bank),
+            )?),
         })
     }
 }

@@ -28,7 +28,10 @@ pub mod train;
 
 pub use error::IntentError;
 pub use features::{Cosines, FeatureConfig, FeatureExtractor, FeatureMap, Observation};
-pub use goal::{GoalInference, GoalInferenceConfig, MAX_BETA_PER_M};
+pub use goal::{
+    fit_goal_inference, GoalInference, GoalInferenceConfig, GoalInferenceFit, GoalTrace,
+    MAX_BETA_PER_M, MAX_FIT_RHO_M_PER_RAD,
+};
 pub use hmm::{
     baum_welch, fill_log_emissions, truncated_exponential_log_normaliser, BandedObservation,
     BandedTruncatedExponential, BaumWelchConfig, BaumWelchFit, Categorical, DimensionCounts,

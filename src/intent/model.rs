@@ -76,6 +76,10 @@ pub struct ModelFile {
     /// What the models were trained on (free-form).
     #[serde(default)]
     pub provenance: serde_json::Value,
+    /// Goal inference's `beta` and `rho` fitted on the same demonstrations (`train
+    /// --fit-goal-inference`); a study without a `[recognizer.goal]` table uses them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal_inference: Option<super::GoalInferenceFit>,
 }
 
 /// One shape class's HMM over the `2 K` features: one state per grasp, emitting by the rates
@@ -235,6 +239,7 @@ pub struct ModelBank {
     features: FeatureConfig,
     shapes: BTreeMap<ShapeClass, ShapeModel>,
     provenance: serde_json::Value,
+    goal_inference: Option<super::GoalInferenceFit>,
 }
 
 #[derive(Deserialize)]
@@ -275,7 +280,20 @@ impl ModelBank {
             features,
             shapes,
             provenance,
+            goal_inference: None,
         })
+    }
+
+    /// The bank with goal inference's fitted settings recorded (checked).
+    pub fn with_goal_fit(mut self, fit: super::GoalInferenceFit) -> Result<Self, IntentError> {
+        fit.config.validate()?;
+        self.goal_inference = Some(fit);
+        Ok(self)
+    }
+
+    /// Goal inference's fit, if the model file has one.
+    pub fn goal_fit(&self) -> Option<&super::GoalInferenceFit> {
+        self.goal_inference.as_ref()
     }
 
     /// A bank from a model file's contents, checked (format version first).
@@ -299,7 +317,11 @@ impl ModelBank {
             )?;
             shapes.insert(class, model);
         }
-        Self::new(file.features, shapes, file.provenance)
+        let bank = Self::new(file.features, shapes, file.provenance)?;
+        match file.goal_inference {
+            Some(fit) => bank.with_goal_fit(fit),
+            None => Ok(bank),
+        }
     }
 
     /// Reads a model file's JSON text. A file of another format version is rejected before
@@ -332,6 +354,7 @@ impl ModelBank {
             features: self.features,
             shapes: self.shapes.iter().map(|(c, m)| (*c, m.to_file())).collect(),
             provenance: self.provenance.clone(),
+            goal_inference: self.goal_inference,
         }
     }
 

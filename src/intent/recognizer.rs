@@ -1,5 +1,6 @@
-//! The two recognisers, one tick at a time: the HMM bank (SPEC section 7) and the
-//! maximum-projection baseline (SPEC section 8), behind one trait.
+//! The HMM bank (SPEC section 7) and the maximum-projection baseline (SPEC section 8), one tick
+//! at a time, behind the one trait every recogniser implements (goal inference, SPEC section
+//! 7b, is in `goal.rs`).
 //!
 //! Both report a [`Recognition`]: the recognised target (object, grasp) or none, a score for
 //! every scene target in [`crate::scene::Scene::targets`] order, and whether the answer is

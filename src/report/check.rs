@@ -74,7 +74,7 @@ const fn metric(
 }
 
 /// Every metric a check can name.
-pub const METRICS: [Metric; 26] = [
+pub const METRICS: [Metric; 35] = [
     metric(
         "success_rate",
         "fraction of trials meeting the task criterion",
@@ -227,6 +227,72 @@ pub const METRICS: [Metric; 26] = [
         "of the assisted ticks, the fraction towards maximum projection's answer",
         FRACTION,
         |t| t.assist_follows_max_projection,
+    ),
+    metric(
+        "goal_accuracy",
+        "goal-inference fraction of its answered ticks on the true target",
+        FRACTION,
+        |t| t.goal_accuracy,
+    ),
+    metric(
+        "goal_object_accuracy",
+        "goal-inference fraction of its answered ticks on the true object",
+        FRACTION,
+        |t| t.goal_object_accuracy,
+    ),
+    metric(
+        "goal_coverage",
+        "goal-inference fraction of ticks with an answer",
+        FRACTION,
+        |t| t.goal_coverage,
+    ),
+    metric(
+        "goal_late_accuracy",
+        "goal-inference accuracy over the second half of each trial's ticks",
+        FRACTION,
+        |t| t.goal_late_accuracy,
+    ),
+    metric(
+        "goal_late_object_accuracy",
+        "goal-inference object accuracy over the second half of each trial's ticks",
+        FRACTION,
+        |t| t.goal_late_object_accuracy,
+    ),
+    metric(
+        "goal_fluctuations",
+        "goal-inference changes of answer per trial",
+        AMOUNT,
+        |t| {
+            if t.has_goal {
+                t.goal_fluctuations as f64
+            } else {
+                f64::NAN
+            }
+        },
+    ),
+    metric(
+        "goal_final_right",
+        "fraction of trials whose last goal-inference answer is the true target",
+        FRACTION,
+        |t| {
+            if t.has_goal {
+                f64::from(u8::from(!t.goal_time_to_stable_s.is_nan()))
+            } else {
+                f64::NAN
+            }
+        },
+    ),
+    metric(
+        "goal_time_to_stable_s",
+        "goal-inference time to its final stable correct answer (trials that have one), s",
+        AMOUNT,
+        |t| t.goal_time_to_stable_s,
+    ),
+    metric(
+        "assist_follows_goal",
+        "of the assisted ticks, the fraction towards goal inference's confident answer",
+        FRACTION,
+        |t| t.assist_follows_goal,
     ),
     metric(
         "objects_knocked",
@@ -630,6 +696,7 @@ pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, Rep
                 | "successful_time_s"
                 | "hmm_time_to_stable_s"
                 | "max_projection_time_to_stable_s"
+                | "goal_time_to_stable_s"
         );
         if let (true, Comparison::Each, Bound::AtMost(v)) = (is_time, &c.comparison, &c.bound) {
             if *v >= timeout {

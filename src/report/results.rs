@@ -7,6 +7,7 @@ use std::fs::File;
 use std::io::BufReader;
 use std::path::{Path, PathBuf};
 
+use crate::intent::RecognizerKind;
 use crate::operator::subject::Skill;
 pub use crate::study::{Manifest, SubjectEntry};
 use crate::study::{Mode, SceneLayout};
@@ -80,6 +81,85 @@ pub struct TrialRow {
     pub contact_ticks: u64,
     /// Objects moved more than 5 mm.
     pub objects_knocked: u32,
+    /// Goal-inference changes of answer (NaN-free; 0 in results written before the column).
+    pub goal_fluctuations: u32,
+    /// Goal-inference fraction of its answered ticks on the true target (NaN: never answered,
+    /// or results written before the column).
+    pub goal_accuracy: f64,
+    /// Goal-inference fraction of its answered ticks on the true object.
+    pub goal_object_accuracy: f64,
+    /// Goal-inference time to its final stable correct answer, s (NaN: none).
+    pub goal_time_to_stable_s: f64,
+    /// Goal-inference fraction of ticks answered.
+    pub goal_coverage: f64,
+    /// `goal_accuracy` over the second half.
+    pub goal_late_accuracy: f64,
+    /// `goal_object_accuracy` over the second half.
+    pub goal_late_object_accuracy: f64,
+    /// Of the assisted ticks, the fraction towards goal inference's confident answer.
+    pub assist_follows_goal: f64,
+    /// Whether the file has the goal-inference columns.
+    pub has_goal: bool,
+}
+
+/// One recogniser's columns of a trial row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RecognizerStats {
+    /// Changes of answer.
+    pub fluctuations: u32,
+    /// Fraction of its answered ticks on the true target.
+    pub accuracy: f64,
+    /// Fraction of its answered ticks on the true object.
+    pub object_accuracy: f64,
+    /// Fraction of ticks answered.
+    pub coverage: f64,
+    /// `accuracy` over the second half of the trial's ticks.
+    pub late_accuracy: f64,
+    /// `object_accuracy` over the second half.
+    pub late_object_accuracy: f64,
+    /// Time to its final stable correct answer, s (NaN: none).
+    pub time_to_stable_s: f64,
+    /// Of the assisted ticks, the fraction towards its confident answer.
+    pub assist_follows: f64,
+}
+
+impl TrialRow {
+    /// One recogniser's columns; `None` for goal inference in results written before it ran.
+    pub fn recognizer(&self, kind: RecognizerKind) -> Option<RecognizerStats> {
+        Some(match kind {
+            RecognizerKind::Hmm => RecognizerStats {
+                fluctuations: self.hmm_fluctuations,
+                accuracy: self.hmm_accuracy,
+                object_accuracy: self.hmm_object_accuracy,
+                coverage: self.hmm_coverage,
+                late_accuracy: self.hmm_late_accuracy,
+                late_object_accuracy: self.hmm_late_object_accuracy,
+                time_to_stable_s: self.hmm_time_to_stable_s,
+                assist_follows: self.assist_follows_hmm,
+            },
+            RecognizerKind::MaxProjection => RecognizerStats {
+                fluctuations: self.max_projection_fluctuations,
+                accuracy: self.max_projection_accuracy,
+                object_accuracy: self.max_projection_object_accuracy,
+                coverage: self.max_projection_coverage,
+                late_accuracy: self.max_projection_late_accuracy,
+                late_object_accuracy: self.max_projection_late_object_accuracy,
+                time_to_stable_s: self.max_projection_time_to_stable_s,
+                assist_follows: self.assist_follows_max_projection,
+            },
+            RecognizerKind::Goal if self.has_goal => RecognizerStats {
+                fluctuations: self.goal_fluctuations,
+                accuracy: self.goal_accuracy,
+                object_accuracy: self.goal_object_accuracy,
+                coverage: self.goal_coverage,
+                late_accuracy: self.goal_late_accuracy,
+                late_object_accuracy: self.goal_late_object_accuracy,
+                time_to_stable_s: self.goal_time_to_stable_s,
+                assist_follows: self.assist_follows_goal,
+            },
+            RecognizerKind::Goal => return None,
+        })
+    }
 }
 
 /// One row of `ticks.csv` (the columns figures use).
@@ -101,6 +181,8 @@ pub struct TickRow {
     pub hmm_probability: f64,
     /// Maximum-projection answer (empty: none).
     pub max_projection_target: String,
+    /// Goal-inference answer (empty: none, or results written before the column).
+    pub goal_target: String,
     /// Target assisted towards (empty: none).
     pub assist_target: String,
     /// Arm touching something.
@@ -191,6 +273,33 @@ impl Columns {
         } else {
             Ok(f64::NAN)
         }
+    }
+
+    /// A count column added after the first results were written: 0 where the file has none.
+    fn later_count(&self, rec: &csv::StringRecord, column: &str) -> Result<u32, ReportError> {
+        if self.index.contains_key(column) {
+            self.parse(rec, column, "a count")
+        } else {
+            Ok(0)
+        }
+    }
+
+    /// A text column added after the first results were written: empty where the file has
+    /// none.
+    fn later_raw<'r>(
+        &self,
+        rec: &'r csv::StringRecord,
+        column: &str,
+    ) -> Result<&'r str, ReportError> {
+        if self.index.contains_key(column) {
+            self.raw(rec, column)
+        } else {
+            Ok("")
+        }
+    }
+
+    fn has(&self, column: &str) -> bool {
+        self.index.contains_key(column)
     }
 
     fn flag(&self, rec: &csv::StringRecord, column: &str) -> Result<bool, ReportError> {
@@ -344,6 +453,12 @@ fn check_values(path: &Path, line: u64, t: &TrialRow) -> Result<(), ReportError>
             "assist_follows_max_projection",
             t.assist_follows_max_projection,
         ),
+        ("goal_accuracy", t.goal_accuracy),
+        ("goal_object_accuracy", t.goal_object_accuracy),
+        ("goal_coverage", t.goal_coverage),
+        ("goal_late_accuracy", t.goal_late_accuracy),
+        ("goal_late_object_accuracy", t.goal_late_object_accuracy),
+        ("assist_follows_goal", t.assist_follows_goal),
     ] {
         // NaN: no answered tick (or a column older results do not have).
         if !(v.is_nan() || (0.0..=1.0).contains(&v)) {
@@ -359,6 +474,7 @@ fn check_values(path: &Path, line: u64, t: &TrialRow) -> Result<(), ReportError>
             "max_projection_time_to_stable_s",
             t.max_projection_time_to_stable_s,
         ),
+        ("goal_time_to_stable_s", t.goal_time_to_stable_s),
     ] {
         // NaN: never stable on the true target.
         if !(v.is_nan() || (v.is_finite() && v >= 0.0)) {
@@ -446,6 +562,15 @@ impl Results {
                 final_position_error_m: cols.number(&rec, "final_position_error_m")?,
                 contact_ticks: cols.parse(&rec, "contact_ticks", "a count")?,
                 objects_knocked: cols.parse(&rec, "objects_knocked", "a count")?,
+                goal_fluctuations: cols.later_count(&rec, "goal_fluctuations")?,
+                goal_accuracy: cols.later_number(&rec, "goal_accuracy")?,
+                goal_object_accuracy: cols.later_number(&rec, "goal_object_accuracy")?,
+                goal_time_to_stable_s: cols.later_number(&rec, "goal_time_to_stable_s")?,
+                goal_coverage: cols.later_number(&rec, "goal_coverage")?,
+                goal_late_accuracy: cols.later_number(&rec, "goal_late_accuracy")?,
+                goal_late_object_accuracy: cols.later_number(&rec, "goal_late_object_accuracy")?,
+                assist_follows_goal: cols.later_number(&rec, "assist_follows_goal")?,
+                has_goal: cols.has("goal_accuracy"),
             };
             check_values(&trials_path, rec.position().map_or(0, |p| p.line()), &row)?;
             trials.push(row);
@@ -625,12 +750,14 @@ impl Results {
                     hmm_target: cols.raw(&rec, "hmm_target")?.to_string(),
                     hmm_probability: cols.number(&rec, "hmm_probability")?,
                     max_projection_target: cols.raw(&rec, "max_projection_target")?.to_string(),
+                    goal_target: cols.later_raw(&rec, "goal_target")?.to_string(),
                     assist_target: cols.raw(&rec, "assist_target")?.to_string(),
                     contact: cols.flag(&rec, "contact")?,
                 };
                 for (column, answer) in [
                     ("hmm_target", &row.hmm_target),
                     ("max_projection_target", &row.max_projection_target),
+                    ("goal_target", &row.goal_target),
                     ("assist_target", &row.assist_target),
                 ] {
                     if !answer.is_empty() && !labels.contains(answer) {

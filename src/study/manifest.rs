@@ -50,6 +50,10 @@ pub struct Manifest {
     pub layout: Option<Vec<SceneLayout>>,
     /// Whether every trial finished.
     pub complete: bool,
+    /// The goal-inference settings each scene's trials ran (the study's `[recognizer.goal]`,
+    /// else the scene's model file's fit, else the defaults), in scene order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub goal_inference: Vec<crate::intent::GoalInferenceConfig>,
     /// The shard folders this one was merged from (none: not merged).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub merged_from: Vec<String>,
@@ -106,6 +110,11 @@ impl Manifest {
                     .collect(),
             ),
             complete,
+            goal_inference: study
+                .models
+                .iter()
+                .map(|bank| study.study.recognizer.goal_for(bank))
+                .collect(),
             merged_from: Vec::new(),
         }
     }

@@ -18,16 +18,19 @@ pub enum Mode {
     MaxProjection,
     /// Scaling towards the HMM recogniser's answer.
     Hmm,
+    /// Scaling towards the goal-inference recogniser's answer.
+    Goal,
     /// Scaling towards the true target: the ceiling.
     Oracle,
 }
 
 impl Mode {
     /// Every mode, in the order results list them.
-    pub const ALL: [Mode; 4] = [
+    pub const ALL: [Mode; 5] = [
         Mode::Unassisted,
         Mode::MaxProjection,
         Mode::Hmm,
+        Mode::Goal,
         Mode::Oracle,
     ];
 
@@ -37,6 +40,7 @@ impl Mode {
             Mode::Unassisted => "unassisted",
             Mode::MaxProjection => "max-projection",
             Mode::Hmm => "hmm",
+            Mode::Goal => "goal",
             Mode::Oracle => "oracle",
         }
     }
@@ -55,7 +59,7 @@ impl Mode {
         match self {
             Mode::Unassisted => None,
             Mode::Oracle => Some(truth),
-            Mode::MaxProjection | Mode::Hmm => follows
+            Mode::MaxProjection | Mode::Hmm | Mode::Goal => follows
                 .and_then(|r| answers.get(r.index()))
                 .and_then(Recognition::confident_target),
         }
@@ -76,7 +80,7 @@ impl FromStr for Mode {
             .copied()
             .find(|m| m.name() == s)
             .ok_or_else(|| {
-                format!("unknown mode `{s}` (modes: unassisted, max-projection, hmm, oracle)")
+                format!("unknown mode `{s}` (modes: unassisted, max-projection, hmm, goal, oracle)")
             })
     }
 }
@@ -204,6 +208,8 @@ pub struct AssistSettings {
     pub hmm: RecognizerKind,
     /// The recogniser `max-projection` mode assists towards.
     pub max_projection: RecognizerKind,
+    /// The recogniser `goal` mode assists towards.
+    pub goal: RecognizerKind,
 }
 
 impl Default for AssistSettings {
@@ -211,6 +217,7 @@ impl Default for AssistSettings {
         Self {
             hmm: RecognizerKind::Hmm,
             max_projection: RecognizerKind::MaxProjection,
+            goal: RecognizerKind::Goal,
         }
     }
 }
@@ -221,6 +228,7 @@ impl AssistSettings {
         match mode {
             Mode::Hmm => Some(self.hmm),
             Mode::MaxProjection => Some(self.max_projection),
+            Mode::Goal => Some(self.goal),
             Mode::Unassisted | Mode::Oracle => None,
         }
     }
@@ -236,7 +244,7 @@ impl AssistSettings {
 #[serde(deny_unknown_fields, default)]
 pub struct OutputSettings {
     /// Write `scores.csv`: every recogniser's score over every target on every tick, long form
-    /// (18 targets and two recognisers make 36 rows a tick: off by default).
+    /// (18 targets and three recognisers make 54 rows a tick: off by default).
     pub scores: bool,
 }
 

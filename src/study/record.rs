@@ -49,6 +49,12 @@ pub struct TickRecord {
     pub hmm_posterior: Vec<f64>,
     /// The maximum-projection score of its answer (translation cosine + rotation cosine).
     pub max_projection_score: f64,
+    /// The goal-inference recogniser's answer (or empty).
+    pub goal_target: String,
+    /// Its posterior probability of that answer.
+    pub goal_probability: f64,
+    /// Whether it was confident enough to act on.
+    pub goal_confident: bool,
 }
 
 /// One trial's outcome (the `trials.csv` row).
@@ -134,6 +140,22 @@ pub struct TrialRecord {
     pub assist_follows_hmm: f64,
     /// The same for maximum projection's.
     pub assist_follows_max_projection: f64,
+    /// Changes of the goal-inference recogniser's answer.
+    pub goal_fluctuations: u32,
+    /// Fraction of the ticks goal inference answered on which it named the true target.
+    pub goal_accuracy: f64,
+    /// Fraction of the ticks goal inference answered on which it named the true object.
+    pub goal_object_accuracy: f64,
+    /// Time from which goal inference stayed on the true target to the end, s (NaN: never).
+    pub goal_time_to_stable_s: f64,
+    /// Fraction of ticks on which goal inference gave an answer.
+    pub goal_coverage: f64,
+    /// `goal_accuracy` over the second half of the trial's ticks.
+    pub goal_late_accuracy: f64,
+    /// `goal_object_accuracy` over the second half of the trial's ticks.
+    pub goal_late_object_accuracy: f64,
+    /// Of the assisted ticks, the fraction whose target was goal inference's confident answer.
+    pub assist_follows_goal: f64,
 }
 
 /// The `ticks.csv` header.
@@ -142,12 +164,12 @@ pub fn tick_header(n_joints: usize) -> String {
     for j in 1..=n_joints {
         h.push_str(&format!(",q{j}_rad"));
     }
-    h.push_str(",position_error_m,orientation_error_rad,hmm_target,hmm_probability,hmm_confident,max_projection_target,assist_target,contact,hmm_posterior,max_projection_score");
+    h.push_str(",position_error_m,orientation_error_rad,hmm_target,hmm_probability,hmm_confident,max_projection_target,assist_target,contact,hmm_posterior,max_projection_score,goal_target,goal_probability,goal_confident");
     h
 }
 
 /// The `trials.csv` header.
-pub const TRIAL_HEADER: &str = "trial_id,scene,subject,skill,target,mode,repetition,seed,success,completion_time_s,master_path_m,master_rotation_rad,slave_path_m,slave_rotation_rad,clutches,hmm_fluctuations,max_projection_fluctuations,hmm_accuracy,hmm_object_accuracy,max_projection_accuracy,max_projection_object_accuracy,hmm_time_to_stable_s,max_projection_time_to_stable_s,final_position_error_m,final_orientation_error_rad,contact_ticks,max_object_displacement_m,objects_knocked,target_object_displacement_m,hmm_coverage,max_projection_coverage,hmm_late_accuracy,hmm_late_object_accuracy,max_projection_late_accuracy,max_projection_late_object_accuracy,assisted_fraction,assist_follows_hmm,assist_follows_max_projection";
+pub const TRIAL_HEADER: &str = "trial_id,scene,subject,skill,target,mode,repetition,seed,success,completion_time_s,master_path_m,master_rotation_rad,slave_path_m,slave_rotation_rad,clutches,hmm_fluctuations,max_projection_fluctuations,hmm_accuracy,hmm_object_accuracy,max_projection_accuracy,max_projection_object_accuracy,hmm_time_to_stable_s,max_projection_time_to_stable_s,final_position_error_m,final_orientation_error_rad,contact_ticks,max_object_displacement_m,objects_knocked,target_object_displacement_m,hmm_coverage,max_projection_coverage,hmm_late_accuracy,hmm_late_object_accuracy,max_projection_late_accuracy,max_projection_late_object_accuracy,assisted_fraction,assist_follows_hmm,assist_follows_max_projection,goal_fluctuations,goal_accuracy,goal_object_accuracy,goal_time_to_stable_s,goal_coverage,goal_late_accuracy,goal_late_object_accuracy,assist_follows_goal";
 
 fn b(v: bool) -> u8 {
     v as u8
@@ -190,7 +212,14 @@ impl TickRecord {
             }
             write!(out, "{p:.4}")?;
         }
-        writeln!(out, ",{:.4}", self.max_projection_score)
+        writeln!(
+            out,
+            ",{:.4},{},{:.4},{}",
+            self.max_projection_score,
+            self.goal_target,
+            self.goal_probability,
+            b(self.goal_confident)
+        )
     }
 }
 
@@ -199,7 +228,7 @@ impl TrialRecord {
     pub fn write_csv(&self, out: &mut dyn Write) -> std::io::Result<()> {
         writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{:.3},{:.6},{:.6},{:.6},{:.6},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.3},{:.3},{:.6},{:.6},{},{:.6},{},{:.6},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4}",
+            "{},{},{},{},{},{},{},{},{},{:.3},{:.6},{:.6},{:.6},{:.6},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.3},{:.3},{:.6},{:.6},{},{:.6},{},{:.6},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.4},{:.4},{:.3},{:.4},{:.4},{:.4},{:.4}",
             self.trial_id,
             self.scene,
             self.subject,
@@ -237,7 +266,15 @@ impl TrialRecord {
             self.max_projection_late_object_accuracy,
             self.assisted_fraction,
             self.assist_follows_hmm,
-            self.assist_follows_max_projection
+            self.assist_follows_max_projection,
+            self.goal_fluctuations,
+            self.goal_accuracy,
+            self.goal_object_accuracy,
+            self.goal_time_to_stable_s,
+            self.goal_coverage,
+            self.goal_late_accuracy,
+            self.goal_late_object_accuracy,
+            self.assist_follows_goal
         )
     }
 }
@@ -303,6 +340,7 @@ impl TickRecord {
         };
         let hmm = tick.answer(RecognizerKind::Hmm).unwrap_or(&none);
         let mp = tick.answer(RecognizerKind::MaxProjection).unwrap_or(&none);
+        let goal = tick.answer(RecognizerKind::Goal).unwrap_or(&none);
         TickRecord {
             trial_id: tick.labels.trial_id,
             tick: tick.tick,
@@ -325,6 +363,9 @@ impl TickRecord {
                 Vec::new()
             },
             max_projection_score: mp.probability(),
+            goal_target: tick.label(goal.target_position),
+            goal_probability: goal.probability(),
+            goal_confident: goal.confident,
         }
     }
 }
@@ -333,8 +374,9 @@ impl TickRecord {
 pub const SCORES_HEADER: &str = "trial_id,tick,recognizer,target,score";
 
 /// Writes one tick's `scores.csv` rows: every recogniser's score over every target, in
-/// [`RecognizerKind::ALL`] and target order (the HMM's posterior probability; maximum
-/// projection's translation cosine + rotation cosine, all 0 on a tick it does not answer).
+/// [`RecognizerKind::ALL`] and target order (the HMM's and goal inference's posterior
+/// probability; maximum projection's translation cosine + rotation cosine, all 0 on a tick it
+/// does not answer).
 pub fn write_scores(tick: &Tick, out: &mut dyn Write) -> std::io::Result<()> {
     for (kind, answer) in RecognizerKind::ALL.iter().zip(tick.answers) {
         for (target, score) in tick.targets.iter().zip(&answer.scores) {

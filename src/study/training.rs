@@ -13,8 +13,9 @@ use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use crate::intent::{
-    refine_shape_model, train_shape_model, Demonstration, FeatureConfig, FeatureExtractor,
-    IntentError, ModelBank, Observation, SelfTransition, ShapeFit,
+    fit_goal_inference, refine_shape_model, train_shape_model, Demonstration, FeatureConfig,
+    FeatureExtractor, GoalInferenceConfig, GoalTrace, IntentError, ModelBank, Observation,
+    SelfTransition, ShapeFit,
 };
 use crate::kinematics::{orientation_error_rad, position_error_m, Chain};
 use crate::operator::{
@@ -57,6 +58,10 @@ pub struct TrainingSettings {
     /// the same bytes as before this setting existed.
     #[serde(skip_serializing_if = "ShapeFit::is_labels")]
     pub fit: ShapeFit,
+    /// Whether to fit goal inference's `beta` and `rho` on the same demonstrations and record
+    /// them in the model file (default false; written only when true).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub fit_goal_inference: bool,
     /// The seed.
     pub seed: u64,
 }
@@ -73,6 +78,7 @@ impl Default for TrainingSettings {
             fine_radius_mm: None,
             self_transition: SelfTransition::default(),
             fit: ShapeFit::Labels,
+            fit_goal_inference: false,
             seed: 2013,
         }
     }
@@ -131,6 +137,16 @@ pub struct TrainingReport {
 /// The demonstrations of every shape class, with each one's grasp.
 pub type Demonstrations = BTreeMap<ShapeClass, Vec<Demonstration>>;
 
+/// What the demonstrations give: the HMMs' per-class demonstrations, and every used
+/// demonstration as goal inference reads it.
+#[derive(Debug, Clone, Default)]
+pub struct DemonstrationSet {
+    /// Per shape class, for the HMMs.
+    pub shapes: Demonstrations,
+    /// Every used demonstration, for goal inference, in target order.
+    pub goal: Vec<GoalTrace>,
+}
+
 /// Makes the demonstrations and fits one HMM per shape class of `scene`: from the labels, then,
 /// with [`ShapeFit::BaumWelch`], refined by Baum-Welch without them. The model's provenance
 /// records the scene, the subject, the settings, the report and, for Baum-Welch, each class's
@@ -143,7 +159,8 @@ pub fn train_bank(
     features: FeatureConfig,
     settings: &TrainingSettings,
 ) -> Result<(ModelBank, TrainingReport), TrainingError> {
-    let (demos, report) = demonstrations(scene, chain, subject, teleop, features, settings)?;
+    let (set, report) = demonstrations(scene, chain, subject, teleop, features, settings)?;
+    let demos = set.shapes;
     let mut shapes = BTreeMap::new();
     let mut fits = serde_json::Map::new();
     for (class, list) in &demos {
@@ -182,7 +199,14 @@ pub fn train_bank(
             "shapes": fits,
         });
     }
-    Ok((ModelBank::new(features, shapes, provenance)?, report))
+    let bank = ModelBank::new(features, shapes, provenance)?;
+    let bank = if settings.fit_goal_inference {
+        let fit = fit_goal_inference(features, scene, GoalInferenceConfig::default(), &set.goal)?;
+        bank.with_goal_fit(fit)?
+    } else {
+        bank
+    };
+    Ok((bank, report))
 }
 
 /// The demonstrations [`train_bank`] fits: for every target of `scene`, `settings.repetitions`
@@ -190,7 +214,8 @@ pub fn train_bank(
 /// within the subject's task tolerances for `settings.hold_s` (as a trial ends) or at the timeout,
 /// and kept if it has at least `settings.min_informative_ticks` ticks with a feature present.
 /// With [`TrainingSettings::fine_phase`], each tick records the phase the tool is in for each
-/// grasp of the object ([`FeatureExtractor::object_phases`]).
+/// grasp of the object ([`FeatureExtractor::object_phases`]). Each used demonstration is also
+/// kept whole, as goal inference reads it.
 pub fn demonstrations(
     scene: &Scene,
     chain: &Chain,
@@ -198,11 +223,12 @@ pub fn demonstrations(
     teleop: &TeleopConfig,
     features: FeatureConfig,
     settings: &TrainingSettings,
-) -> Result<(Demonstrations, TrainingReport), TrainingError> {
+) -> Result<(DemonstrationSet, TrainingReport), TrainingError> {
     let targets = scene.targets();
     let extractor = FeatureExtractor::new(features, &targets)?;
     let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
     let mut demos = Demonstrations::new();
+    let mut goal = Vec::new();
     let mut report = TrainingReport::default();
     let fine_radius_mm = settings.fine_radius_for(subject);
     let mut labels = Vec::new();
@@ -227,6 +253,7 @@ pub fn demonstrations(
             let seed = rng.random::<u64>();
             let mut observations = Vec::new();
             let mut phases = Vec::new();
+            let mut trace = GoalTrace::new(ti, targets.len());
             let reach = Reach {
                 scene,
                 chain,
@@ -243,6 +270,7 @@ pub fn demonstrations(
                 observations.push(obs.clone());
                 extractor.object_phases(observation, target.object, fine_radius_mm, &mut labels);
                 phases.push(labels.clone());
+                trace.push(observation);
             })?;
             // The demonstrator heads for this grasp throughout, whether or not the arm gets
             // there in time: every demonstration with enough motion counts.
@@ -260,6 +288,7 @@ pub fn demonstrations(
                     observations,
                     phases,
                 });
+                goal.push(trace);
             }
         }
         if got == 0 {
@@ -270,7 +299,13 @@ pub fn demonstrations(
             });
         }
     }
-    Ok((demos, report))
+    Ok((
+        DemonstrationSet {
+            shapes: demos,
+            goal,
+        },
+        report,
+    ))
 }
 
 /// One reach of a synthetic operator on the kinematic arm (the joint targets taken as

@@ -294,9 +294,11 @@ impl TrialMetrics {
         let none = AnswerStats::default();
         let of = |k: RecognizerKind| self.answers.get(k.index()).unwrap_or(&none);
         let (hmm, mp) = (of(RecognizerKind::Hmm), of(RecognizerKind::MaxProjection));
+        let gi = of(RecognizerKind::Goal);
         let stable = |s: &AnswerStats| s.stable_since.unwrap_or(f64::NAN);
-        let (hmm_all, mp_all) = (hmm.whole(), mp.whole());
+        let (hmm_all, mp_all, goal_all) = (hmm.whole(), mp.whole(), gi.whole());
         let (hmm_late, mp_late) = (hmm.second_half(), mp.second_half());
+        let goal_late = gi.second_half();
         let follows = |k: RecognizerKind| {
             let n = self.assist_follows.get(k.index()).copied().unwrap_or(0);
             if self.assisted_ticks == 0 {
@@ -351,6 +353,14 @@ impl TrialMetrics {
             },
             assist_follows_hmm: follows(RecognizerKind::Hmm),
             assist_follows_max_projection: follows(RecognizerKind::MaxProjection),
+            goal_fluctuations: gi.fluctuations,
+            goal_accuracy: goal_all.accuracy,
+            goal_object_accuracy: goal_all.object_accuracy,
+            goal_time_to_stable_s: stable(gi),
+            goal_coverage: goal_all.coverage,
+            goal_late_accuracy: goal_late.accuracy,
+            goal_late_object_accuracy: goal_late.object_accuracy,
+            assist_follows_goal: follows(RecognizerKind::Goal),
         }
     }
 }

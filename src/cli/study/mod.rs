@@ -17,7 +17,7 @@ pub use merge::{merge, MergeArgs};
 pub use plan::{plan, PlanArgs};
 pub use replay::{replay, ReplayArgs};
 pub use run::{run, run_study_into, RunArgs};
-pub use train::{train, train_model, TrainArgs};
+pub use train::{train, train_model, TrainArgs, TrainRequest};
 pub use trial::{trial, TrialArgs};
 
 use std::io::Write;

@@ -30,7 +30,7 @@ pub struct ReplayArgs {
     /// the recognition metrics).
     #[arg(long)]
     target: String,
-    /// unassisted, max-projection, hmm or oracle.
+    /// unassisted, max-projection, hmm, goal or oracle.
     #[arg(long, default_value = "hmm")]
     mode: String,
     /// Where to write ticks.csv and trials.csv.
@@ -39,7 +39,7 @@ pub struct ReplayArgs {
 }
 
 /// Replays a recording open loop through the same trial loop: the recorded motion drives the
-/// arm in every mode, and both recognisers report what they saw.
+/// arm in every mode, and every recogniser reports what it saw.
 pub fn replay(args: ReplayArgs) -> anyhow::Result<ExitCode> {
     let mode = parse_mode(&args.mode)?;
     let scene = load_scene(&args.scene)?;

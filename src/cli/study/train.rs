@@ -30,10 +30,16 @@ their own grasp than by the label fit). The model file's provenance records a Ba
 under `fit` (each shape's iterations, why it stopped, the log-likelihoods); a file without it
 was fitted from labels.
 
+--fit-goal-inference also fits goal inference's rationality beta and rotation weight rho by
+maximum likelihood of the true targets on the same demonstrations (the mean log posterior of the
+true target per tick; memory and confidence at their defaults) and records them in the model
+file under `goal_inference`. A study without a `[recognizer.goal]` table then uses them.
+
 Examples:
   intent-teleop train --scene scenes/default.toml --subject subjects/s1-skilled.toml \\
     --out results/models/default.json
-  intent-teleop train --out /tmp/bw-model.json --fit baum-welch";
+  intent-teleop train --out /tmp/bw-model.json --fit baum-welch
+  intent-teleop train --out /tmp/goal-model.json --fit-goal-inference";
 
 /// How the shape models are fitted.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -79,19 +85,24 @@ pub struct TrainArgs {
     /// (0 or more).
     #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
     fit_tol: f64,
+    /// Also fit goal inference's beta and rho by maximum likelihood of the true targets on the
+    /// same demonstrations, and record them in the model file.
+    #[arg(long)]
+    fit_goal_inference: bool,
 }
 
 pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
     let fit = shape_fit(&args)?;
-    let summary = train_model(
-        &args.scene,
-        &args.subject,
-        &args.out,
-        args.repetitions,
-        args.seed,
-        (!args.one_phase).then_some(args.fine_radius_mm),
+    let summary = train_model(&TrainRequest {
+        scene: &args.scene,
+        subject: &args.subject,
+        out: &args.out,
+        repetitions: args.repetitions,
+        seed: args.seed,
+        fine_phase: (!args.one_phase).then_some(args.fine_radius_mm),
         fit,
-    )?;
+        fit_goal: args.fit_goal_inference,
+    })?;
     println!("{summary}");
     Ok(ExitCode::SUCCESS)
 }
@@ -114,16 +125,38 @@ fn shape_fit(args: &TrainArgs) -> anyhow::Result<ShapeFit> {
     })
 }
 
+/// What to train: the flags of `train`.
+pub struct TrainRequest<'a> {
+    /// The scene file.
+    pub scene: &'a Path,
+    /// The demonstrator's subject file.
+    pub subject: &'a Path,
+    /// Where the model goes.
+    pub out: &'a Path,
+    /// Demonstrations of each grasp.
+    pub repetitions: usize,
+    /// The seed.
+    pub seed: u64,
+    /// None: one phase; `Some(None)`: the demonstrator's fine radius; `Some(Some(mm))`.
+    pub fine_phase: Option<Option<f64>>,
+    /// How the shape models are fitted.
+    pub fit: ShapeFit,
+    /// Whether goal inference's `beta` and `rho` are fitted too.
+    pub fit_goal: bool,
+}
+
 /// Trains a model and writes it; returns a one-line summary.
-pub fn train_model(
-    scene_path: &Path,
-    subject_path: &Path,
-    out: &Path,
-    repetitions: usize,
-    seed: u64,
-    fine_phase: Option<Option<f64>>,
-    fit: ShapeFit,
-) -> anyhow::Result<String> {
+pub fn train_model(request: &TrainRequest) -> anyhow::Result<String> {
+    let &TrainRequest {
+        scene: scene_path,
+        subject: subject_path,
+        out,
+        repetitions,
+        seed,
+        fine_phase,
+        fit,
+        fit_goal,
+    } = request;
     if let Some(Some(r)) = fine_phase {
         if !(r.is_finite() && r > 0.0) {
             bail!("--fine-radius-mm {r}: expected a distance above 0 mm");
@@ -138,6 +171,7 @@ pub fn train_model(
         fit,
         fine_phase: fine_phase.is_some(),
         fine_radius_mm: fine_phase.flatten(),
+        fit_goal_inference: fit_goal,
         ..TrainingSettings::default()
     };
     let (bank, report) = train_bank(
@@ -169,10 +203,15 @@ pub fn train_model(
                 format!(" --fit baum-welch --fit-iterations {max_iter} --fit-tol {tol}")
             }
         };
+        let goal_flag = if fit_goal {
+            " --fit-goal-inference"
+        } else {
+            ""
+        };
         map.insert(
             "command".into(),
             json!(format!(
-                "intent-teleop train --scene {} --subject {} --out {} --repetitions {repetitions} --seed {seed}{phase_flag}{fit_flags}",
+                "intent-teleop train --scene {} --subject {} --out {} --repetitions {repetitions} --seed {seed}{phase_flag}{fit_flags}{goal_flag}",
                 scene_path.display(),
                 subject_path.display(),
                 out.display()
@@ -184,8 +223,18 @@ pub fn train_model(
         writeln!(w)?;
         Ok(())
     })?;
+    let goal = match bank.goal_fit() {
+        Some(f) => format!(
+            "; goal inference: beta {:.1} per m, rho {:.3} m per rad (mean log posterior of the true target {:.3} a tick, {:.3} at the defaults)",
+            f.config.beta_per_m,
+            f.config.rho_m_per_rad,
+            f.mean_log_likelihood,
+            f.start_mean_log_likelihood
+        ),
+        None => String::new(),
+    };
     Ok(format!(
-        "trained {} shape models ({}) on {} of {} demonstrations ({} reached and held the preshape in time; {} ticks); model: {}",
+        "trained {} shape models ({}{goal}) on {} of {} demonstrations ({} reached and held the preshape in time; {} ticks); model: {}",
         bank.classes().len(),
         fit_summary(&bank),
         report.used,

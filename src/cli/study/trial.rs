@@ -28,7 +28,7 @@ pub struct TrialArgs {
     /// The target, `C2/top`.
     #[arg(long)]
     target: String,
-    /// unassisted, max-projection, hmm or oracle.
+    /// unassisted, max-projection, hmm, goal or oracle.
     #[arg(long, default_value = "hmm")]
     mode: String,
     /// The trial's seed.

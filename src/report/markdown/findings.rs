@@ -1,5 +1,6 @@
 //! The results held against the excerpt's findings (SPEC.md section 13), finding by finding.
 
+use crate::intent::RecognizerKind;
 use crate::report::results::TrialRow;
 use crate::report::stats::mean;
 use crate::study::Mode;
@@ -112,12 +113,18 @@ pub fn assess_findings(inputs: &ReportInputs, targets: &[&str]) -> Vec<Finding> 
     let fine_s: f64 = inputs.phases.iter().map(|c| c.fine_s).sum();
     let rate = |n: f64, s: f64| if s > 0.0 { n / s } else { f64::NAN };
     let (hc, hf) = (
-        rate(sum(|c| c.hmm_coarse), coarse_s),
-        rate(sum(|c| c.hmm_fine), fine_s),
+        rate(sum(|c| c.coarse_changes(RecognizerKind::Hmm)), coarse_s),
+        rate(sum(|c| c.fine_changes(RecognizerKind::Hmm)), fine_s),
     );
     let (mc, mf) = (
-        rate(sum(|c| c.mp_coarse), coarse_s),
-        rate(sum(|c| c.mp_fine), fine_s),
+        rate(
+            sum(|c| c.coarse_changes(RecognizerKind::MaxProjection)),
+            coarse_s,
+        ),
+        rate(
+            sum(|c| c.fine_changes(RecognizerKind::MaxProjection)),
+            fine_s,
+        ),
     );
     let (gap_coarse, gap_fine) = (mc - hc, mf - hf);
     out.push(Finding {

@@ -3,6 +3,7 @@
 
 use std::collections::BTreeMap;
 
+use crate::intent::RecognizerKind;
 use crate::report::results::{Results, TickRow, TrialRow};
 
 /// Distance to the true target below which a tick counts as fine positioning and orienting, m.
@@ -17,14 +18,32 @@ pub struct PhaseCounts {
     pub coarse_s: f64,
     /// Time spent within it, s.
     pub fine_s: f64,
-    /// HMM changes of answer in the coarse phase.
-    pub hmm_coarse: u64,
-    /// HMM changes of answer in the fine phase.
-    pub hmm_fine: u64,
-    /// Maximum-projection changes of answer in the coarse phase.
-    pub mp_coarse: u64,
-    /// Maximum-projection changes of answer in the fine phase.
-    pub mp_fine: u64,
+    /// Every recogniser's changes of answer in the coarse phase, in [`RecognizerKind::ALL`]
+    /// order.
+    pub coarse: [u64; RecognizerKind::ALL.len()],
+    /// ... and in the fine phase.
+    pub fine: [u64; RecognizerKind::ALL.len()],
+}
+
+impl PhaseCounts {
+    /// One recogniser's changes of answer in the coarse phase.
+    pub fn coarse_changes(&self, kind: RecognizerKind) -> u64 {
+        self.coarse[kind.index()]
+    }
+
+    /// One recogniser's changes of answer in the fine phase.
+    pub fn fine_changes(&self, kind: RecognizerKind) -> u64 {
+        self.fine[kind.index()]
+    }
+}
+
+/// A recogniser's answer on a tick row.
+fn answer(t: &TickRow, kind: RecognizerKind) -> &str {
+    match kind {
+        RecognizerKind::Hmm => &t.hmm_target,
+        RecognizerKind::MaxProjection => &t.max_projection_target,
+        RecognizerKind::Goal => &t.goal_target,
+    }
 }
 
 /// Counts one recogniser's changes of answer tick by tick: a change is a new answer that
@@ -42,22 +61,21 @@ fn is_change<'a>(last: &mut Option<&'a str>, answer: &'a str) -> bool {
 /// Splits a trial's ticks into phases and counts each recogniser's changes in each.
 pub fn phase_counts(ticks: &[TickRow]) -> PhaseCounts {
     let mut c = PhaseCounts::default();
-    let (mut last_hmm, mut last_mp) = (None, None);
+    let mut last: [Option<&str>; RecognizerKind::ALL.len()] = [None; RecognizerKind::ALL.len()];
     let mut t_prev = 0.0;
     for t in ticks {
         let fine = t.position_error_m < FINE_PHASE_M;
-        let h = is_change(&mut last_hmm, &t.hmm_target) as u64;
-        let m = is_change(&mut last_mp, &t.max_projection_target) as u64;
         let dt = (t.t_s - t_prev).max(0.0);
         t_prev = t.t_s;
-        if fine {
-            c.fine_s += dt;
-            c.hmm_fine += h;
-            c.mp_fine += m;
+        let (time, counts) = if fine {
+            (&mut c.fine_s, &mut c.fine)
         } else {
-            c.coarse_s += dt;
-            c.hmm_coarse += h;
-            c.mp_coarse += m;
+            (&mut c.coarse_s, &mut c.coarse)
+        };
+        *time += dt;
+        for kind in RecognizerKind::ALL {
+            let i = kind.index();
+            counts[i] += is_change(&mut last[i], answer(t, kind)) as u64;
         }
     }
     c

@@ -2,7 +2,8 @@
 
 use std::fmt::Write as _;
 
-use crate::report::results::TrialRow;
+use crate::intent::RecognizerKind;
+use crate::report::results::{RecognizerStats, TrialRow};
 use crate::report::stats::{mean, MeanInterval};
 use crate::report::ReportError;
 use crate::study::{Mode, TargetSelection};
@@ -108,6 +109,36 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
             .and_then(|v| v.as_str().map(str::to_string))
             .unwrap_or_default()
     );
+    let recorded: Vec<crate::intent::GoalInferenceConfig> = if m.goal_inference.is_empty() {
+        vec![study.recognizer.goal.unwrap_or_default()]
+    } else {
+        m.goal_inference.clone()
+    };
+    let mut shown: Vec<crate::intent::GoalInferenceConfig> = Vec::new();
+    for g in recorded {
+        if !shown.contains(&g) {
+            shown.push(g);
+        }
+    }
+    for goal in shown {
+        let source = if study.recognizer.goal.is_some() {
+            "the study's table"
+        } else if goal == crate::intent::GoalInferenceConfig::default() {
+            "the defaults"
+        } else {
+            "the model file's fit"
+        };
+        let _ = writeln!(
+            w,
+            "| goal inference (`[recognizer.goal]`) | beta {} per m; rho {} m per rad; memory {}; confidence {} ({source}) |",
+            fmt_num(goal.beta_per_m, 3).trim_end_matches('0').trim_end_matches('.'),
+            fmt_num(goal.rho_m_per_rad, 4).trim_end_matches('0').trim_end_matches('.'),
+            goal.memory_m.map_or("none (never forgets)".to_string(), |m| {
+                format!("fades by e over {m} m of pose path")
+            }),
+            goal.confidence
+        );
+    }
     let _ = writeln!(w);
 
     // Per mode.
@@ -119,8 +150,8 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
          counts nor breaks a run). Coverage is the fraction of ticks on which a recogniser gave \
          an answer; accuracy is the fraction of those answered ticks on the true target (object \
          and grasp), object accuracy the fraction of them on the true object; a trial without \
-         an answered tick has no accuracy and is left out of the mean. Both recognisers run in \
-         every mode on the same motion.\n"
+         an answered tick has no accuracy and is left out of the mean. MP is maximum projection, \
+         GI goal inference; all three recognisers run in every mode on the same motion.\n"
     );
     table_header(w, "mode");
     for mode in &modes {
@@ -161,9 +192,12 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
     let _ = writeln!(w, "|---|---|---|---|---|---|---|");
     let comparisons = [
         (Mode::MaxProjection, Mode::Hmm),
+        (Mode::Goal, Mode::Hmm),
         (Mode::Unassisted, Mode::Hmm),
         (Mode::Unassisted, Mode::MaxProjection),
+        (Mode::Unassisted, Mode::Goal),
         (Mode::Hmm, Mode::Oracle),
+        (Mode::Goal, Mode::Oracle),
         (Mode::Unassisted, Mode::Oracle),
     ];
     type Metric = (&'static str, fn(&TrialRow) -> f64, usize);
@@ -198,19 +232,21 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
     let _ = writeln!(w);
 
     // Recognisers on the same motion.
-    let _ = writeln!(w, "## HMM against maximum projection on the same motion\n");
+    let _ = writeln!(w, "## The three recognisers on the same motion\n");
     let _ = writeln!(
         w,
-        "Within each trial both recognisers saw the same motion, so each trial is a pair. \
-         Fine positioning is every tick within {} mm of the true target's preshape; the coarse \
-         approach is the rest.\n",
+        "Within each trial every recogniser saw the same motion, so each trial is a pair: the \
+         HMM is set against maximum projection and against goal inference in turn. Fine \
+         positioning is every tick within {} mm of the true target's preshape; the coarse \
+         approach is the rest. Time to stable counts the trials in which both recognisers of \
+         the pair ended on the true target.\n",
         FINE_PHASE_M * 1e3
     );
     let _ = writeln!(
         w,
-        "| trials | metric | n | HMM | max projection | HMM − MP [95% interval] | Wilcoxon p |"
+        "| trials | metric | B | n | HMM | B | HMM − B [95% interval] | Wilcoxon p |"
     );
-    let _ = writeln!(w, "|---|---|---|---|---|---|---|");
+    let _ = writeln!(w, "|---|---|---|---|---|---|---|---|");
     let all: Vec<usize> = (0..trials.len()).collect();
     let mut groups: Vec<(String, Vec<usize>)> = vec![("all".into(), all)];
     for skill in ["skilled", "unskilled"] {
@@ -227,98 +263,68 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
             .collect();
         groups.push((format!("mode {}", mode.name()), idx));
     }
+    type Of = fn(&RecognizerStats) -> f64;
+    let per_trial: [(&str, Of, usize); 6] = [
+        ("fluctuations per trial", |s| s.fluctuations as f64, 1),
+        ("coverage", |s| s.coverage, 3),
+        ("accuracy (answered ticks)", |s| s.accuracy, 3),
+        ("object accuracy (answered ticks)", |s| s.object_accuracy, 3),
+        ("accuracy, second half", |s| s.late_accuracy, 3),
+        ("time to stable (s, both stable)", |s| s.time_to_stable_s, 2),
+    ];
+    let finite = |v: f64| (!v.is_nan()).then_some(v);
     for (group, idx) in &groups {
-        let ph = |i: usize| &inputs.phases[i];
-        type PairOf<'a> = Box<dyn Fn(usize) -> (Option<f64>, Option<f64>) + 'a>;
-        let finite = |v: f64| (!v.is_nan()).then_some(v);
-        let of_trials = |h: fn(&TrialRow) -> f64, m: fn(&TrialRow) -> f64| -> PairOf<'_> {
-            Box::new(move |i| (finite(h(&trials[i])), finite(m(&trials[i]))))
-        };
-        let metrics: [(&str, PairOf<'_>, usize); 8] = [
-            (
-                "fluctuations per trial",
-                of_trials(
-                    |t| t.hmm_fluctuations as f64,
-                    |t| t.max_projection_fluctuations as f64,
-                ),
-                1,
-            ),
-            (
+        for other in [RecognizerKind::MaxProjection, RecognizerKind::Goal] {
+            let ph = |i: usize| &inputs.phases[i];
+            let value = |i: usize, kind: RecognizerKind, f: Of| {
+                trials[i].recognizer(kind).and_then(|s| finite(f(&s)))
+            };
+            // (metric, the (HMM, other) pairs, digits)
+            type Row<'n> = (&'n str, Vec<(f64, f64)>, usize);
+            let mut rows: Vec<Row> = Vec::new();
+            let pairs_of = |f: &dyn Fn(usize, RecognizerKind) -> Option<f64>| -> Vec<(f64, f64)> {
+                idx.iter()
+                    .filter_map(|&i| Some((f(i, RecognizerKind::Hmm)?, f(i, other)?)))
+                    .collect()
+            };
+            let (name, f, digits) = per_trial[0];
+            rows.push((name, pairs_of(&|i, k| value(i, k, f)), digits));
+            rows.push((
                 "fluctuations per s, coarse",
-                Box::new(|i| {
-                    (
-                        per_s(ph(i).hmm_coarse, ph(i).coarse_s),
-                        per_s(ph(i).mp_coarse, ph(i).coarse_s),
-                    )
+                pairs_of(&|i, k| {
+                    trials[i].recognizer(k)?;
+                    per_s(ph(i).coarse_changes(k), ph(i).coarse_s)
                 }),
                 2,
-            ),
-            (
+            ));
+            rows.push((
                 "fluctuations per s, fine",
-                Box::new(|i| {
-                    (
-                        per_s(ph(i).hmm_fine, ph(i).fine_s),
-                        per_s(ph(i).mp_fine, ph(i).fine_s),
-                    )
+                pairs_of(&|i, k| {
+                    trials[i].recognizer(k)?;
+                    per_s(ph(i).fine_changes(k), ph(i).fine_s)
                 }),
                 2,
-            ),
-            (
-                "coverage",
-                of_trials(|t| t.hmm_coverage, |t| t.max_projection_coverage),
-                3,
-            ),
-            (
-                "accuracy (answered ticks)",
-                of_trials(|t| t.hmm_accuracy, |t| t.max_projection_accuracy),
-                3,
-            ),
-            (
-                "object accuracy (answered ticks)",
-                of_trials(
-                    |t| t.hmm_object_accuracy,
-                    |t| t.max_projection_object_accuracy,
-                ),
-                3,
-            ),
-            (
-                "accuracy, second half",
-                of_trials(|t| t.hmm_late_accuracy, |t| t.max_projection_late_accuracy),
-                3,
-            ),
-            (
-                "time to stable (s, both stable)",
-                of_trials(
-                    |t| t.hmm_time_to_stable_s,
-                    |t| t.max_projection_time_to_stable_s,
-                ),
-                2,
-            ),
-        ];
-        let rows = metrics.iter().map(|(name, pair, digits)| {
-            let (a, b): (Vec<f64>, Vec<f64>) = idx
-                .iter()
-                .filter_map(|&i| match pair(i) {
-                    (Some(a), Some(b)) => Some((a, b)),
-                    _ => None,
-                })
-                .unzip();
-            (*name, a, b, *digits)
-        });
-        for (name, a, b, digits) in rows {
-            if a.is_empty() {
-                continue;
+            ));
+            for &(name, f, digits) in &per_trial[1..] {
+                rows.push((name, pairs_of(&|i, k| value(i, k, f)), digits));
             }
-            let c = Paired::of(&a, &b);
-            let _ = writeln!(
-                w,
-                "| {group} | {name} | {} | {} | {} | {} | {} |",
-                a.len(),
-                fmt_num(c.mean_a, digits),
-                fmt_num(c.mean_b, digits),
-                fmt_ci(&c.difference, digits),
-                fmt_p(&c.wilcoxon)
-            );
+            for (name, pairs, digits) in rows {
+                if pairs.is_empty() {
+                    continue;
+                }
+                let (a, b): (Vec<f64>, Vec<f64>) = pairs.into_iter().unzip();
+                let c = Paired::of(&a, &b);
+                let _ = writeln!(
+                    w,
+                    "| {group} | {name} | {} | {} | {} | {} | {} | {} |",
+                    recognizer_short(other),
+                    a.len(),
+                    fmt_num(c.mean_a, digits),
+                    fmt_num(c.mean_b, digits),
+                    fmt_ci(&c.difference, digits),
+                    fmt_p(&c.wilcoxon)
+                );
+            }
         }
     }
     let _ = writeln!(w);
@@ -343,6 +349,15 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
     Ok(out)
 }
 
+/// A recogniser's short name in tables.
+fn recognizer_short(kind: RecognizerKind) -> &'static str {
+    match kind {
+        RecognizerKind::Hmm => "HMM",
+        RecognizerKind::MaxProjection => "MP",
+        RecognizerKind::Goal => "GI",
+    }
+}
+
 /// Changes per second over a phase lasting `s` seconds (None when the phase is empty).
 fn per_s(changes: u64, s: f64) -> Option<f64> {
     (s > 0.0).then(|| changes as f64 / s)
@@ -351,9 +366,9 @@ fn per_s(changes: u64, s: f64) -> Option<f64> {
 fn table_header(w: &mut String, first: &str) {
     let _ = writeln!(
         w,
-        "| {first} | trials | success | time (s) | HMM fluct. | MP fluct. | HMM cov. | HMM acc. | HMM obj. acc. | MP cov. | MP acc. | MP obj. acc. | clutches | objects knocked (total) |"
+        "| {first} | trials | success | time (s) | HMM fluct. | MP fluct. | GI fluct. | HMM cov. | HMM acc. | HMM obj. acc. | MP cov. | MP acc. | MP obj. acc. | GI cov. | GI acc. | GI obj. acc. | clutches | objects knocked (total) |"
     );
-    let cols = first.matches('|').count() + 14;
+    let cols = first.matches('|').count() + 18;
     let _ = writeln!(w, "|{}", "---|".repeat(cols));
 }
 
@@ -363,19 +378,27 @@ fn table_row(w: &mut String, label: &str, sel: &[&TrialRow]) {
     let ci = |f: fn(&TrialRow) -> f64, d| fmt_ci(&MeanInterval::of(&column(sel, f)), d);
     let _ = writeln!(
         w,
-        "| {label} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+        "| {label} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
         sel.len(),
         ok.len(),
         sel.len(),
         fmt_ci(&time, 1),
         ci(|t| t.hmm_fluctuations as f64, 0),
         ci(|t| t.max_projection_fluctuations as f64, 0),
+        if sel.iter().all(|t| t.has_goal) {
+            ci(|t| t.goal_fluctuations as f64, 0)
+        } else {
+            "–".into()
+        },
         present_mean(sel, |t| t.hmm_coverage),
         present_mean(sel, |t| t.hmm_accuracy),
         present_mean(sel, |t| t.hmm_object_accuracy),
         present_mean(sel, |t| t.max_projection_coverage),
         present_mean(sel, |t| t.max_projection_accuracy),
         present_mean(sel, |t| t.max_projection_object_accuracy),
+        present_mean(sel, |t| t.goal_coverage),
+        present_mean(sel, |t| t.goal_accuracy),
+        present_mean(sel, |t| t.goal_object_accuracy),
         fmt_num(mean(&column(sel, |t| t.clutches as f64)), 1),
         sel.iter().map(|t| t.objects_knocked).sum::<u32>(),
     );
@@ -399,7 +422,8 @@ fn findings(w: &mut String, inputs: &ReportInputs, targets: &[&str]) {
          is at least 1.5 times for at least two of three timed targets (longer for most, or 1.5 \
          times for some: *agrees in part*), a target being timed when some trial of either mode \
          succeeded; \"unskilled fluctuates more\" is more changes per trial and per second for \
-         both recognisers (for some of the four: *agrees in part*).\n",
+         both recognisers, the HMM and maximum projection (for some of the four: *agrees in \
+         part*).\n",
         FINE_PHASE_M * 1e3
     );
     let _ = writeln!(w, "| finding | here | evidence |\n|---|---|---|");

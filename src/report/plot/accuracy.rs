@@ -1,4 +1,4 @@
-//! Figure 4: recognition accuracy against normalised trial time, both recognisers, mean with a
+//! Figure 4: recognition accuracy against normalised trial time, every recogniser, mean with a
 //! 95% band; true target and true object.
 
 use plotters::coord::Shift;
@@ -8,7 +8,7 @@ use crate::report::stats::MeanInterval;
 
 use super::data::AccuracyCurve;
 use super::layout::{frame, mesh, panel_caption, Glyph, R};
-use super::style::{HMM_COLOUR, MARGIN, MAX_PROJECTION_COLOUR};
+use super::style::{recognizer_colour, recognizer_label, MARGIN};
 use super::Figure;
 
 /// Figure 4: accuracy against normalised trial time.
@@ -39,7 +39,7 @@ impl<'a> AccuracyFigure<'a> {
         &self,
         area: &DrawingArea<DB, Shift>,
         caption: &str,
-        series: [(&[MeanInterval], RGBColor); 2],
+        series: Vec<(&[MeanInterval], RGBColor)>,
         y_desc: &str,
     ) -> R {
         let area = panel_caption(area, caption)?;
@@ -103,16 +103,17 @@ impl Figure for AccuracyFigure<'_> {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> R {
-        let legend = [
-            (
-                "HMM: mean, 95% band".to_string(),
-                Glyph::LineBand(HMM_COLOUR),
-            ),
-            (
-                "maximum projection: mean, 95% band".to_string(),
-                Glyph::LineBand(MAX_PROJECTION_COLOUR),
-            ),
-        ];
+        let legend: Vec<(String, Glyph)> = self
+            .curve
+            .recognizers
+            .iter()
+            .map(|r| {
+                (
+                    format!("{}: mean, 95% band", recognizer_label(r.kind)),
+                    Glyph::LineBand(recognizer_colour(r.kind)),
+                )
+            })
+            .collect();
         let body = frame(
             root,
             "Recognition accuracy over the trial",
@@ -121,22 +122,25 @@ impl Figure for AccuracyFigure<'_> {
         )?;
         let panels = body.split_evenly((1, 2));
         let c = self.curve;
+        let series = |object: bool| -> Vec<(&[MeanInterval], RGBColor)> {
+            c.recognizers
+                .iter()
+                .map(|r| {
+                    let bins = if object { &r.object } else { &r.target };
+                    (bins.as_slice(), recognizer_colour(r.kind))
+                })
+                .collect()
+        };
         self.panel(
             &panels[0],
             "true target (object and grasp)",
-            [
-                (&c.hmm, HMM_COLOUR),
-                (&c.max_projection, MAX_PROJECTION_COLOUR),
-            ],
+            series(false),
             "accuracy (fraction of ticks on the true target)",
         )?;
         self.panel(
             &panels[1],
             "true object (any grasp)",
-            [
-                (&c.hmm_object, HMM_COLOUR),
-                (&c.max_projection_object, MAX_PROJECTION_COLOUR),
-            ],
+            series(true),
             "accuracy (fraction of ticks on the true object)",
         )
     }
@@ -146,6 +150,7 @@ impl Figure for AccuracyFigure<'_> {
 mod tests {
     use super::super::render::testing::{inspect, rgb};
     use super::*;
+    use crate::intent::RecognizerKind;
 
     #[test]
     fn the_accuracy_figure_is_not_blank() {
@@ -156,19 +161,31 @@ mod tests {
             high: v + 0.1,
         };
         let bins: Vec<MeanInterval> = (0..10).map(|b| m(0.05 * b as f64 + 0.2)).collect();
+        let of = |kind, scale: f64| super::super::data::RecognizerAccuracy {
+            kind,
+            target: bins.iter().map(|x| m(x.mean * scale)).collect(),
+            object: bins.clone(),
+        };
         let curve = AccuracyCurve {
             bins: 10,
             trials: 3,
-            hmm: bins.clone(),
-            hmm_object: bins.clone(),
-            max_projection: bins.iter().map(|x| m(x.mean / 2.0)).collect(),
-            max_projection_object: bins,
+            recognizers: vec![
+                of(RecognizerKind::Hmm, 1.0),
+                of(RecognizerKind::MaxProjection, 0.5),
+                of(RecognizerKind::Goal, 0.8),
+            ],
         };
         let buf = rgb(&AccuracyFigure::new(&curve));
-        let (colours, ink, hmm) = inspect(&buf, HMM_COLOUR);
+        let (colours, ink, hmm) = inspect(&buf, recognizer_colour(RecognizerKind::Hmm));
         assert!(
             colours > 50 && ink > 0.03 && hmm,
             "{colours} colours, {ink} ink"
         );
+        for kind in [RecognizerKind::MaxProjection, RecognizerKind::Goal] {
+            assert!(
+                inspect(&buf, recognizer_colour(kind)).2,
+                "no {kind:?} pixel"
+            );
+        }
     }
 }

@@ -10,6 +10,7 @@ use crate::report::stats::MeanInterval;
 use crate::report::{Results, TickRow, TrialRow};
 
 use super::PlotError;
+use crate::intent::RecognizerKind;
 use crate::operator::subject::Skill;
 use crate::study::{Mode, SceneLayout};
 
@@ -52,6 +53,24 @@ pub fn mode_order(results: &Results) -> Vec<Mode> {
         .collect()
 }
 
+/// The recognisers whose answers the results hold, in [`RecognizerKind::ALL`] order: goal
+/// inference only when every trial has its columns (results written before it ran have not).
+pub fn recognizer_order(results: &Results) -> Vec<RecognizerKind> {
+    RecognizerKind::ALL
+        .into_iter()
+        .filter(|k| results.trials.iter().all(|t| t.recognizer(*k).is_some()))
+        .collect()
+}
+
+/// A recogniser's answer on a tick row (empty: none).
+pub fn tick_answer(tick: &TickRow, kind: RecognizerKind) -> &str {
+    match kind {
+        RecognizerKind::Hmm => &tick.hmm_target,
+        RecognizerKind::MaxProjection => &tick.max_projection_target,
+        RecognizerKind::Goal => &tick.goal_target,
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Figure 1: recognised target over time.
 
@@ -66,7 +85,7 @@ pub struct AnswerRun {
     pub target: usize,
 }
 
-/// One trial's recognised targets over time, both recognisers (the excerpt's Figure 44).
+/// One trial's recognised targets over time, every recogniser (the excerpt's Figure 44).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Timeline {
     /// The trial.
@@ -75,12 +94,21 @@ pub struct Timeline {
     pub targets: Vec<String>,
     /// The true target's index in `targets`.
     pub true_target: usize,
-    /// The HMM's answers, run by run (ticks without an answer leave gaps).
-    pub hmm: Vec<AnswerRun>,
-    /// Maximum projection's answers.
-    pub max_projection: Vec<AnswerRun>,
+    /// Each recogniser's answers, run by run (ticks without an answer leave gaps), in
+    /// [`RecognizerKind::ALL`] order; goal inference only where the trial has its columns.
+    pub answers: Vec<(RecognizerKind, Vec<AnswerRun>)>,
     /// Time of the last tick, s.
     pub end_s: f64,
+}
+
+impl Timeline {
+    /// One recogniser's runs, if the timeline has them.
+    pub fn runs(&self, kind: RecognizerKind) -> Option<&[AnswerRun]> {
+        self.answers
+            .iter()
+            .find(|(k, _)| *k == kind)
+            .map(|(_, r)| r.as_slice())
+    }
 }
 
 fn target_index(targets: &[String], label: &str, trial: &TrialRow) -> Result<usize, PlotError> {
@@ -128,10 +156,10 @@ pub fn timeline_of(
 ) -> Result<Timeline, PlotError> {
     let targets = results.scene_targets(&trial.scene)?.to_vec();
     let true_target = target_index(&targets, &trial.target, trial)?;
-    let answers = |pick: fn(&TickRow) -> &str| -> Result<Vec<AnswerRun>, PlotError> {
+    let answers = |kind: RecognizerKind| -> Result<Vec<AnswerRun>, PlotError> {
         let mut list = Vec::with_capacity(ticks.len());
         for tick in ticks {
-            let label = pick(tick);
+            let label = tick_answer(tick, kind);
             let a = if label.is_empty() {
                 None
             } else {
@@ -141,14 +169,17 @@ pub fn timeline_of(
         }
         Ok(runs(list.into_iter()))
     };
-    let hmm = answers(|t| &t.hmm_target)?;
-    let max_projection = answers(|t| &t.max_projection_target)?;
+    let mut runs_of = Vec::new();
+    for kind in RecognizerKind::ALL {
+        if trial.recognizer(kind).is_some() {
+            runs_of.push((kind, answers(kind)?));
+        }
+    }
     Ok(Timeline {
         trial: trial.clone(),
         targets,
         true_target,
-        hmm,
-        max_projection,
+        answers: runs_of,
         end_s: ticks.last().map_or(0.0, |t| t.t_s),
     })
 }
@@ -321,25 +352,43 @@ pub fn completion_summary(results: &Results) -> Vec<CompletionGroup> {
 // ---------------------------------------------------------------------------------------------
 // Figure 3: recognition fluctuations.
 
-/// Recognition fluctuations of both recognisers in one mode at one skill level.
+/// One recogniser's changes of answer over a group of trials.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecognizerFluctuations {
+    /// The recogniser.
+    pub kind: RecognizerKind,
+    /// Changes of answer per trial: mean and 95% interval.
+    pub mean: MeanInterval,
+    /// Changes of answer of each trial, in `trials.csv` order.
+    pub values: Vec<f64>,
+}
+
+/// Recognition fluctuations of every recogniser in one mode at one skill level.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FluctuationGroup {
     /// Skill level.
     pub skill: String,
     /// The mode.
     pub mode: Mode,
-    /// HMM changes of answer per trial: mean and 95% interval.
-    pub hmm: MeanInterval,
-    /// Maximum projection's.
-    pub max_projection: MeanInterval,
-    /// HMM changes of answer of each trial, in `trials.csv` order.
-    pub hmm_values: Vec<f64>,
-    /// Maximum projection's.
-    pub max_projection_values: Vec<f64>,
+    /// Each recogniser's, in [`recognizer_order`].
+    pub recognizers: Vec<RecognizerFluctuations>,
+}
+
+impl FluctuationGroup {
+    /// One recogniser's, if the group has it.
+    pub fn of(&self, kind: RecognizerKind) -> Option<&RecognizerFluctuations> {
+        self.recognizers.iter().find(|r| r.kind == kind)
+    }
+
+    /// The number of trials in the group.
+    pub fn trials(&self) -> usize {
+        self.recognizers.first().map_or(0, |r| r.values.len())
+    }
 }
 
 /// Fluctuations (changes of the recognised target per trial) per skill level and mode.
 pub fn fluctuation_summary(results: &Results) -> Vec<FluctuationGroup> {
+    let kinds = recognizer_order(results);
     let mut out = Vec::new();
     for skill in skill_order(results) {
         for mode in Mode::ALL {
@@ -351,18 +400,25 @@ pub fn fluctuation_summary(results: &Results) -> Vec<FluctuationGroup> {
             if rows.is_empty() {
                 continue;
             }
-            let hmm_values: Vec<f64> = rows.iter().map(|t| t.hmm_fluctuations as f64).collect();
-            let max_projection_values: Vec<f64> = rows
+            let recognizers = kinds
                 .iter()
-                .map(|t| t.max_projection_fluctuations as f64)
+                .map(|&kind| {
+                    let values: Vec<f64> = rows
+                        .iter()
+                        .filter_map(|t| t.recognizer(kind))
+                        .map(|s| s.fluctuations as f64)
+                        .collect();
+                    RecognizerFluctuations {
+                        kind,
+                        mean: MeanInterval::of(&values),
+                        values,
+                    }
+                })
                 .collect();
             out.push(FluctuationGroup {
                 skill: skill.clone(),
                 mode,
-                hmm: MeanInterval::of(&hmm_values),
-                max_projection: MeanInterval::of(&max_projection_values),
-                hmm_values,
-                max_projection_values,
+                recognizers,
             });
         }
     }
@@ -377,15 +433,12 @@ pub fn fluctuation_summary(results: &Results) -> Vec<FluctuationGroup> {
 /// which the recogniser never answered.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrialAccuracyBins {
-    /// HMM, true target.
-    pub hmm: Vec<Option<f64>>,
-    /// HMM, true object.
-    pub hmm_object: Vec<Option<f64>>,
-    /// Maximum projection, true target.
-    pub max_projection: Vec<Option<f64>>,
-    /// Maximum projection, true object.
-    pub max_projection_object: Vec<Option<f64>>,
+    /// Per recogniser (in the order asked for): the true target's bins, then the true object's.
+    pub recognizers: Vec<(RecognizerKind, Bins, Bins)>,
 }
+
+/// One value per bin of normalised time; `None` where the bin has none.
+pub type Bins = Vec<Option<f64>>;
 
 /// The bin of a tick at `t_s` in a trial lasting `duration_s`: `floor(bins t / duration)`,
 /// the end of the trial falling in the last bin.
@@ -401,52 +454,45 @@ pub fn time_bin(t_s: f64, duration_s: f64, bins: usize) -> usize {
     }
 }
 
-/// `trial`'s accuracy in `bins` bins of normalised time `t / completion_time_s`.
-pub fn trial_accuracy_bins(trial: &TrialRow, ticks: &[TickRow], bins: usize) -> TrialAccuracyBins {
+/// `trial`'s accuracy in `bins` bins of normalised time `t / completion_time_s`, for each of
+/// `kinds`.
+pub fn trial_accuracy_bins(
+    trial: &TrialRow,
+    ticks: &[TickRow],
+    bins: usize,
+    kinds: &[RecognizerKind],
+) -> TrialAccuracyBins {
     let duration = if trial.completion_time_s > 0.0 {
         trial.completion_time_s
     } else {
         ticks.last().map_or(0.0, |t| t.t_s)
     };
     let truth_object = object_of(&trial.target);
-    // Per bin and column: answered ticks and right ones (a tick without an answer is left out).
-    let mut n = vec![[0u64; 4]; bins];
-    let mut hits = vec![[0u64; 4]; bins];
-    for tick in ticks {
-        let b = time_bin(tick.t_s, duration, bins);
-        for (k, answer) in [
-            &tick.hmm_target,
-            &tick.hmm_target,
-            &tick.max_projection_target,
-            &tick.max_projection_target,
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            if answer.is_empty() {
-                continue;
+    let recognizers = kinds
+        .iter()
+        .map(|&kind| {
+            // Per bin: answered ticks, right on the target, right on the object (a tick
+            // without an answer is left out).
+            let mut n = vec![[0u64; 3]; bins];
+            for tick in ticks {
+                let answer = tick_answer(tick, kind);
+                if answer.is_empty() {
+                    continue;
+                }
+                let b = &mut n[time_bin(tick.t_s, duration, bins)];
+                b[0] += 1;
+                b[1] += u64::from(answer == trial.target);
+                b[2] += u64::from(object_of(answer) == truth_object);
             }
-            n[b][k] += 1;
-            let right = if k % 2 == 0 {
-                *answer == trial.target
-            } else {
-                object_of(answer) == truth_object
+            let column = |k: usize| -> Vec<Option<f64>> {
+                n.iter()
+                    .map(|c| (c[0] > 0).then(|| c[k] as f64 / c[0] as f64))
+                    .collect()
             };
-            hits[b][k] += u64::from(right);
-        }
-    }
-    let column = |k: usize| -> Vec<Option<f64>> {
-        n.iter()
-            .zip(&hits)
-            .map(|(n, h)| (n[k] > 0).then(|| h[k] as f64 / n[k] as f64))
-            .collect()
-    };
-    TrialAccuracyBins {
-        hmm: column(0),
-        hmm_object: column(1),
-        max_projection: column(2),
-        max_projection_object: column(3),
-    }
+            (kind, column(1), column(2))
+        })
+        .collect();
+    TrialAccuracyBins { recognizers }
 }
 
 /// Accuracy against normalised trial time: per bin, the mean over trials of each trial's
@@ -457,17 +503,27 @@ pub struct AccuracyCurve {
     pub bins: usize,
     /// Trials averaged.
     pub trials: usize,
-    /// HMM, true target, per bin.
-    pub hmm: Vec<MeanInterval>,
-    /// HMM, true object.
-    pub hmm_object: Vec<MeanInterval>,
-    /// Maximum projection, true target.
-    pub max_projection: Vec<MeanInterval>,
-    /// Maximum projection, true object.
-    pub max_projection_object: Vec<MeanInterval>,
+    /// Each recogniser's curves, in [`recognizer_order`].
+    pub recognizers: Vec<RecognizerAccuracy>,
+}
+
+/// One recogniser's accuracy per bin.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecognizerAccuracy {
+    /// The recogniser.
+    pub kind: RecognizerKind,
+    /// True target, per bin.
+    pub target: Vec<MeanInterval>,
+    /// True object, per bin.
+    pub object: Vec<MeanInterval>,
 }
 
 impl AccuracyCurve {
+    /// One recogniser's curves, if the curve has them.
+    pub fn of(&self, kind: RecognizerKind) -> Option<&RecognizerAccuracy> {
+        self.recognizers.iter().find(|r| r.kind == kind)
+    }
+
     /// The centre of bin `b` in normalised time.
     pub fn bin_centre(&self, b: usize) -> f64 {
         (b as f64 + 0.5) / self.bins as f64
@@ -476,7 +532,7 @@ impl AccuracyCurve {
 
 /// The accuracy curve of every trial (one pass over `ticks.csv`).
 pub fn accuracy_curve(results: &Results, bins: usize) -> Result<AccuracyCurve, PlotError> {
-    let mut acc = AccuracyAccumulator::new(bins)?;
+    let mut acc = AccuracyAccumulator::new(bins, recognizer_order(results))?;
     results.for_each_trial_ticks(|_| true, |t, ticks| acc.visit(results, t, ticks))?;
     acc.finish()
 }
@@ -486,17 +542,19 @@ pub fn accuracy_curve(results: &Results, bins: usize) -> Result<AccuracyCurve, P
 #[derive(Debug)]
 pub(crate) struct AccuracyAccumulator {
     bins: usize,
+    kinds: Vec<RecognizerKind>,
     trials: Vec<TrialAccuracyBins>,
     known: HashMap<String, HashSet<String>>,
 }
 
 impl AccuracyAccumulator {
-    pub(crate) fn new(bins: usize) -> Result<Self, PlotError> {
+    pub(crate) fn new(bins: usize, kinds: Vec<RecognizerKind>) -> Result<Self, PlotError> {
         if bins == 0 {
             return Err(PlotError::NoTimeBins);
         }
         Ok(Self {
             bins,
+            kinds,
             trials: Vec::new(),
             known: HashMap::new(),
         })
@@ -513,21 +571,22 @@ impl AccuracyAccumulator {
         }
         if let Some(known) = self.known.get(&t.scene) {
             for tick in ticks {
-                for label in [&tick.hmm_target, &tick.max_projection_target] {
+                for label in self.kinds.iter().map(|k| tick_answer(tick, *k)) {
                     if !label.is_empty() && !known.contains(label) {
                         return Err(PlotError::UnknownAnswer {
                             ticks: results.ticks_path(),
                             trial: t.trial_id,
                             tick: tick.tick,
                             scene: t.scene.clone(),
-                            label: label.clone(),
+                            label: label.to_string(),
                         });
                     }
                 }
             }
         }
         if !ticks.is_empty() {
-            self.trials.push(trial_accuracy_bins(t, ticks, self.bins));
+            self.trials
+                .push(trial_accuracy_bins(t, ticks, self.bins, &self.kinds));
         }
         Ok(())
     }
@@ -535,21 +594,32 @@ impl AccuracyAccumulator {
         if self.trials.is_empty() {
             return Err(PlotError::NoAccuracyData);
         }
-        let per_bin = |pick: fn(&TrialAccuracyBins) -> &Vec<Option<f64>>| -> Vec<MeanInterval> {
+        let per_bin = |pick: &dyn Fn(&TrialAccuracyBins) -> Option<&Vec<Option<f64>>>| {
             (0..self.bins)
                 .map(|b| {
-                    let v: Vec<f64> = self.trials.iter().filter_map(|t| pick(t)[b]).collect();
+                    let v: Vec<f64> = self
+                        .trials
+                        .iter()
+                        .filter_map(|t| pick(t).and_then(|c| c.get(b).copied().flatten()))
+                        .collect();
                     MeanInterval::of(&v)
                 })
-                .collect()
+                .collect::<Vec<MeanInterval>>()
         };
+        let recognizers = self
+            .kinds
+            .iter()
+            .enumerate()
+            .map(|(i, &kind)| RecognizerAccuracy {
+                kind,
+                target: per_bin(&|t| t.recognizers.get(i).map(|r| &r.1)),
+                object: per_bin(&|t| t.recognizers.get(i).map(|r| &r.2)),
+            })
+            .collect();
         Ok(AccuracyCurve {
             bins: self.bins,
             trials: self.trials.len(),
-            hmm: per_bin(|t| &t.hmm),
-            hmm_object: per_bin(|t| &t.hmm_object),
-            max_projection: per_bin(|t| &t.max_projection),
-            max_projection_object: per_bin(|t| &t.max_projection_object),
+            recognizers,
         })
     }
 }

@@ -1,4 +1,4 @@
-//! Figure 3: changes of the recognised target per trial, per mode, both recognisers, skilled
+//! Figure 3: changes of the recognised target per trial, per mode, every recogniser, skilled
 //! and unskilled subjects apart.
 
 use plotters::coord::Shift;
@@ -11,10 +11,10 @@ use super::layout::{
     categories, category_labels, frame, mean_with_bar, mesh, modes_shown, nice_max, panel_caption,
     spread, Glyph, R,
 };
-use super::style::{HMM_COLOUR, MARGIN, MAX_PROJECTION_COLOUR, MID};
+use super::style::{recognizer_colour, recognizer_label, MARGIN, MID};
 use super::Figure;
 
-/// Figure 3: recognition fluctuations per mode, both recognisers, per skill level.
+/// Figure 3: recognition fluctuations per mode, every recogniser, per skill level.
 pub(crate) struct FluctuationFigure<'a> {
     groups: &'a [FluctuationGroup],
     skills: Vec<String>,
@@ -31,11 +31,11 @@ impl<'a> FluctuationFigure<'a> {
     }
 
     pub(crate) fn caption(&self) -> String {
-        "Recognition fluctuations (changes of the recognised target per trial) per assistance mode, HMM and maximum projection on the same motion, skilled and unskilled subjects apart: mean with its 95% confidence interval and each trial as a point.".into()
+        "Recognition fluctuations (changes of the recognised target per trial) per assistance mode, every recogniser on the same motion, skilled and unskilled subjects apart: mean with its 95% confidence interval and each trial as a point.".into()
     }
 
     pub(crate) fn notes(&self) -> Vec<String> {
-        let single = self.groups.iter().filter(|g| g.hmm.n < 2).count();
+        let single = self.groups.iter().filter(|g| g.trials() < 2).count();
         if single > 0 {
             vec![format!(
                 "{single} group(s) with a single trial: mean drawn, no interval."
@@ -54,8 +54,8 @@ impl<'a> FluctuationFigure<'a> {
     ) -> R {
         let groups: Vec<&FluctuationGroup> =
             self.groups.iter().filter(|g| g.skill == skill).collect();
-        let per_mode = groups.first().map_or(0, |g| g.hmm.n);
-        let same = groups.iter().all(|g| g.hmm.n == per_mode);
+        let per_mode = groups.first().map_or(0, |g| g.trials());
+        let same = groups.iter().all(|g| g.trials() == per_mode);
         let caption = if same {
             format!("{skill} subjects ({per_mode} trials per mode)")
         } else {
@@ -82,6 +82,7 @@ impl<'a> FluctuationFigure<'a> {
                 Mode::Unassisted => "unassisted".to_string(),
                 Mode::MaxProjection => "max. projection".to_string(),
                 Mode::Hmm => "HMM".to_string(),
+                Mode::Goal => "goal inf.".to_string(),
                 Mode::Oracle => "oracle".to_string(),
             })
             .collect();
@@ -90,22 +91,18 @@ impl<'a> FluctuationFigure<'a> {
             let Some(mi) = self.modes.iter().position(|m| *m == g.mode) else {
                 continue;
             };
-            for (dx, values, m, col) in [
-                (-0.19, &g.hmm_values, &g.hmm, HMM_COLOUR),
-                (
-                    0.19,
-                    &g.max_projection_values,
-                    &g.max_projection,
-                    MAX_PROJECTION_COLOUR,
-                ),
-            ] {
-                let x0 = mi as f64 + dx;
+            let k = g.recognizers.len().max(1) as f64;
+            let width = 0.76 / k;
+            for (j, r) in g.recognizers.iter().enumerate() {
+                let (values, m, col) = (&r.values, &r.mean, recognizer_colour(r.kind));
+                let x0 = mi as f64 - 0.38 + width * (j as f64 + 0.5);
                 let n = values.len();
                 for (j, v) in values.iter().enumerate() {
-                    let pos = chart.backend_coord(&(x0 - 0.07 + spread(j, n, 0.05), *v));
+                    let pos =
+                        chart.backend_coord(&(x0 - 0.3 * width + spread(j, n, 0.2 * width), *v));
                     root.draw(&Circle::new(pos, 5, col.mix(0.7).stroke_width(2)))?;
                 }
-                mean_with_bar(root, &chart, x0 + 0.05, m, col)?;
+                mean_with_bar(root, &chart, x0 + 0.2 * width, m, col)?;
             }
         }
         Ok(())
@@ -118,17 +115,21 @@ impl Figure for FluctuationFigure<'_> {
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> R {
-        let legend = [
-            (
-                "HMM recogniser: mean, 95% CI".to_string(),
-                Glyph::MeanBar(HMM_COLOUR),
-            ),
-            (
-                "maximum projection: mean, 95% CI".to_string(),
-                Glyph::MeanBar(MAX_PROJECTION_COLOUR),
-            ),
-            ("one trial".to_string(), Glyph::Hollow(MID)),
-        ];
+        let kinds: Vec<_> = self
+            .groups
+            .first()
+            .map(|g| g.recognizers.iter().map(|r| r.kind).collect())
+            .unwrap_or_default();
+        let mut legend: Vec<(String, Glyph)> = kinds
+            .iter()
+            .map(|k| {
+                (
+                    format!("{}: mean, 95% CI", recognizer_label(*k)),
+                    Glyph::MeanBar(recognizer_colour(*k)),
+                )
+            })
+            .collect();
+        legend.push(("one trial".to_string(), Glyph::Hollow(MID)));
         let body = frame(
             root,
             "Recognition fluctuations per assistance mode",
@@ -138,13 +139,8 @@ impl Figure for FluctuationFigure<'_> {
         let y_max = nice_max(
             self.groups
                 .iter()
-                .flat_map(|g| {
-                    g.hmm_values
-                        .iter()
-                        .chain(&g.max_projection_values)
-                        .copied()
-                        .chain([g.hmm.high, g.max_projection.high])
-                })
+                .flat_map(|g| &g.recognizers)
+                .flat_map(|r| r.values.iter().copied().chain([r.mean.high, r.mean.mean]))
                 .filter(|v| v.is_finite())
                 .fold(0.0, f64::max),
         );

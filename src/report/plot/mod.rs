@@ -4,9 +4,9 @@
 //!    projection side by side, the true target shaded (the excerpt's Figure 44).
 //! 2. `completion-time`: completion time per subject and mode, mean with its 95% interval and
 //!    every trial as a point (filled: success, hollow: timed out).
-//! 3. `fluctuations`: changes of the recognised target per trial, per mode, both recognisers,
+//! 3. `fluctuations`: changes of the recognised target per trial, per mode, every recogniser,
 //!    skilled and unskilled subjects apart.
-//! 4. `accuracy`: recognition accuracy against normalised trial time, both recognisers, mean
+//! 4. `accuracy`: recognition accuracy against normalised trial time, every recogniser, mean
 //!    with a 95% band; true target and true object.
 //! 5. `tool-path`: the tool path from above and from the side, one subject and target, every
 //!    mode, with the table, objects and targets drawn to scale.
@@ -41,14 +41,18 @@ use super::{Results, TickRow, TrialRow};
 
 pub use error::PlotError;
 pub(crate) use render::Figure;
-pub use style::{mode_colour, mode_label, register_font, HMM_COLOUR, MAX_PROJECTION_COLOUR};
+pub use style::{
+    mode_colour, mode_label, recognizer_colour, recognizer_label, register_font, GOAL_COLOUR,
+    HMM_COLOUR, MAX_PROJECTION_COLOUR,
+};
 
 pub use data::{
     accuracy_curve, completion_summary, default_timeline_trials, fluctuation_summary, thin_path,
     timelines, tool_paths, trial_accuracy_bins, AccuracyCurve, AnswerRun, CompletionGroup,
-    CompletionPoint, FluctuationGroup, PathSelection, PathSet, Timeline, ToolPath,
-    TrialAccuracyBins,
+    CompletionPoint, FluctuationGroup, PathSelection, PathSet, RecognizerAccuracy,
+    RecognizerFluctuations, Timeline, ToolPath, TrialAccuracyBins,
 };
+pub use data::{recognizer_order, tick_answer};
 
 /// What to draw.
 #[derive(Debug, Clone, PartialEq)]
@@ -192,7 +196,8 @@ pub fn draw_all_visiting(
     };
     // One pass over ticks.csv feeds the three figures that need ticks.
     let mut timeline_acc = data::TimelineAccumulator::new(results, &timeline_ids)?;
-    let mut accuracy_acc = data::AccuracyAccumulator::new(options.accuracy_bins)?;
+    let mut accuracy_acc =
+        data::AccuracyAccumulator::new(options.accuracy_bins, data::recognizer_order(results))?;
     let mut path_acc = data::PathAccumulator::new(results, selection)?;
     results.for_each_trial_ticks(
         |_| true,

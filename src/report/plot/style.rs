@@ -27,12 +27,14 @@ pub fn register_font() -> Result<(), PlotError> {
 }
 
 /// The colour of a mode, the same in every figure (Okabe-Ito colours, safe for colour-blind
-/// readers): unassisted grey, maximum projection vermilion, HMM blue, oracle bluish green.
+/// readers): unassisted grey, maximum projection vermilion, HMM blue, goal inference reddish
+/// purple, oracle bluish green.
 pub fn mode_colour(mode: Mode) -> RGBColor {
     match mode {
         Mode::Unassisted => RGBColor(0x6e, 0x6e, 0x6e),
         Mode::MaxProjection => MAX_PROJECTION_COLOUR,
         Mode::Hmm => HMM_COLOUR,
+        Mode::Goal => GOAL_COLOUR,
         Mode::Oracle => RGBColor(0x00, 0x9e, 0x73),
     }
 }
@@ -41,6 +43,28 @@ pub fn mode_colour(mode: Mode) -> RGBColor {
 pub const HMM_COLOUR: RGBColor = RGBColor(0x00, 0x72, 0xb2);
 /// The maximum-projection recogniser's colour (that of the `max-projection` mode).
 pub const MAX_PROJECTION_COLOUR: RGBColor = RGBColor(0xd5, 0x5e, 0x00);
+/// The goal-inference recogniser's colour (that of the `goal` mode).
+pub const GOAL_COLOUR: RGBColor = RGBColor(0xcc, 0x79, 0xa7);
+
+/// A recogniser's colour, that of the mode named after it.
+pub fn recognizer_colour(kind: crate::intent::RecognizerKind) -> RGBColor {
+    use crate::intent::RecognizerKind;
+    match kind {
+        RecognizerKind::Hmm => HMM_COLOUR,
+        RecognizerKind::MaxProjection => MAX_PROJECTION_COLOUR,
+        RecognizerKind::Goal => GOAL_COLOUR,
+    }
+}
+
+/// A recogniser's name on figures.
+pub fn recognizer_label(kind: crate::intent::RecognizerKind) -> &'static str {
+    use crate::intent::RecognizerKind;
+    match kind {
+        RecognizerKind::Hmm => "HMM",
+        RecognizerKind::MaxProjection => "maximum projection",
+        RecognizerKind::Goal => "goal inference",
+    }
+}
 
 /// A mode's name on figures.
 pub fn mode_label(mode: Mode) -> &'static str {
@@ -48,6 +72,7 @@ pub fn mode_label(mode: Mode) -> &'static str {
         Mode::Unassisted => "unassisted",
         Mode::MaxProjection => "max-projection assisted",
         Mode::Hmm => "HMM assisted",
+        Mode::Goal => "goal-inference assisted",
         Mode::Oracle => "oracle assisted",
     }
 }
@@ -124,6 +149,10 @@ mod tests {
             }
         }
         assert_eq!(mode_colour(Mode::Hmm), HMM_COLOUR);
+        assert_eq!(mode_colour(Mode::Goal), GOAL_COLOUR);
+        for k in crate::intent::RecognizerKind::ALL {
+            assert!(colours.contains(&recognizer_colour(k)), "{k:?}");
+        }
         assert_ne!(HMM_COLOUR, MAX_PROJECTION_COLOUR);
     }
 

@@ -1,5 +1,5 @@
-//! Figure 1: the recognised target over time in one trial, HMM and maximum projection side by
-//! side, the true target shaded.
+//! Figure 1: the recognised target over time in one trial, every recogniser side by side (HMM,
+//! maximum projection, goal inference), the true target shaded.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -7,7 +7,7 @@ use plotters::style::text_anchor::{HPos, VPos};
 
 use super::data::{object_of, AnswerRun, Timeline};
 use super::layout::{frame, mesh, panel_caption, Glyph, R};
-use super::style::{aligned, HMM_COLOUR, MARGIN, MAX_PROJECTION_COLOUR, MID, TICK, TRUTH};
+use super::style::{aligned, recognizer_colour, recognizer_label, MARGIN, MID, TICK, TRUTH};
 use super::Figure;
 
 fn changes(n: u32) -> String {
@@ -40,19 +40,29 @@ impl<'a> TimelineFigure<'a> {
     pub(crate) fn caption(&self) -> String {
         let t = &self.data.trial;
         format!(
-            "Recognised target over time in trial {} ({}, {} mode, true target {}, {}): HMM left, maximum projection right; the true target's row is shaded.",
-            t.trial_id, t.subject, t.mode, t.target, self.outcome()
+            "Recognised target over time in trial {} ({}, {} mode, true target {}, {}): {}, left to right; the true target's row is shaded.",
+            t.trial_id,
+            t.subject,
+            t.mode,
+            t.target,
+            self.outcome(),
+            self.data
+                .answers
+                .iter()
+                .map(|(k, _)| recognizer_label(*k))
+                .collect::<Vec<_>>()
+                .join(", ")
         )
     }
 
     pub(crate) fn notes(&self) -> Vec<String> {
         let mut notes = Vec::new();
-        for (name, runs) in [
-            ("The HMM", &self.data.hmm),
-            ("Maximum projection", &self.data.max_projection),
-        ] {
+        for (kind, runs) in &self.data.answers {
             if runs.is_empty() {
-                notes.push(format!("{name} gave no answer in this trial."));
+                notes.push(format!(
+                    "The {} recogniser gave no answer in this trial.",
+                    recognizer_label(*kind)
+                ));
             }
         }
         notes
@@ -143,7 +153,8 @@ impl<'a> TimelineFigure<'a> {
 impl Figure for TimelineFigure<'_> {
     fn size(&self) -> (u32, u32) {
         let rows = self.data.targets.len().max(8) as u32;
-        (1800, 330 + 34 * rows)
+        let panels = self.data.answers.len().max(2) as u32;
+        (1800 + 600 * (panels - 2), 330 + 34 * rows)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> R {
@@ -156,44 +167,63 @@ impl Figure for TimelineFigure<'_> {
             t.target,
             self.outcome()
         );
-        let legend = [
-            ("HMM answer".to_string(), Glyph::Line(HMM_COLOUR)),
-            (
-                "maximum-projection answer".to_string(),
-                Glyph::Line(MAX_PROJECTION_COLOUR),
-            ),
-            ("true target".to_string(), Glyph::Band(TRUTH)),
-        ];
+        let mut legend: Vec<(String, Glyph)> = self
+            .data
+            .answers
+            .iter()
+            .map(|(k, _)| {
+                (
+                    format!("{} answer", recognizer_label(*k)),
+                    Glyph::Line(recognizer_colour(*k)),
+                )
+            })
+            .collect();
+        legend.push(("true target".to_string(), Glyph::Band(TRUTH)));
         let body = frame(root, &title, &legend, &self.notes())?;
         let (w, _) = body.dim_in_pixel();
-        let plot_w = (w as i32 - 175 - 10 - 4 * MARGIN as i32) / 2;
-        let (left, right) = body.split_horizontally(175 + 2 * MARGIN as i32 + plot_w);
-        self.panel(
-            root,
-            &left,
-            &format!("HMM ({})", changes(t.hmm_fluctuations)),
-            &self.data.hmm,
-            HMM_COLOUR,
-            true,
-        )?;
-        self.panel(
-            root,
-            &right,
-            &format!(
-                "Maximum projection ({})",
-                changes(t.max_projection_fluctuations)
-            ),
-            &self.data.max_projection,
-            MAX_PROJECTION_COLOUR,
-            false,
-        )
+        let k = self.data.answers.len().max(1) as i32;
+        let labels_w = 175 + 2 * MARGIN as i32;
+        let plot_w = (w as i32 - labels_w - 10 * (k - 1) - 2 * MARGIN as i32 * k) / k;
+        let mut rest = body;
+        for (i, (kind, runs)) in self.data.answers.iter().enumerate() {
+            let width = if i == 0 {
+                labels_w + plot_w
+            } else {
+                10 + 2 * MARGIN as i32 + plot_w
+            };
+            let (area, right) = rest.split_horizontally(width);
+            let fluctuations = t.recognizer(*kind).map_or(0, |s| s.fluctuations);
+            self.panel(
+                root,
+                &area,
+                &format!(
+                    "{} ({})",
+                    title_case(recognizer_label(*kind)),
+                    changes(fluctuations)
+                ),
+                runs,
+                recognizer_colour(*kind),
+                i == 0,
+            )?;
+            rest = right;
+        }
+        Ok(())
     }
+}
+
+/// `s` with its first letter capitalised.
+fn title_case(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map(|f| f.to_uppercase().collect::<String>() + c.as_str())
+        .unwrap_or_default()
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::render::testing::{inspect, rgb};
     use super::*;
+    use crate::intent::RecognizerKind;
     use crate::report::TrialRow;
     use crate::study::Mode;
 
@@ -231,11 +261,20 @@ mod tests {
             final_position_error_m: 0.0,
             contact_ticks: 0,
             objects_knocked: 0,
+            goal_fluctuations: 2,
+            goal_accuracy: 0.4,
+            goal_object_accuracy: 0.6,
+            goal_time_to_stable_s: 6.0,
+            goal_coverage: 0.95,
+            goal_late_accuracy: 0.5,
+            goal_late_object_accuracy: 0.7,
+            assist_follows_goal: 0.0,
+            has_goal: true,
         }
     }
 
     #[test]
-    fn the_timeline_draws_both_recognisers_in_their_colours() {
+    fn the_timeline_draws_every_recogniser_in_its_colour() {
         let run = |a: f64, b: f64, t: usize| AnswerRun {
             start_s: a,
             end_s: b,
@@ -245,18 +284,32 @@ mod tests {
             trial: trial(),
             targets: vec!["C1/top".into(), "B1/top".into(), "B1/side".into()],
             true_target: 1,
-            hmm: vec![run(0.0, 5.0, 0), run(5.0, 10.0, 1)],
-            max_projection: vec![run(0.0, 2.0, 2), run(2.0, 4.0, 0), run(4.0, 10.0, 1)],
+            answers: vec![
+                (
+                    RecognizerKind::Hmm,
+                    vec![run(0.0, 5.0, 0), run(5.0, 10.0, 1)],
+                ),
+                (
+                    RecognizerKind::MaxProjection,
+                    vec![run(0.0, 2.0, 2), run(2.0, 4.0, 0), run(4.0, 10.0, 1)],
+                ),
+                (
+                    RecognizerKind::Goal,
+                    vec![run(0.5, 3.0, 2), run(3.0, 10.0, 1)],
+                ),
+            ],
             end_s: 10.0,
         };
         let buf = rgb(&TimelineFigure::new(&data));
-        let (colours, ink, hmm) = inspect(&buf, HMM_COLOUR);
+        let (colours, ink, hmm) = inspect(&buf, recognizer_colour(RecognizerKind::Hmm));
         assert!(colours > 50, "{colours} colours");
         assert!(ink > 0.03, "{ink} of the pixels drawn");
         assert!(hmm, "no pixel in the HMM colour");
-        assert!(
-            inspect(&buf, MAX_PROJECTION_COLOUR).2,
-            "no maximum-projection pixel"
-        );
+        for kind in [RecognizerKind::MaxProjection, RecognizerKind::Goal] {
+            assert!(
+                inspect(&buf, recognizer_colour(kind)).2,
+                "no {kind:?} pixel"
+            );
+        }
     }
 }
