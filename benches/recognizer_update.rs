@@ -1,5 +1,5 @@
-//! One recognition tick of both recognisers, six objects with four grasps each; target median
-//! 3 us.
+//! One recognition tick of the three recognisers (HMM, maximum projection, goal inference), six
+//! objects with four grasps each; target median 3 us.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use intent_teleop::bench::{RecognizerUpdate, Workload};

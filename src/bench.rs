@@ -652,7 +652,8 @@ impl Workload for StudyThroughput {
                 .into_par_iter()
                 .map(|i| {
                     let mode = crate::study::Mode::ALL[i as usize % crate::study::Mode::ALL.len()];
-                    let target = &targets[(i as usize / 4) % targets.len()];
+                    let target =
+                        &targets[(i as usize / crate::study::Mode::ALL.len()) % targets.len()];
                     trials.trial(crate::study::splitmix64(seed ^ i), target, mode, 5.0, 10.0)
                 })
                 .sum::<f64>()
@@ -681,7 +682,8 @@ pub fn study_peak_memory_bytes(trials: usize, threads: usize, seed: u64) -> Opti
                 .par_iter()
                 .map(|&i| {
                     let mode = crate::study::Mode::ALL[i as usize % crate::study::Mode::ALL.len()];
-                    let target = &targets[(i as usize / 4) % targets.len()];
+                    let target =
+                        &targets[(i as usize / crate::study::Mode::ALL.len()) % targets.len()];
                     w.trial_rows(crate::study::splitmix64(seed ^ i), target, mode, 1.0)
                 })
                 .collect()

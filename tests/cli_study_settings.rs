@@ -177,7 +177,7 @@ fn scores_csv_holds_every_score_of_every_tick() {
         col("hmm_posterior"),
     );
     let (gt, gp) = (col("goal_target"), col("goal_probability"));
-    let mut n = 0;
+    let (mut n, mut goal_answers) = (0, 0);
     for l in tl {
         let f: Vec<&str> = l.split(',').collect();
         let key = |r: &str| {
@@ -194,6 +194,7 @@ fn scores_csv_holds_every_score_of_every_tick() {
         // Goal inference's rows are its posterior; its answer, when it has one, the best.
         assert!((goal.iter().map(|(_, s)| s).sum::<f64>() - 1.0).abs() < 1e-4);
         if !f[gt].is_empty() {
+            goal_answers += 1;
             let best = goal.iter().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
             assert_eq!(best.0, f[gt]);
             assert!((best.1 - f[gp].parse::<f64>().unwrap()).abs() <= 5.1e-5);
@@ -217,4 +218,8 @@ fn scores_csv_holds_every_score_of_every_tick() {
         n += 1;
     }
     assert_eq!(by_tick.len(), 3 * n, "one block per recogniser and tick");
+    assert!(
+        goal_answers > n / 2,
+        "goal inference answered {goal_answers} of {n} ticks"
+    );
 }

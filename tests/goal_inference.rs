@@ -16,7 +16,7 @@ mod common;
 
 use intent_teleop::intent::{
     fit_goal_inference, FeatureConfig, FeatureExtractor, GoalInference, GoalInferenceConfig,
-    GoalTrace, Recognizer, MAX_BETA_PER_M,
+    GoalTrace, Recognizer, MAX_BETA_PER_M, MAX_FIT_RHO_M_PER_RAD,
 };
 use intent_teleop::kinematics::{Pose, Twist};
 use intent_teleop::study::LoadedScene;
@@ -266,13 +266,15 @@ fn bad_settings_are_refused() {
 }
 
 /// A trace of `ticks` 2 mm steps from the home position straight at `via`, then `turn_ticks`
-/// steps on towards `truth`, the tool in `truth`'s orientation throughout.
+/// steps on towards `truth`, the tool turning from the home orientation towards `truth`'s by
+/// 0.01 rad a tick throughout.
 fn trace(via: usize, truth: usize, ticks: usize, turn_ticks: usize) -> GoalTrace {
     let loaded = scene();
     let targets = loaded.scene.targets();
     let fx = FeatureExtractor::new(FeatureConfig::default(), &targets).unwrap();
     let home = loaded.chain.fk(&loaded.scene.arm.home_q).unwrap();
-    let rotation = targets[truth].pose_arm.rotation;
+    let goal_rotation = targets[truth].pose_arm.rotation;
+    let mut rotation = home.rotation;
     let mut p = home.translation;
     let mut t = GoalTrace::new(truth, targets.len());
     for k in 0..ticks + turn_ticks {
@@ -283,11 +285,16 @@ fn trace(via: usize, truth: usize, ticks: usize, turn_ticks: usize) -> GoalTrace
         } else {
             Vector3::zeros()
         };
+        let w = match (goal_rotation * rotation.inverse()).axis_angle() {
+            Some((axis, angle)) => axis.into_inner() * angle.min(0.01),
+            None => Vector3::zeros(),
+        };
         t.push(&fx.observation_of(
             &Pose::new(rotation, p),
-            &Twist::new(v.x, v.y, v.z, 0.0, 0.0, 0.0),
+            &Twist::new(v.x, v.y, v.z, w.x, w.y, w.z),
         ));
         p += v;
+        rotation = Rotation3::new(w) * rotation;
     }
     t
 }
@@ -306,8 +313,9 @@ fn likelihood(traces: &[GoalTrace], beta: f64, rho: f64) -> f64 {
 
 #[test]
 fn a_path_only_ever_nearing_its_target_fits_the_largest_beta() {
-    // Straight at P1/front: no target comes nearer than it does, so the log posterior of the
-    // truth, `beta a_truth - logsumexp(beta a)`, only grows with beta.
+    // Straight at P1/front, turning straight to its orientation: no target comes nearer than
+    // it does, so the log posterior of the truth, `beta a_truth - logsumexp(beta a)`, only
+    // grows with beta.
     let loaded = scene();
     let traces = [trace(7, 7, 120, 0)];
     let fit = fit_goal_inference(
@@ -332,13 +340,26 @@ fn a_path_only_ever_nearing_its_target_fits_the_largest_beta() {
     )
     .unwrap();
     assert_eq!(fit, again, "the same traces give the same fit");
+    // Traces that are not over the scene's targets, or towards none of them, are refused.
+    for bad in [GoalTrace::new(7, 5), GoalTrace::new(18, 18)] {
+        let err = fit_goal_inference(
+            FeatureConfig::default(),
+            &loaded.scene,
+            GoalInferenceConfig::default(),
+            &[traces[0].clone(), bad],
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("goal.fit"), "{err}");
+    }
 }
 
 #[test]
 fn the_fit_is_a_maximum_of_the_likelihood_where_paths_turn() {
     // Half the demonstrations head for one target first and turn to another (C1/top then
     // P2/top, P2/top then P1/front); the other half go straight. A large beta is punished on
-    // the turns, a small one everywhere.
+    // the turns, a small one everywhere. The tool turns towards the true grasp's orientation
+    // from the start, so the rotation tells the truth where the translation misleads: the fit
+    // weighs it.
     let loaded = scene();
     let traces = [
         trace(0, 9, 80, 120),
@@ -350,17 +371,21 @@ fn the_fit_is_a_maximum_of_the_likelihood_where_paths_turn() {
     let fit = fit_goal_inference(FeatureConfig::default(), &loaded.scene, start, &traces).unwrap();
     let (beta, rho) = (fit.config.beta_per_m, fit.config.rho_m_per_rad);
     assert!(beta > 0.2 && beta < 0.9 * MAX_BETA_PER_M, "beta {beta}");
+    assert!(rho > 0.01, "rho {rho}: the rotation was not weighed");
+    assert!(likelihood(&traces, beta, 0.0) < fit.mean_log_likelihood);
     assert_eq!(fit.config.memory_m, start.memory_m);
     assert_eq!(fit.config.confidence, start.confidence);
     let at = likelihood(&traces, beta, rho);
     assert!((at - fit.mean_log_likelihood).abs() < 1e-12);
     assert!((likelihood(&traces, 50.0, 0.1) - fit.start_mean_log_likelihood).abs() < 1e-12);
+    // A maximum over the box the fit searches: a neighbour outside it is taken at its edge.
     for (b, r) in [
         (beta * 1.05, rho),
         (beta / 1.05, rho),
         (beta, rho * 1.1 + 1e-3),
         (beta, rho / 1.1),
     ] {
+        let (b, r) = (b.min(MAX_BETA_PER_M), r.min(MAX_FIT_RHO_M_PER_RAD));
         let ll = likelihood(&traces, b, r);
         assert!(
             ll <= at + 1e-9,

@@ -221,7 +221,7 @@ fn phases_and_changes_are_counted_as_the_spec_defines() {
         row(4, 0.2, "B"),
         row(5, 0.03, "A"),
     ];
-    let c = phase_counts(&ticks);
+    let c = phase_counts(&ticks, "A");
     let (hmm, mp, goal) = (
         RecognizerKind::Hmm,
         RecognizerKind::MaxProjection,
@@ -231,6 +231,16 @@ fn phases_and_changes_are_counted_as_the_spec_defines() {
     assert_eq!((c.coarse_changes(mp), c.fine_changes(mp)), (0, 0));
     // Goal inference answers from tick 4 (B, A): one change, at tick 5.
     assert_eq!((c.coarse_changes(goal), c.fine_changes(goal)), (0, 1));
+    // Accuracy by phase, over answered ticks, the truth `A`: the HMM right on tick 0 of the
+    // coarse ticks 0 and 4 (A, B) and on ticks 2 and 5 of the fine 2, 3, 5; goal inference on
+    // tick 5 of the fine 5 (and its coarse tick 4, B, wrong); maximum projection never answers.
+    assert_eq!(c.coarse_accuracy(hmm), Some(0.5));
+    assert_eq!(c.fine_accuracy(hmm), Some(2.0 / 3.0));
+    assert_eq!(
+        (c.coarse_accuracy(goal), c.fine_accuracy(goal)),
+        (Some(0.0), Some(1.0))
+    );
+    assert_eq!(c.coarse_accuracy(mp), None);
     assert!((c.coarse_s - 0.03).abs() < 1e-12, "{}", c.coarse_s);
     assert!((c.fine_s - 0.03).abs() < 1e-12, "{}", c.fine_s);
 }
@@ -283,6 +293,15 @@ fn report_tables_and_comparisons_hold_the_numbers_put_in() {
         .expect("the fine-phase row");
     // One change in the 0.04 s of fine positioning: 25 per s.
     assert!(row.contains("| 0.00 | 25.00 |"), "{row}");
+    // By phase: goal inference's coarse answers (ticks 3-5) are all on another object, its
+    // fine ones (6-9) all right; the HMM is right throughout.
+    for (phase, goal) in [("coarse", "0.000"), ("fine", "1.000")] {
+        let head = format!("| all | accuracy, {phase} | GI | 12 | 1.000 | {goal} |");
+        assert!(
+            text.lines().any(|l| l.starts_with(&head)),
+            "no `{head}`\n{text}"
+        );
+    }
     assert!(text.contains("| goal inference (`[recognizer.goal]`) | beta 50 per m"));
     assert!(text.contains("## Against the excerpt's findings"));
     let f = assess_findings(&inputs, &TARGETS);
@@ -303,7 +322,7 @@ fn report_tables_and_comparisons_hold_the_numbers_put_in() {
 }
 
 #[test]
-fn figures_draw_goal_inference_from_its_columns() {
+fn figure_data_hold_goal_inference_from_its_columns() {
     use intent_teleop::report::plot::{accuracy_curve, fluctuation_summary, timelines};
     let dir = agreeing_folder("goal-figures");
     let results = Results::load(&dir).expect("results");

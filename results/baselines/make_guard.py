@@ -83,7 +83,8 @@ CHECKS = (
         dict(metric="goal_accuracy", skill="unskilled", direction="floor"),
         dict(metric="goal_late_accuracy", direction="floor"),
         dict(metric="goal_final_right", direction="floor"),
-        dict(metric="goal_coverage", direction="floor"),
+        # (No coverage check: goal inference answers from its second tick, so its coverage is
+        # 1 - 1/ticks and a floor on it would fail when trials get shorter.)
         dict(metric="goal_fluctuations", direction="ceiling"),
         dict(metric="goal_time_to_stable_s", direction="ceiling"),
         dict(metric="assisted_fraction", mode="goal", direction="floor"),

@@ -20,7 +20,8 @@ use super::plot::write_figures;
 The figures are drawn into RESULTS/figures/ (as `intent-teleop plot` does) and the report is \
 written to RESULTS/report.md: the design from the manifest, a table per mode and \
 subject, paired comparisons between modes (mean difference, 95% interval, Wilcoxon signed-rank \
-p), HMM against maximum projection on the same motion, and the results held against the \
+p), the HMM against maximum projection and against goal inference on the same motion (by \
+skill, mode and phase), and the results held against the \
 excerpt's findings, with the figures embedded."
 )]
 pub struct ReportArgs {

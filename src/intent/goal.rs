@@ -209,13 +209,8 @@ impl GoalInference {
     }
 
     fn step(&mut self, observation: &Observation) {
-        let inc = &observation.increment;
-        self.step_costs(
-            &observation.distance_m,
-            &observation.angle_rad,
-            inc.fixed_rows::<3>(0).norm(),
-            inc.fixed_rows::<3>(3).norm(),
-        );
+        let (v_m, w_rad) = increment_norms(observation);
+        self.step_costs(&observation.distance_m, &observation.angle_rad, v_m, w_rad);
     }
 
     /// One tick from what the recogniser reads of an observation: every target's distance (m)
@@ -279,6 +274,12 @@ impl GoalInference {
     }
 }
 
+/// The increment's translation (m) and rotation (rad) this tick.
+fn increment_norms(observation: &Observation) -> (f64, f64) {
+    let inc = &observation.increment;
+    (inc.fixed_rows::<3>(0).norm(), inc.fixed_rows::<3>(3).norm())
+}
+
 /// What goal inference reads of one demonstration, tick by tick, with its true target: the
 /// input of [`fit_goal_inference`].
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -307,12 +308,11 @@ impl GoalTrace {
         if observation.len() != self.n_targets {
             return;
         }
+        let (v_m, w_rad) = increment_norms(observation);
         self.distance_m.extend_from_slice(&observation.distance_m);
         self.angle_rad.extend_from_slice(&observation.angle_rad);
-        self.v_m
-            .push(observation.increment.fixed_rows::<3>(0).norm());
-        self.w_rad
-            .push(observation.increment.fixed_rows::<3>(3).norm());
+        self.v_m.push(v_m);
+        self.w_rad.push(w_rad);
     }
 
     /// Ticks held.
@@ -350,8 +350,9 @@ pub struct GoalInferenceFit {
 /// true target over its ticks), the memory and confidence kept from `start` **(assumed)**. The
 /// search: a grid of 21 values of `beta` evenly spaced in its logarithm from 0.1 to 10^4 by 8
 /// of `rho` (0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1), then golden-section search (30 steps) on
-/// `ln beta` within a grid step of the best and on `rho` within half to twice it, in turn, two
-/// rounds; a step is kept only if it raises the likelihood. Deterministic.
+/// `ln beta` within a grid step of the best and on `rho` within half to twice it plus 0.001 (from
+/// 0: up to 0.01), in turn, two rounds; a step is kept only if it raises the likelihood.
+/// Deterministic.
 pub fn fit_goal_inference(
     features: FeatureConfig,
     scene: &Scene,
@@ -360,6 +361,14 @@ pub fn fit_goal_inference(
 ) -> Result<GoalInferenceFit, IntentError> {
     start.validate()?;
     let mut r = GoalInference::new(features, scene, start)?;
+    let n = r.cost.len();
+    if let Some(bad) = traces.iter().find(|t| t.n_targets != n || t.truth >= n) {
+        return Err(IntentError::InvalidConfig {
+            field: "goal.fit",
+            value: bad.truth as f64,
+            expected: "demonstrations over the scene's targets, each towards one of them",
+        });
+    }
     let ticks: usize = traces.iter().map(GoalTrace::len).sum();
     if ticks == 0 {
         return Err(IntentError::InvalidConfig {
@@ -422,10 +431,15 @@ pub fn fit_goal_inference(
             best = (ll, lb.exp(), rho);
         }
         let (_, beta, rho) = best;
-        let (lo, hi) = (
-            (rho * 0.5).max(0.0),
-            (rho * 2.0 + 1e-3).min(MAX_FIT_RHO_M_PER_RAD),
-        );
+        // Half to twice it (plus 1 mm per rad); from 0, up to the grid's next value.
+        let (lo, hi) = if rho > 0.0 {
+            (
+                (rho * 0.5).max(0.0),
+                (rho * 2.0 + 1e-3).min(MAX_FIT_RHO_M_PER_RAD),
+            )
+        } else {
+            (0.0, rhos[1])
+        };
         let rr = golden(lo, hi, &mut |x| score(beta, x));
         let ll = score(beta, rr);
         if ll > best.0 {

@@ -76,6 +76,15 @@ impl RecognizerKind {
         }
     }
 
+    /// Its abbreviation in tables (`HMM`, `MP`, `GI`).
+    pub fn abbreviation(self) -> &'static str {
+        match self {
+            RecognizerKind::Hmm => "HMM",
+            RecognizerKind::MaxProjection => "MP",
+            RecognizerKind::Goal => "GI",
+        }
+    }
+
     /// A new recogniser of this kind for `scene`, with the model bank's models and feature
     /// thresholds and `settings`.
     pub fn build(

@@ -189,6 +189,18 @@ pub struct TickRow {
     pub contact: bool,
 }
 
+impl TickRow {
+    /// One recogniser's answer on this tick (empty: none, or results written before its
+    /// column).
+    pub fn answer(&self, kind: RecognizerKind) -> &str {
+        match kind {
+            RecognizerKind::Hmm => &self.hmm_target,
+            RecognizerKind::MaxProjection => &self.max_projection_target,
+            RecognizerKind::Goal => &self.goal_target,
+        }
+    }
+}
+
 /// A results folder, read and checked: the manifest and every trial row; ticks on demand.
 #[derive(Debug, Clone)]
 pub struct Results {

@@ -23,6 +23,11 @@ pub struct PhaseCounts {
     pub coarse: [u64; RecognizerKind::ALL.len()],
     /// ... and in the fine phase.
     pub fine: [u64; RecognizerKind::ALL.len()],
+    /// Every recogniser's answered ticks in the coarse phase, then how many of them were on the
+    /// true target, in [`RecognizerKind::ALL`] order.
+    pub coarse_answers: [(u64, u64); RecognizerKind::ALL.len()],
+    /// ... and in the fine phase.
+    pub fine_answers: [(u64, u64); RecognizerKind::ALL.len()],
 }
 
 impl PhaseCounts {
@@ -35,14 +40,18 @@ impl PhaseCounts {
     pub fn fine_changes(&self, kind: RecognizerKind) -> u64 {
         self.fine[kind.index()]
     }
-}
 
-/// A recogniser's answer on a tick row.
-fn answer(t: &TickRow, kind: RecognizerKind) -> &str {
-    match kind {
-        RecognizerKind::Hmm => &t.hmm_target,
-        RecognizerKind::MaxProjection => &t.max_projection_target,
-        RecognizerKind::Goal => &t.goal_target,
+    /// One recogniser's accuracy over its answered ticks of the coarse phase (None: it
+    /// answered none there).
+    pub fn coarse_accuracy(&self, kind: RecognizerKind) -> Option<f64> {
+        let (n, right) = self.coarse_answers[kind.index()];
+        (n > 0).then(|| right as f64 / n as f64)
+    }
+
+    /// ... and of the fine phase.
+    pub fn fine_accuracy(&self, kind: RecognizerKind) -> Option<f64> {
+        let (n, right) = self.fine_answers[kind.index()];
+        (n > 0).then(|| right as f64 / n as f64)
     }
 }
 
@@ -58,8 +67,9 @@ fn is_change<'a>(last: &mut Option<&'a str>, answer: &'a str) -> bool {
     changed
 }
 
-/// Splits a trial's ticks into phases and counts each recogniser's changes in each.
-pub fn phase_counts(ticks: &[TickRow]) -> PhaseCounts {
+/// Splits a trial's ticks into phases and counts each recogniser's changes, answered ticks and
+/// ticks on the true target `truth` in each.
+pub fn phase_counts(ticks: &[TickRow], truth: &str) -> PhaseCounts {
     let mut c = PhaseCounts::default();
     let mut last: [Option<&str>; RecognizerKind::ALL.len()] = [None; RecognizerKind::ALL.len()];
     let mut t_prev = 0.0;
@@ -67,15 +77,20 @@ pub fn phase_counts(ticks: &[TickRow]) -> PhaseCounts {
         let fine = t.position_error_m < FINE_PHASE_M;
         let dt = (t.t_s - t_prev).max(0.0);
         t_prev = t.t_s;
-        let (time, counts) = if fine {
-            (&mut c.fine_s, &mut c.fine)
+        let (time, counts, answers) = if fine {
+            (&mut c.fine_s, &mut c.fine, &mut c.fine_answers)
         } else {
-            (&mut c.coarse_s, &mut c.coarse)
+            (&mut c.coarse_s, &mut c.coarse, &mut c.coarse_answers)
         };
         *time += dt;
         for kind in RecognizerKind::ALL {
             let i = kind.index();
-            counts[i] += is_change(&mut last[i], answer(t, kind)) as u64;
+            let a = t.answer(kind);
+            counts[i] += is_change(&mut last[i], a) as u64;
+            if !a.is_empty() {
+                answers[i].0 += 1;
+                answers[i].1 += u64::from(a == truth);
+            }
         }
     }
     c
@@ -105,7 +120,7 @@ impl PhaseCollector {
     /// Takes one trial's ticks.
     pub fn visit(&mut self, trial: &TrialRow, ticks: &[TickRow]) {
         if let Some(&i) = self.index.get(&trial.trial_id) {
-            self.phases[i] = phase_counts(ticks);
+            self.phases[i] = phase_counts(ticks, &trial.target);
         }
     }
 

@@ -120,7 +120,9 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
             shown.push(g);
         }
     }
-    for goal in shown {
+    // Results written before goal inference ran have no goal settings to show.
+    let ran_goal = trials.iter().any(|t| t.has_goal);
+    for goal in shown.into_iter().filter(|_| ran_goal) {
         let source = if study.recognizer.goal.is_some() {
             "the study's table"
         } else if goal == crate::intent::GoalInferenceConfig::default() {
@@ -193,6 +195,7 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
     let comparisons = [
         (Mode::MaxProjection, Mode::Hmm),
         (Mode::Goal, Mode::Hmm),
+        (Mode::MaxProjection, Mode::Goal),
         (Mode::Unassisted, Mode::Hmm),
         (Mode::Unassisted, Mode::MaxProjection),
         (Mode::Unassisted, Mode::Goal),
@@ -244,7 +247,7 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
     );
     let _ = writeln!(
         w,
-        "| trials | metric | B | n | HMM | B | HMM − B [95% interval] | Wilcoxon p |"
+        "| trials | metric | B | n | HMM mean | B mean | HMM − B [95% interval] | Wilcoxon p |"
     );
     let _ = writeln!(w, "|---|---|---|---|---|---|---|---|");
     let all: Vec<usize> = (0..trials.len()).collect();
@@ -307,6 +310,24 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
             ));
             for &(name, f, digits) in &per_trial[1..] {
                 rows.push((name, pairs_of(&|i, k| value(i, k, f)), digits));
+                if name == "accuracy (answered ticks)" {
+                    rows.push((
+                        "accuracy, coarse",
+                        pairs_of(&|i, k| {
+                            trials[i].recognizer(k)?;
+                            ph(i).coarse_accuracy(k)
+                        }),
+                        3,
+                    ));
+                    rows.push((
+                        "accuracy, fine",
+                        pairs_of(&|i, k| {
+                            trials[i].recognizer(k)?;
+                            ph(i).fine_accuracy(k)
+                        }),
+                        3,
+                    ));
+                }
             }
             for (name, pairs, digits) in rows {
                 if pairs.is_empty() {
@@ -317,7 +338,7 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
                 let _ = writeln!(
                     w,
                     "| {group} | {name} | {} | {} | {} | {} | {} | {} |",
-                    recognizer_short(other),
+                    other.abbreviation(),
                     a.len(),
                     fmt_num(c.mean_a, digits),
                     fmt_num(c.mean_b, digits),
@@ -347,15 +368,6 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
         }
     }
     Ok(out)
-}
-
-/// A recogniser's short name in tables.
-fn recognizer_short(kind: RecognizerKind) -> &'static str {
-    match kind {
-        RecognizerKind::Hmm => "HMM",
-        RecognizerKind::MaxProjection => "MP",
-        RecognizerKind::Goal => "GI",
-    }
 }
 
 /// Changes per second over a phase lasting `s` seconds (None when the phase is empty).

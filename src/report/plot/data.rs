@@ -62,15 +62,6 @@ pub fn recognizer_order(results: &Results) -> Vec<RecognizerKind> {
         .collect()
 }
 
-/// A recogniser's answer on a tick row (empty: none).
-pub fn tick_answer(tick: &TickRow, kind: RecognizerKind) -> &str {
-    match kind {
-        RecognizerKind::Hmm => &tick.hmm_target,
-        RecognizerKind::MaxProjection => &tick.max_projection_target,
-        RecognizerKind::Goal => &tick.goal_target,
-    }
-}
-
 // ---------------------------------------------------------------------------------------------
 // Figure 1: recognised target over time.
 
@@ -159,7 +150,7 @@ pub fn timeline_of(
     let answers = |kind: RecognizerKind| -> Result<Vec<AnswerRun>, PlotError> {
         let mut list = Vec::with_capacity(ticks.len());
         for tick in ticks {
-            let label = tick_answer(tick, kind);
+            let label = tick.answer(kind);
             let a = if label.is_empty() {
                 None
             } else {
@@ -475,7 +466,7 @@ pub fn trial_accuracy_bins(
             // without an answer is left out).
             let mut n = vec![[0u64; 3]; bins];
             for tick in ticks {
-                let answer = tick_answer(tick, kind);
+                let answer = tick.answer(kind);
                 if answer.is_empty() {
                     continue;
                 }
@@ -571,7 +562,7 @@ impl AccuracyAccumulator {
         }
         if let Some(known) = self.known.get(&t.scene) {
             for tick in ticks {
-                for label in self.kinds.iter().map(|k| tick_answer(tick, *k)) {
+                for label in self.kinds.iter().map(|k| tick.answer(*k)) {
                     if !label.is_empty() && !known.contains(label) {
                         return Err(PlotError::UnknownAnswer {
                             ticks: results.ticks_path(),

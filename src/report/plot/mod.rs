@@ -1,7 +1,8 @@
 //! The study's figures, as SVG and PNG, from a results folder alone.
 //!
-//! 1. `recognition-trial-<id>`: the recognised target over time in one trial, HMM and maximum
-//!    projection side by side, the true target shaded (the excerpt's Figure 44).
+//! 1. `recognition-trial-<id>`: the recognised target over time in one trial, every recogniser
+//!    side by side, the true target shaded (the excerpt's Figure 44 has the HMM and maximum
+//!    projection).
 //! 2. `completion-time`: completion time per subject and mode, mean with its 95% interval and
 //!    every trial as a point (filled: success, hollow: timed out).
 //! 3. `fluctuations`: changes of the recognised target per trial, per mode, every recogniser,
@@ -46,13 +47,13 @@ pub use style::{
     HMM_COLOUR, MAX_PROJECTION_COLOUR,
 };
 
+pub use data::recognizer_order;
 pub use data::{
     accuracy_curve, completion_summary, default_timeline_trials, fluctuation_summary, thin_path,
     timelines, tool_paths, trial_accuracy_bins, AccuracyCurve, AnswerRun, CompletionGroup,
     CompletionPoint, FluctuationGroup, PathSelection, PathSet, RecognizerAccuracy,
     RecognizerFluctuations, Timeline, ToolPath, TrialAccuracyBins,
 };
-pub use data::{recognizer_order, tick_answer};
 
 /// What to draw.
 #[derive(Debug, Clone, PartialEq)]
