@@ -13,7 +13,7 @@
 //!
 //! The unsabotaged study passes the same baseline. Forgetting nothing is the one the guard
 //! cannot catch, and the test shows why: no simulated person changes their mind, so on these
-//! trials a memory of the whole trial is mostly better (skilled HMM accuracy 0.846 against 0.804),
+//! trials a memory of the whole trial is mostly better (skilled HMM accuracy 0.839 against 0.806),
 //! and a guard that lets improvements pass lets it pass.
 
 mod common;

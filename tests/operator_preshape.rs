@@ -2,8 +2,9 @@
 //! it preshapes (the tool comes in to each grasp from behind it along the grasp's approach
 //! direction), it keeps the tool point clear of the objects it does not reach for (no closer than
 //! 20 mm to the upright cylinder that bounds one; over a tall box in its way where an operator
-//! that ignores the objects goes through it), and when the tool stops following its hand it notices, backs off and changes the
-//! order of its corrections.
+//! that ignores the objects goes through it), a grasp between close neighbours is approached with
+//! the clearance they leave, and when the tool stops following its hand it notices, backs off and
+//! changes the order of its corrections.
 
 mod common;
 
@@ -139,6 +140,42 @@ fn the_tool_keeps_clear_of_the_other_objects() {
         assert!(detours > 0, "{detours}");
         assert!(careful_gap >= 0.04, "{careful_gap}");
         assert!(careless_gap < 0.02, "{careless_gap}");
+    }
+}
+
+#[test]
+fn a_grasp_between_close_neighbours_is_reached_under_assistance() {
+    // C1/side-60's standoff line lies within the subject's 50 mm clearance of P2 all along it,
+    // and C2/side-60's within P1's: the clearance gives way near such a grasp (SPEC section 9),
+    // so the reach aims at the standoff rather than over the neighbour, and assistance towards
+    // the grasp, which damps the rise a detour needs, does not hold it up.
+    // A reach from home may still go over a neighbour first; what ended is aiming over it on
+    // every plan (before, every one of them was a detour).
+    let p = subject("s1-skilled");
+    for label in ["C1/side-60", "C2/side-60"] {
+        let (mut detours, mut plans) = (0, 0);
+        for seed in 0..3 {
+            let mut t = Trial::new(&p, label, seed);
+            t.assisted = true;
+            let run = t.run();
+            let done = run.completion_s.unwrap_or(f64::INFINITY);
+            let s = run.stats;
+            println!(
+                "{label} seed {seed}: {done:.2} s, {} detours in {} plans",
+                s.detours, s.submovements
+            );
+            assert!(done < 15.0, "{label} seed {seed}: {done} s");
+            detours += s.detours;
+            plans += s.submovements;
+        }
+        // C2/side-60's grasp itself lies within P1's grown cylinder, so its reach still goes
+        // over P1; C1/side-60's standoff is now clear at a smaller clearance.
+        if label == "C1/side-60" {
+            assert!(
+                2 * detours < plans,
+                "{label}: {detours} detours in {plans} plans"
+            );
+        }
     }
 }
 

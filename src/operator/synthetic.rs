@@ -213,6 +213,9 @@ const APPROACH_ANGLE_RAD: f64 = 0.349_065_850_398_865_9;
 const DONE_PATIENCE_S: f64 = 1.5;
 /// The standoff is pulled in by steps of this much until it is clear of the other objects, m.
 const STANDOFF_STEP_M: f64 = 0.005;
+/// The least clearance the hand keeps from other objects near a grasp between close
+/// neighbours, mm **(assumed)**: about the gripper's half width.
+const MIN_CLEARANCE_MM: f64 = 20.0;
 /// Within this of the grasp the tool aims at it whatever the approach, m.
 const APPROACH_NEAR_M: f64 = 0.02;
 /// A stall closer than this to the grasp is met by backing off first, m.
@@ -647,7 +650,19 @@ impl SyntheticOperator {
         if self.on_approach {
             return (*target, Aim::Grasp);
         }
-        let clearance = pl.clearance_mm * 1e-3;
+        // Near the grasp the hand keeps only the clearance its neighbours leave: the largest,
+        // in steps of 5 mm down to `MIN_CLEARANCE_MM`, at which the whole standoff is clear of
+        // every other object (a grasp between close neighbours is approached closer to them
+        // than the way there).
+        let clearance = sur.map_or(pl.clearance_mm * 1e-3, |sur| {
+            let full = target.translation - z * standoff;
+            let floor = MIN_CLEARANCE_MM.min(pl.clearance_mm);
+            let steps = ((pl.clearance_mm - floor) / 5.0).ceil() as usize;
+            (0..=steps)
+                .map(|k| (pl.clearance_mm - 5.0 * k as f64).max(floor) * 1e-3)
+                .find(|c| sur.near(&full, *c).is_none())
+                .unwrap_or(floor * 1e-3)
+        });
         // The standoff is pulled in (to the grasp itself, at the most) until it keeps clear of
         // the other objects: nobody aims their hand into a neighbour.
         let standoff = sur.map_or(standoff, |sur| {
