@@ -290,6 +290,7 @@ impl Workload for OperatorTick {
             tool: self.tools[k],
             target: Some(self.goal),
             surroundings: None,
+            changes_of_mind: 0,
         };
         if self.operator.next_sample(black_box(&view)).is_none() {
             // Gave up at the timeout: start a new trial.
@@ -567,6 +568,7 @@ impl Trial30s {
             mode,
             repetition: 0,
             seed,
+            first_target: None,
         };
         let record = self
             .study

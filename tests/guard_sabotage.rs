@@ -11,10 +11,10 @@
 //! 7. the recogniser forgets nearly everything (forgetting factor 0.5, the smallest the settings
 //!    accept), or nothing (factor 1).
 //!
-//! The unsabotaged study passes the same baseline. Forgetting nothing is the one the guard
-//! cannot catch, and the test shows why: no simulated person changes their mind, so on these
-//! trials a memory of the whole trial is mostly better (skilled HMM accuracy 0.839 against 0.806),
-//! and a guard that lets improvements pass lets it pass.
+//! The unsabotaged study passes the same baseline. Forgetting nothing is caught only on the
+//! guard's trials in which the simulated person changes their mind: on direct reaches a memory
+//! of the whole trial is mostly better (skilled HMM accuracy 0.839 against 0.806), and a guard
+//! that lets improvements pass lets it pass there.
 
 mod common;
 
@@ -69,16 +69,17 @@ fn guard_with(name: &str, extra: &str, model: Option<&Path>) -> Guarded {
     }
 }
 
-/// The mean HMM accuracy of the skilled subjects' trials in a results folder.
+/// The mean HMM accuracy of the skilled subjects' direct trials (no change of mind) in a
+/// results folder.
 fn skilled_hmm_accuracy(results: &Path) -> f64 {
     let text = std::fs::read_to_string(results.join("trials.csv")).expect("trials.csv");
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
     let col = |name: &str| header.iter().position(|h| *h == name).expect("column");
-    let (skill, acc) = (col("skill"), col("hmm_accuracy"));
+    let (skill, acc, first) = (col("skill"), col("hmm_accuracy"), col("first_target"));
     let v: Vec<f64> = lines
         .map(|l| l.split(',').collect::<Vec<_>>())
-        .filter(|c| c[skill] == "skilled")
+        .filter(|c| c[skill] == "skilled" && c[first].is_empty())
         .filter_map(|c| c[acc].parse().ok())
         .collect();
     v.iter().sum::<f64>() / v.len() as f64
@@ -133,9 +134,9 @@ fn the_guard_passes_the_program_and_fails_each_sabotage() {
         "\n[recognizer.hmm]\nmin_informative_ticks = 1000000000\n",
         None,
         &[
-            "assisted_fraction [hmm]",
-            "completion_time_s [hmm]",
-            "median completion_time_s - unassisted [hmm]",
+            "assisted_fraction [hmm] [direct]",
+            "completion_time_s [hmm] [direct]",
+            "median completion_time_s - unassisted [hmm] [direct]",
         ],
     );
     assert_fails(
@@ -143,14 +144,14 @@ fn the_guard_passes_the_program_and_fails_each_sabotage() {
         "\n[teleop.gains]\ns_u = 1.0\ns_d = 1.0\n",
         None,
         &[
-            "completion_time_s [max-projection]",
-            "completion_time_s [hmm]",
-            "completion_time_s [goal]",
-            "completion_time_s [oracle]",
-            "median completion_time_s - unassisted [hmm]",
-            "median completion_time_s - unassisted [max-projection]",
-            "median completion_time_s - unassisted [goal]",
-            "median completion_time_s - unassisted [oracle]",
+            "completion_time_s [max-projection] [direct]",
+            "completion_time_s [hmm] [direct]",
+            "completion_time_s [goal] [direct]",
+            "completion_time_s [oracle] [direct]",
+            "median completion_time_s - unassisted [hmm] [direct]",
+            "median completion_time_s - unassisted [max-projection] [direct]",
+            "median completion_time_s - unassisted [goal] [direct]",
+            "median completion_time_s - unassisted [oracle] [direct]",
         ],
     );
     assert_fails(
@@ -158,16 +159,16 @@ fn the_guard_passes_the_program_and_fails_each_sabotage() {
         "\n[assist]\nhmm = \"max-projection\"\n",
         None,
         &[
-            "assist_follows_hmm [hmm]",
-            "completion_time_s [hmm]",
-            "median completion_time_s - unassisted [hmm]",
+            "assist_follows_hmm [hmm] [direct]",
+            "completion_time_s [hmm] [direct]",
+            "median completion_time_s - unassisted [hmm] [direct]",
         ],
     );
     assert_fails(
         "goal-follows-hmm",
         "\n[assist]\ngoal = \"hmm\"\n",
         None,
-        &["assist_follows_goal [goal]"],
+        &["assist_follows_goal [goal] [direct]"],
     );
     // Goal inference at the model's fitted rationality, but blind to rotation: grasps of one
     // object differ mostly in orientation.
@@ -180,11 +181,11 @@ fn the_guard_passes_the_program_and_fails_each_sabotage() {
         &format!("\n[recognizer.goal]\nbeta_per_m = {beta}\nrho_m_per_rad = 0.0\n"),
         None,
         &[
-            "goal_accuracy [skilled]",
-            "goal_accuracy [unskilled]",
-            "goal_final_right",
-            "assisted_fraction [goal]",
-            "completion_time_s [goal]",
+            "goal_accuracy [skilled] [direct]",
+            "goal_accuracy [unskilled] [direct]",
+            "goal_final_right [direct]",
+            "assisted_fraction [goal] [direct]",
+            "completion_time_s [goal] [direct]",
         ],
     );
     let model = permuted_model();
@@ -193,10 +194,10 @@ fn the_guard_passes_the_program_and_fails_each_sabotage() {
         "",
         Some(&model),
         &[
-            "hmm_accuracy [skilled]",
-            "hmm_accuracy [unskilled]",
-            "hmm_accuracy [hmm]",
-            "hmm_time_to_stable_s",
+            "hmm_accuracy [skilled] [direct]",
+            "hmm_accuracy [unskilled] [direct]",
+            "hmm_accuracy [hmm] [direct]",
+            "hmm_time_to_stable_s [direct]",
         ],
     );
     assert_fails(
@@ -204,32 +205,40 @@ fn the_guard_passes_the_program_and_fails_each_sabotage() {
         "\n[recognizer.hmm]\nmemory = { kind = \"forgetting\", factor = 0.5 }\n",
         None,
         &[
-            "hmm_accuracy [skilled]",
-            "hmm_object_accuracy [skilled]",
-            "median hmm_fluctuations / max_projection_fluctuations",
-            "assisted_fraction [hmm]",
+            "hmm_accuracy [skilled] [direct]",
+            "hmm_object_accuracy [skilled] [direct]",
+            "median hmm_fluctuations / max_projection_fluctuations [direct]",
+            "assisted_fraction [hmm] [direct]",
         ],
     );
-    // Forgetting nothing is not worse on these trials: no simulated person changes their mind,
-    // so a memory of the whole trial only helps, and the guard (one-sided, better passes)
-    // cannot catch it. The baseline and README say so; this shows it is still so.
+    // Forgetting nothing is not worse on direct reaches, where everything the HMM has seen
+    // points the same way (skilled HMM accuracy 0.839 against 0.806 there): it shows on the
+    // trials whose people change their mind, where the HMM follows the change later and names
+    // the old target longer.
     let g = guard_with(
         "forgets-nothing",
         "\n[recognizer.hmm]\nmemory = { kind = \"forgetting\", factor = 1.0 }\n",
         None,
     );
-    assert_eq!(
-        g.code, 0,
-        "forgetting nothing now fails {:?}: say so in the baseline\n{}",
-        g.failed, g.output
-    );
+    assert_eq!(g.code, 1, "forgets-nothing: the guard passed\n{}", g.output);
+    for check in [
+        "median hmm_switch_time_s [change-of-mind]",
+        "hmm_accuracy [skilled] [change-of-mind]",
+    ] {
+        assert!(
+            g.failed.iter().any(|f| f == check),
+            "forgets-nothing: `{check}` did not fail (failed: {:?})\n{}",
+            g.failed,
+            g.output
+        );
+    }
     let (kept, forgot) = (
         skilled_hmm_accuracy(&g.results),
         skilled_hmm_accuracy(&clean.results),
     );
     assert!(
         kept >= forgot,
-        "forgetting nothing lost skilled accuracy ({kept:.4} against {forgot:.4}): the guard should \
-         then catch it"
+        "forgetting nothing lost skilled accuracy on direct reaches ({kept:.4} against \
+         {forgot:.4}): the direct checks should then catch it"
     );
 }

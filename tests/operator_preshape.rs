@@ -207,6 +207,7 @@ fn frozen(offset_m: Option<f64>) -> intent_teleop::operator::OperatorStats {
             tool,
             target: Some(target.pose_arm),
             surroundings: Some(&sur),
+            changes_of_mind: 0,
         };
         op.next_sample(&view).unwrap();
     }

@@ -74,6 +74,11 @@ fn trial(
         goal_late_accuracy: 0.9,
         goal_late_object_accuracy: 0.95,
         assist_follows_goal: 0.0,
+        first_target: String::new(),
+        change_at_s: f64::NAN,
+        hmm_switch_time_s: f64::NAN,
+        max_projection_switch_time_s: f64::NAN,
+        goal_switch_time_s: f64::NAN,
     }
 }
 
@@ -150,9 +155,6 @@ fn write_folder(
     hmm_time: impl Fn(usize, usize) -> f64,
     mp_more_fluctuations: bool,
 ) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("report-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("folder");
     let mut rows = Vec::new();
     let mut id = 0;
     for s in 0..2 {
@@ -168,9 +170,17 @@ fn write_folder(
             id += 2;
         }
     }
+    write_rows(name, &rows)
+}
+
+/// Writes a results folder of these trial rows (each with its scripted ticks).
+fn write_rows(name: &str, rows: &[TrialRecord]) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("report-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("folder");
     let mut trials_csv = format!("{TRIAL_HEADER}\n").into_bytes();
     let mut ticks_csv = format!("{}\n", tick_header(7)).into_bytes();
-    for r in &rows {
+    for r in rows {
         r.write_csv(&mut trials_csv).expect("row");
         for k in ticks(r) {
             k.write_csv(&mut ticks_csv).expect("row");
@@ -863,4 +873,130 @@ fn the_report_command_draws_the_figures_and_embeds_each_one() {
     let (code, _, stderr) = common::run_cli(&["report", "scenes"]);
     assert_eq!(code, 1);
     assert!(stderr.contains("manifest.json"), "{stderr}");
+}
+
+/// The agreeing folder's twelve trials, then a copy of each in which the person changed their
+/// mind 3 s in (first to the next target), slower, less accurate, and switching after
+/// `1 + 0.1 k` s for the `k`-th copy.
+fn folder_with_changes(name: &str) -> (PathBuf, Vec<TrialRecord>) {
+    let mut rows = Vec::new();
+    let mut id = 0;
+    for s in 0..2 {
+        for t in 0..3 {
+            for mode in [Mode::MaxProjection, Mode::Hmm] {
+                let time = 10.0 + s as f64 + 2.0 * t as f64;
+                rows.push(trial(id, s, t, mode, time, 10, 60));
+                id += 1;
+            }
+        }
+    }
+    let direct = rows.len();
+    let changes: Vec<TrialRecord> = (0..direct)
+        .map(|k| {
+            let mut r = rows[k].clone();
+            r.trial_id = (direct + k) as u64;
+            let t = TARGETS
+                .iter()
+                .position(|x| *x == r.target)
+                .expect("a target");
+            r.first_target = TARGETS[(t + 1) % 3].into();
+            r.change_at_s = 3.0;
+            r.hmm_switch_time_s = 1.0 + 0.1 * k as f64;
+            r.hmm_accuracy = 0.5;
+            r.completion_time_s = if r.mode == "hmm" { 15.0 } else { 20.0 };
+            r
+        })
+        .collect();
+    rows.extend(changes.iter().cloned());
+    (write_rows(name, &rows), changes)
+}
+
+#[test]
+fn trials_with_a_change_of_mind_are_checked_apart_and_reported_in_their_own_section() {
+    let (dir, changes) = folder_with_changes("changes");
+    let results = Results::load(&dir).expect("results");
+    assert_eq!(results.trials.len(), 24);
+    assert_eq!(
+        results.trials.iter().filter(|t| t.changes_mind()).count(),
+        12
+    );
+    let text = r#"study = "changes"
+
+[[check]]
+metric = "hmm_switch_time_s"
+trials = "change-of-mind"
+statistic = "median"
+at_most = 1.5
+
+[[check]]
+metric = "hmm_accuracy"
+trials = "direct"
+at_least = 0.7
+
+[[check]]
+metric = "hmm_accuracy"
+at_least = 0.7
+
+[[check]]
+metric = "completion_time_s"
+mode = "max-projection"
+paired_with = "hmm"
+trials = "change-of-mind"
+at_least = 4.0
+"#;
+    let baseline = Baseline::parse(Path::new("b.toml"), text).expect("baseline");
+    let out = check(&results, &baseline).expect("checks");
+    // The median of 1.0, 1.1, ..., 2.1 is 1.55: over the ceiling, and the name says which trials.
+    assert_eq!(out[0].values, 12);
+    assert!(
+        (out[0].measured - 1.55).abs() < 1e-12,
+        "{}",
+        out[0].measured
+    );
+    assert!(!out[0].passed);
+    assert_eq!(
+        out[0].check.name,
+        "median hmm_switch_time_s [change-of-mind]"
+    );
+    // Direct trials alone hold 0.8; pooled with the changes' 0.5 it is 0.65.
+    assert!((out[1].measured - 0.8).abs() < 1e-12 && out[1].passed);
+    assert!((out[2].measured - 0.65).abs() < 1e-12 && !out[2].passed);
+    // A change trial pairs with the change trial of the same person (20 - 15 s), not with the
+    // direct one.
+    assert_eq!(out[3].values, 6);
+    assert!((out[3].measured - 5.0).abs() < 1e-12);
+    let e = Baseline::parse(
+        Path::new("b.toml"),
+        "study = \"x\"\n[[check]]\nmetric = \"hmm_accuracy\"\ntrials = \"sometimes\"\nat_least = 0.4\n",
+    )
+    .expect_err("an unknown kind of trial")
+    .to_string();
+    assert!(
+        e.contains("b.toml:2") && e.contains("trials `sometimes`"),
+        "{e}"
+    );
+
+    // The report compares the modes on the direct trials and gives the changes a section.
+    let d = dir.to_str().expect("utf-8");
+    let (code, stdout, stderr) = common::run_cli(&["report", d, "--no-figures"]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let report = std::fs::read_to_string(dir.join("report.md")).expect("report.md");
+    assert!(report.contains("| trials | 12 |"), "{report}");
+    let section = &report[report.find("## Changes of mind").expect("the section")..];
+    assert!(section.contains("In 12 trials"), "{section}");
+    // HMM mode's six switch times are 1.1, 1.3, ..., 2.1: median 1.6, quartiles 1.35 and 1.85.
+    let hmm_switch: Vec<f64> = changes
+        .iter()
+        .filter(|t| t.mode == "hmm")
+        .map(|t| t.hmm_switch_time_s)
+        .collect();
+    assert_eq!(hmm_switch.len(), 6);
+    let row = section
+        .lines()
+        .find(|l| l.starts_with("| hmm |"))
+        .expect("an HMM-mode row");
+    assert!(
+        row.contains("| 6 | 6/6 | 15.00 | 1.60 [1.35, 1.85] | 6/6 | 0.500 |"),
+        "{row}"
+    );
 }

@@ -47,6 +47,7 @@ fn plan_crosses_everything_with_stable_ids_and_seeds() {
             scene: "default",
             subject: subjects[t.subject],
             target: &t.target,
+            first_target: None,
             repetition: t.repetition,
         };
         assert_eq!(t.seed, person_seed(42, &person));
@@ -125,6 +126,7 @@ fn seeds_depend_on_the_study_seed_and_the_person_only() {
                 scene,
                 subject,
                 target,
+                first_target: None,
                 repetition,
             },
         )
@@ -245,4 +247,113 @@ fn one_grasp_per_object_takes_the_objects_grasps_in_turn() {
         e.contains("targets") && e.contains("one-grasp-per-object"),
         "{e}"
     );
+}
+
+/// A study with `[change_of_mind]` appended.
+fn with_change(section: &str) -> Result<Study, StudyError> {
+    Study::from_toml_str(&format!("{STUDY}\n[change_of_mind]\n{section}"))
+}
+
+#[test]
+fn a_change_of_mind_adds_trials_after_the_others_and_leaves_them_as_they_were() {
+    let plain = Study::from_toml_str(STUDY)
+        .unwrap()
+        .plan(&targets(), &scene_names(), &subject_ids())
+        .unwrap();
+    let study = with_change("after_s = 2.5\nmodes = [\"unassisted\", \"hmm\"]\n").unwrap();
+    let c = study.change_of_mind.as_ref().unwrap();
+    assert_eq!((c.after_s, c.first.as_str()), (2.5, "next-object"));
+    let plan = study
+        .plan(&targets(), &scene_names(), &subject_ids())
+        .unwrap();
+    // The direct trials first, exactly as without the section; then one per (subject, target,
+    // mode of the section, repetition).
+    assert_eq!(&plan[..plain.len()], &plain[..]);
+    let changes = &plan[plain.len()..];
+    assert_eq!(changes.len(), 2 * 3 * 2 * 2);
+    // The next object's first target: C1 -> P2, P2 -> B1, B1 -> C1 (after the last, the first).
+    let first = |target: &str| {
+        changes
+            .iter()
+            .find(|t| t.target == target)
+            .and_then(|t| t.first_target.clone())
+    };
+    assert_eq!(first("C1/top").as_deref(), Some("P2/front"));
+    assert_eq!(first("P2/front").as_deref(), Some("B1/side"));
+    assert_eq!(first("B1/side").as_deref(), Some("C1/top"));
+    let subjects = ["a", "b"];
+    for (i, t) in changes.iter().enumerate() {
+        assert_eq!(t.id, (plain.len() + i) as u64);
+        assert!(matches!(t.mode, Mode::Unassisted | Mode::Hmm));
+        // The person who changes their mind is another person: the first target is in the seed,
+        // which is still the same in every mode.
+        let person = Person {
+            scene: "default",
+            subject: subjects[t.subject],
+            target: &t.target,
+            first_target: t.first_target.as_deref(),
+            repetition: t.repetition,
+        };
+        assert_eq!(t.seed, person_seed(42, &person));
+        let direct = plain
+            .iter()
+            .find(|d| {
+                d.subject == t.subject && d.target == t.target && d.repetition == t.repetition
+            })
+            .unwrap();
+        assert_ne!(t.seed, direct.seed);
+        let other_mode = changes
+            .iter()
+            .find(|d| {
+                d.subject == t.subject
+                    && d.target == t.target
+                    && d.repetition == t.repetition
+                    && d.mode != t.mode
+            })
+            .unwrap();
+        assert_eq!(t.seed, other_mode.seed);
+    }
+}
+
+#[test]
+fn a_change_of_mind_that_cannot_be_is_refused_naming_its_field() {
+    let field_of = |section: &str| match with_change(section) {
+        Err(StudyError::Invalid { field, .. }) => field,
+        other => panic!("{section}: expected an invalid field, got {other:?}"),
+    };
+    // At or after the timeout (120 s by default), or not after the start.
+    assert_eq!(field_of("after_s = 120.0\n"), "change_of_mind.after_s");
+    assert_eq!(field_of("after_s = 0.0\n"), "change_of_mind.after_s");
+    assert_eq!(
+        field_of("after_s = 2.0\nfirst = \"random\"\n"),
+        "change_of_mind.first"
+    );
+    assert_eq!(
+        field_of("after_s = 2.0\nmodes = [\"goal\"]\n"),
+        "change_of_mind.modes"
+    );
+    assert_eq!(
+        field_of("after_s = 2.0\nmodes = []\n"),
+        "change_of_mind.modes"
+    );
+    assert!(matches!(
+        with_change("after = 2.0\n"),
+        Err(StudyError::Parse { .. })
+    ));
+    // Targets on one object leave nobody to change their mind for.
+    let one_object = Study::from_toml_str(&format!(
+        "{}\n[change_of_mind]\nafter_s = 2.0\n",
+        STUDY.replace(
+            r#"targets = ["C1/top", "P2/front", "B1/side"]"#,
+            r#"targets = ["C1/top", "C1/side0"]"#
+        )
+    ))
+    .unwrap();
+    match one_object.plan(&targets(), &scene_names(), &subject_ids()) {
+        Err(StudyError::Invalid { field, message, .. }) => {
+            assert_eq!(field, "change_of_mind.first");
+            assert!(message.contains("two objects"), "{message}");
+        }
+        other => panic!("expected an error, got {other:?}"),
+    }
 }

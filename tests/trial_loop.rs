@@ -122,6 +122,7 @@ fn run(mode: Mode) -> (Collect, usize, usize, usize) {
         mode,
         repetition: 0,
         seed: 1,
+        change_of_mind: None,
     };
     let mut out = Collect::default();
     let rec = run_trial(&setup, &labels, &mut stream, &mut recognizers, &mut out).unwrap();

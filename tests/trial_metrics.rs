@@ -118,6 +118,7 @@ fn run_script() -> Scripted {
         mode: Mode::Hmm,
         repetition: 0,
         seed: 1,
+        change_of_mind: None,
     };
     let task = TaskCriterion {
         position_tolerance_mm: 10.0,
@@ -195,6 +196,7 @@ fn gaps_in_the_answers_neither_count_nor_break_a_run() {
             mode: Mode::Hmm,
             repetition: 0,
             seed: 1,
+            change_of_mind: None,
         },
         "scripted",
         &s.tool,
@@ -250,6 +252,7 @@ fn a_wrong_last_answer_leaves_no_time_to_stable() {
         mode: Mode::Unassisted,
         repetition: 0,
         seed: 0,
+        change_of_mind: None,
     };
     let tool = Pose::identity();
     let mut m = TrialMetrics::new(TaskCriterion::default(), tool);
@@ -296,4 +299,100 @@ fn a_wrong_last_answer_leaves_no_time_to_stable() {
     assert!(close(r.max_projection_coverage, 0.0));
     assert!(r.max_projection_time_to_stable_s.is_nan());
     assert_eq!(r.max_projection_fluctuations, 0);
+}
+
+#[test]
+fn after_a_change_of_mind_answers_are_judged_against_the_new_target_and_the_switch_timed() {
+    // The person heads for T2 (object 1) until 0.05 s, then for T0 (object 0).
+    let targets = targets();
+    let labels = TrialLabels {
+        trial_id: 0,
+        subject: "s".into(),
+        skill: "skilled".into(),
+        target: targets[0].label.clone(),
+        mode: Mode::Unassisted,
+        repetition: 0,
+        seed: 0,
+        change_of_mind: Some(intent_teleop::study::trial::MindChange {
+            first_target: targets[2].label.clone(),
+            at_s: 0.05,
+        }),
+    };
+    let tool = Pose::identity();
+    let mut m = TrialMetrics::new(TaskCriterion::default(), tool).with_change_of_mind(0.05);
+    let increment = IncrementTrace {
+        clutch: true,
+        v_m: Twist::zeros(),
+        v_s: Twist::zeros(),
+        v_s_base: Twist::zeros(),
+        tool,
+    };
+    // HMM: on T2 through the change and two ticks after it, a gap, then T1 (the new target's
+    // object, another grasp) at 0.08 s, then T0. Maximum projection: T3 before, T0 from the
+    // change. Goal inference never leaves T2.
+    let hmm = [2, 2, 2, 2, 2, 2, 2, 9, 1, 0, 0, 0];
+    let mp = [3, 3, 3, 3, 3, 0, 0, 0, 0, 0, 0, 0];
+    let some = |t: usize| (t < 4).then_some(t);
+    for k in 0..12 {
+        let start_s = k as f64 * 0.01;
+        let answers = [answer(some(hmm[k])), answer(some(mp[k])), answer(Some(2))];
+        m.add(&Tick {
+            labels: &labels,
+            targets: &targets,
+            // What the person heads for on this tick.
+            truth: if start_s < 0.05 { 2 } else { 0 },
+            tick: k as u64,
+            start_s,
+            end_s: start_s + 0.01,
+            increment: &increment,
+            tool: &tool,
+            q_rad: &[],
+            position_error_m: 1.0,
+            orientation_error_rad: 1.0,
+            answers: &answers,
+            assist_target: None,
+            contact: false,
+        });
+    }
+    let r = m.record(&labels, "scripted", &tool, &tool, &[]);
+    assert_eq!(r.first_target, "O1/g0");
+    assert!(close(r.change_at_s, 0.05));
+    // The HMM's first answer on object 0 after the change is T1 at tick 8: 0.03 s.
+    assert!(close(r.hmm_switch_time_s, 0.03));
+    // Maximum projection is on T0 at the change itself.
+    assert!(close(r.max_projection_switch_time_s, 0.0));
+    // Goal inference never switched.
+    assert!(r.goal_switch_time_s.is_nan());
+    // HMM: 11 answered; right on ticks 0-4 (T2 while heading for T2) and 9-11 (T0): 8; on the
+    // object also tick 8: 9.
+    assert!(close(r.hmm_accuracy, 8.0 / 11.0));
+    assert!(close(r.hmm_object_accuracy, 9.0 / 11.0));
+    // T3 is on the first target's object but not the first target; T0 from the change is right.
+    assert!(close(r.max_projection_accuracy, 7.0 / 12.0));
+    assert!(close(r.max_projection_object_accuracy, 1.0));
+    // Goal inference's T2 was right before the change only; its last run is not on T0.
+    assert!(close(r.goal_accuracy, 5.0 / 12.0));
+    assert!(r.goal_time_to_stable_s.is_nan());
+    // The HMM's last run on the truth began at tick 9 (0.09 s).
+    assert!(close(r.hmm_time_to_stable_s, 0.09));
+}
+
+#[test]
+fn a_trial_without_a_change_of_mind_has_no_switch() {
+    let s = run_script();
+    let goal = targets()[0].pose_arm;
+    let labels = TrialLabels {
+        trial_id: 3,
+        subject: "s".into(),
+        skill: "skilled".into(),
+        target: "O0/g0".into(),
+        mode: Mode::Hmm,
+        repetition: 0,
+        seed: 1,
+        change_of_mind: None,
+    };
+    let r = s.metrics.record(&labels, "scripted", &s.tool, &goal, &[]);
+    assert_eq!(r.first_target, "");
+    assert!(r.change_at_s.is_nan());
+    assert!(r.hmm_switch_time_s.is_nan() && r.max_projection_switch_time_s.is_nan());
 }

@@ -74,6 +74,7 @@ fn the_rate_is_a_parameter() {
         tool: Pose::identity(),
         target: None,
         surroundings: None,
+        changes_of_mind: 0,
     };
     let first = s.next_sample(&view).unwrap();
     assert_eq!(first, s.samples[0]);

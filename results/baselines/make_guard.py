@@ -91,6 +91,33 @@ CHECKS = (
         dict(metric="assist_follows_goal", mode="goal", direction="floor", exact=True),
     ]
 )
+# Every check above is on the trials without a change of mind; the ones below on the trials in
+# which the simulated person changes their mind (the study's [change_of_mind]).
+for c in CHECKS:
+    c.setdefault("trials", "direct")
+CHANGE = "change-of-mind"
+CHANGE_MODES = ["unassisted", "hmm", "goal"]  # the guard study's [change_of_mind] modes
+CHECKS += (
+    [dict(metric="success_rate", mode=m, trials=CHANGE, direction="floor") for m in CHANGE_MODES]
+    + [
+        dict(metric="completion_time_s", mode=m, paired_with="unassisted", statistic="median",
+             trials=CHANGE, direction="ceiling", below_zero=True)
+        for m in CHANGE_MODES[1:]
+    ]
+    + [
+        # How soon after the change each recogniser first names the new target's object
+        # (median over the trials where it did), and how often its answers are right (each
+        # tick judged against what the person heads for on it).
+        dict(metric=f"{r}_switch_time_s", statistic="median", trials=CHANGE,
+             direction="ceiling")
+        for r in ["hmm", "goal", "max_projection"]
+    ]
+    + [
+        dict(metric=m, skill=k, trials=CHANGE, direction="floor")
+        for m in ["hmm_accuracy", "hmm_object_accuracy", "goal_accuracy"]
+        for k in ["skilled", "unskilled"]
+    ]
+)
 # One-sided confidence of the success floors.
 SUCCESS_CONFIDENCE = 0.99
 
@@ -131,9 +158,15 @@ def run(study_text, name):
         return list(csv.DictReader(f))
 
 
+def changes_mind(r):
+    return r.get("first_target", "") != ""
+
+
 def selected(rows, c):
+    kind = c.get("trials")
     return [r for r in rows if (c.get("mode") is None or r["mode"] == c["mode"])
-            and (c.get("skill") is None or r["skill"] == c["skill"])]
+            and (c.get("skill") is None or r["skill"] == c["skill"])
+            and (kind is None or changes_mind(r) == (kind == CHANGE))]
 
 
 def number(r, metric):
@@ -154,9 +187,10 @@ def values(rows, c):
     for r in sel:
         x = number(r, metric)
         if c.get("paired_with"):
-            key = (r["scene"], r["subject"], r["target"], r["repetition"])
-            other = [o for o in rows if o["mode"] == c["paired_with"]
-                     and (o["scene"], o["subject"], o["target"], o["repetition"]) == key]
+            def person(t):
+                return (t["scene"], t["subject"], t["target"], t.get("first_target", ""),
+                        t["repetition"])
+            other = [o for o in rows if o["mode"] == c["paired_with"] and person(o) == person(r)]
             if not other:
                 continue
             x = x - number(other[0], metric)
@@ -178,7 +212,7 @@ def value(rows, c):
 
 
 def mean_time(rows, mode):
-    v = [float(r["completion_time_s"]) for r in rows if r["mode"] == mode]
+    v = [float(r["completion_time_s"]) for r in rows if r["mode"] == mode and not changes_mind(r)]
     return sum(v) / len(v)
 
 
@@ -216,15 +250,15 @@ def main():
         "# the goal time ceiling); the emission rates permuted among each",
         "# shape's grasps (HMM accuracy per skill and in HMM mode, time to stable); a forgetting",
         "# factor of 0.5, the smallest the settings accept (accuracy, object accuracy, the change",
-        "# ratio, assisted_fraction [hmm]).",
-        "# What it cannot: a forgetting factor of 1 (nothing forgotten) passes every check at seed",
-        "# 7, most HMM ones better (skilled HMM accuracy 0.839 against 0.806, object accuracy 0.947",
-        "# against 0.909, median change ratio 0.097 against 0.098), the rest within their margins",
-        "# (HMM 3.8 s faster than unassisted against 3.9 s, unskilled object accuracy 0.747 against",
-        "# 0.748, time to stable 6.60 against 6.49 s): no simulated person changes",
-        "# their mind, so a memory of the whole trial mostly helps, and a one-sided guard lets an",
-        "# improvement pass; catching a recogniser that",
-        "# cannot follow a change of mind needs trials whose people change theirs. Whether",
+        "# ratio, assisted_fraction [hmm]); a forgetting factor of 1, nothing forgotten, which only",
+        "# the trials whose people change their mind catch (the HMM's median switch time 4.08 s",
+        "# against 2.04 s, skilled HMM accuracy there 0.517 against 0.646). On the direct trials",
+        "# forgetting nothing passes every check, most HMM ones better (skilled HMM accuracy 0.839",
+        "# against 0.806, object accuracy 0.947 against 0.909): everything the HMM has seen points",
+        "# the same way, and a one-sided guard lets an improvement pass.",
+        "# Checks marked trials = \"direct\" take the trials without a change of mind, trials =",
+        "# \"change-of-mind\" the others (the study's [change_of_mind], 3 s in).",
+        "# What it cannot: whether",
         "# maximum-projection assistance is slower than HMM assistance (SPEC section 13) is a",
         "# finding to measure, not a check: a sabotage caught only by it is not guarded (at seed",
         f"# {seed}: maximum-projection assistance {mean_time(measured, 'max-projection'):.2f} s against HMM "
@@ -236,6 +270,8 @@ def main():
     ]
     for c in CHECKS:
         metric, direction = c["metric"], c["direction"]
+        if not values(measured, c):
+            sys.exit(f"no trial of the guard study has a value for {c}")
         v = value(measured, c)
         n = len(values(measured, c))
         unit = "pairs" if c.get("paired_with") else "trials"
@@ -245,6 +281,7 @@ def main():
                 + (f" [{c['mode']}]" if c.get("mode") else "")
                 + (f" [{c['skill']}]" if c.get("skill") else ""))
         lines.append("")
+        what += f" [{c['trials']}]" if c.get("trials") else ""
         if metric == "success_rate":
             k = round(v * n)
             bound = success_floor(k, n)
@@ -280,7 +317,7 @@ def main():
                 continue
         lines.append("[[check]]")
         lines.append(f'metric = "{metric}"')
-        for key in ["mode", "skill", "paired_with", "ratio_to"]:
+        for key in ["mode", "skill", "paired_with", "ratio_to", "trials"]:
             if c.get(key):
                 lines.append(f'{key} = "{c[key]}"')
         if c.get("statistic"):

@@ -65,6 +65,17 @@ pub fn run(args: PlotArgs) -> anyhow::Result<ExitCode> {
         trial: args.trial,
         accuracy_bins: args.bins,
     };
+    // The figures compare the modes on trials without a change of mind (when there are any),
+    // unless the trial asked for is one with a change.
+    let asked_changes = args
+        .trial
+        .and_then(|id| results.trial(id))
+        .is_some_and(|t| t.changes_mind());
+    let results = if asked_changes {
+        results
+    } else {
+        results.split_changes_of_mind().0
+    };
     let figures = draw_all(&results, &options)
         .with_context(|| format!("drawing the figures of {}", args.results.display()))?;
     let mut stdout = std::io::stdout().lock();

@@ -52,10 +52,10 @@ pub fn report(args: ReportArgs) -> anyhow::Result<ExitCode> {
 
 /// Draws the figures into `RESULTS/figures/` (if `draw`) and writes `RESULTS/report.md`
 /// embedding them; returns what was drawn and the report's path.
-pub fn figures_and_report(
-    results: &Results,
-    draw: bool,
-) -> anyhow::Result<(Option<Figures>, PathBuf)> {
+pub fn figures_and_report(all: &Results, draw: bool) -> anyhow::Result<(Option<Figures>, PathBuf)> {
+    // Trials with a change of mind get a section of their own, out of the comparisons.
+    let (direct, changes) = all.split_changes_of_mind();
+    let results = &direct;
     let (figures, phases) = if draw {
         let mut phases = PhaseCollector::new(results);
         let figures = draw_all_visiting(results, &PlotOptions::default(), &mut |t, ticks| {
@@ -81,6 +81,7 @@ pub fn figures_and_report(
         None => ReportInputs::new(results, embedded)
             .with_context(|| format!("reading {}", results.ticks_path().display()))?,
     };
+    inputs.changes_of_mind = changes;
     inputs.skipped = figures
         .iter()
         .flat_map(|f| f.skipped())

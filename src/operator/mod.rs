@@ -70,6 +70,9 @@ pub struct OperatorView<'a> {
     /// The table and the objects as they stand now, if the source is shown them: a synthetic
     /// operator keeps the tool clear of them.
     pub surroundings: Option<&'a Surroundings>,
+    /// How many times the person has changed their mind so far (`target` is then the new
+    /// one): a synthetic operator plans afresh for the new target on the tick this grows.
+    pub changes_of_mind: u32,
 }
 
 /// A source of master motion: a recorded stream or a synthetic operator.

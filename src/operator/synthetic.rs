@@ -103,6 +103,8 @@ pub struct OperatorStats {
     pub stalls: usize,
     /// Times the subject backed off after two stalls and changed the order of its corrections.
     pub recoveries: usize,
+    /// Times the subject changed their mind and planned afresh for the new target.
+    pub changes_of_mind: usize,
 }
 
 /// A quintic (minimum-jerk when starting from rest) displacement of the six stylus
@@ -291,6 +293,7 @@ pub struct SyntheticOperator {
     stalled_in_a_row: u32,
     flipped_plans: u32,
     attended: Channel,
+    changes_of_mind: u32,
     stats: OperatorStats,
 }
 
@@ -468,6 +471,7 @@ impl SyntheticOperator {
             stalled_in_a_row: 0,
             flipped_plans: 0,
             attended: Channel::Position,
+            changes_of_mind: 0,
             stats: OperatorStats::default(),
         })
     }
@@ -990,11 +994,25 @@ impl SyntheticOperator {
         self.update_noise();
         let target = view.target;
         let sur = view.surroundings;
+        // A change of mind: what the operator knew of the old target's approach no longer
+        // holds, and the reach is planned afresh from here (the decision is the person's own;
+        // what they see of the tool is still one reaction time old).
+        let changed = view.changes_of_mind != self.changes_of_mind;
+        if changed {
+            self.changes_of_mind = view.changes_of_mind;
+            self.stats.changes_of_mind += 1;
+            self.on_approach = false;
+            self.strictness = 1.0;
+            self.stalled_in_a_row = 0;
+            self.flipped_plans = 0;
+        }
         match (self.state, target) {
             (State::Done, Some(goal)) => {
                 if let Some(seen) = self.seen() {
                     // Hysteresis: resume only when clearly out of tolerance.
-                    if t - self.done_since_s > DONE_PATIENCE_S {
+                    if changed {
+                        self.plan(t, &goal, sur, false);
+                    } else if t - self.done_since_s > DONE_PATIENCE_S {
                         // Holding, and yet the trial goes on: look again, and aim tighter.
                         self.strictness = (self.strictness * 0.6).max(0.3);
                         self.plan(t, &goal, sur, false);
@@ -1013,6 +1031,8 @@ impl SyntheticOperator {
                 if let Some(seen) = self.seen() {
                     if self.within(&seen, &goal, self.strictness) {
                         self.stop_here(t);
+                    } else if changed {
+                        self.plan(t, &goal, sur, false);
                     } else if t >= self.next_plan_s {
                         self.plan(t, &goal, sur, true);
                     } else if self.departs(t, &seen) {

@@ -10,6 +10,8 @@
 //! metric = "hmm_accuracy"        # a trials.csv column, `success_rate` or `successful_time_s`
 //! mode = "hmm"                   # optional: only this mode's trials (default: every trial)
 //! skill = "skilled"              # optional: only this skill's trials
+//! trials = "direct"              # optional: only trials without ("change-of-mind": with) a
+//!                                # change of mind
 //! at_least = 0.40                # or at_most, or near + tolerance, or below = "other metric"
 //!
 //! [[check]]                      # paired: per simulated person, this mode minus another
@@ -74,7 +76,7 @@ const fn metric(
 }
 
 /// Every metric a check can name.
-pub const METRICS: [Metric; 35] = [
+pub const METRICS: [Metric; 38] = [
     metric(
         "success_rate",
         "fraction of trials meeting the task criterion",
@@ -295,6 +297,27 @@ pub const METRICS: [Metric; 35] = [
         |t| t.assist_follows_goal,
     ),
     metric(
+        "hmm_switch_time_s",
+        "after a change of mind, time to the HMM's first answer on the new target's object \
+         (trials where it came), s",
+        AMOUNT,
+        |t| t.hmm_switch_time_s,
+    ),
+    metric(
+        "max_projection_switch_time_s",
+        "after a change of mind, time to maximum projection's first answer on the new target's \
+         object (trials where it came), s",
+        AMOUNT,
+        |t| t.max_projection_switch_time_s,
+    ),
+    metric(
+        "goal_switch_time_s",
+        "after a change of mind, time to goal inference's first answer on the new target's \
+         object (trials where it came), s",
+        AMOUNT,
+        |t| t.goal_switch_time_s,
+    ),
+    metric(
         "objects_knocked",
         "objects moved more than 5 mm per trial",
         AMOUNT,
@@ -345,6 +368,31 @@ struct RawCheck {
     paired_with: Option<String>,
     ratio_to: Option<String>,
     statistic: Option<String>,
+    trials: Option<String>,
+}
+
+/// Which trials a check takes by whether the simulated person changes their mind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrialKind {
+    /// Trials without a change of mind (`trials = "direct"`).
+    Direct,
+    /// Trials with one (`trials = "change-of-mind"`).
+    ChangeOfMind,
+}
+
+impl TrialKind {
+    /// Its name in baselines.
+    pub fn name(self) -> &'static str {
+        match self {
+            TrialKind::Direct => "direct",
+            TrialKind::ChangeOfMind => "change-of-mind",
+        }
+    }
+
+    /// Whether `t` is of this kind.
+    pub fn matches(self, t: &TrialRow) -> bool {
+        t.changes_mind() == (self == TrialKind::ChangeOfMind)
+    }
 }
 
 /// What a check requires of the measured value.
@@ -408,6 +456,8 @@ pub struct Check {
     pub mode: Option<Mode>,
     /// Only trials of this skill.
     pub skill: Option<String>,
+    /// Only trials with (or without) a change of mind (None: both).
+    pub trials: Option<TrialKind>,
     /// What is measured per trial or pair.
     pub comparison: Comparison,
     /// How those values are summarised.
@@ -516,6 +566,17 @@ impl Baseline {
                     ))
                 }
             };
+            let trials = match c.trials.as_deref() {
+                None => None,
+                Some("direct") => Some(TrialKind::Direct),
+                Some("change-of-mind") => Some(TrialKind::ChangeOfMind),
+                Some(other) => {
+                    return Err(err(
+                        line,
+                        format!("trials `{other}`: expected `direct` or `change-of-mind`"),
+                    ))
+                }
+            };
             let statistic = match c.statistic.as_deref() {
                 None | Some("mean") => Statistic::Mean,
                 Some("median") => Statistic::Median,
@@ -582,6 +643,9 @@ impl Baseline {
                 if let Some(s) = &c.skill {
                     n.push_str(&format!(" [{s}]"));
                 }
+                if let Some(k) = trials {
+                    n.push_str(&format!(" [{}]", k.name()));
+                }
                 n
             });
             checks.push(Check {
@@ -589,6 +653,7 @@ impl Baseline {
                 metric: c.metric,
                 mode,
                 skill: c.skill,
+                trials,
                 comparison,
                 statistic,
                 bound,
@@ -697,6 +762,9 @@ pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, Rep
                 | "hmm_time_to_stable_s"
                 | "max_projection_time_to_stable_s"
                 | "goal_time_to_stable_s"
+                | "hmm_switch_time_s"
+                | "max_projection_switch_time_s"
+                | "goal_switch_time_s"
         );
         if let (true, Comparison::Each, Bound::AtMost(v)) = (is_time, &c.comparison, &c.bound) {
             if *v >= timeout {
@@ -718,6 +786,7 @@ pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, Rep
             .iter()
             .filter(|t| c.mode.is_none_or(|m| t.mode == m))
             .filter(|t| c.skill.as_ref().is_none_or(|s| t.skill.name() == s))
+            .filter(|t| c.trials.is_none_or(|k| k.matches(t)))
             .collect();
         // Names were checked when the baseline was read.
         let values_of = |name: &str| -> Vec<f64> {
@@ -762,21 +831,18 @@ pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, Rep
 }
 
 /// Per selected trial (of mode A), its metric minus the metric of the trial of mode `b` for the
-/// same simulated person (scene, subject, target, repetition); pairs where either is NaN are
-/// left out.
+/// same simulated person (scene, subject, target, first target, repetition); pairs where either
+/// is NaN are left out.
 fn paired_differences(results: &Results, sel: &[&TrialRow], metric: &str, b: Mode) -> Vec<f64> {
     let Some(m) = find_metric(metric) else {
         return Vec::new();
     };
     sel.iter()
         .filter_map(|a| {
-            let other = results.trials.iter().find(|t| {
-                t.mode == b
-                    && t.scene == a.scene
-                    && t.subject == a.subject
-                    && t.target == a.target
-                    && t.repetition == a.repetition
-            })?;
+            let other = results
+                .trials
+                .iter()
+                .find(|t| t.mode == b && t.same_person(a))?;
             let d = (m.value)(a) - (m.value)(other);
             (!d.is_nan()).then_some(d)
         })

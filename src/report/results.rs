@@ -100,6 +100,18 @@ pub struct TrialRow {
     pub assist_follows_goal: f64,
     /// Whether the file has the goal-inference columns.
     pub has_goal: bool,
+    /// In a trial with a change of mind, the target the person headed for first (empty: none,
+    /// or results written before the column).
+    pub first_target: String,
+    /// When the person changed their mind, s (NaN: no change).
+    pub change_at_s: f64,
+    /// From the change of mind to the HMM's first answer on the new target's object, s (NaN:
+    /// no change, or it never named it).
+    pub hmm_switch_time_s: f64,
+    /// The same for maximum projection, s.
+    pub max_projection_switch_time_s: f64,
+    /// The same for goal inference, s.
+    pub goal_switch_time_s: f64,
 }
 
 /// One recogniser's columns of a trial row.
@@ -121,9 +133,26 @@ pub struct RecognizerStats {
     pub time_to_stable_s: f64,
     /// Of the assisted ticks, the fraction towards its confident answer.
     pub assist_follows: f64,
+    /// From a change of mind to its first answer on the new target's object, s (NaN: none).
+    pub switch_time_s: f64,
 }
 
 impl TrialRow {
+    /// Whether the simulated person changed their mind in this trial.
+    pub fn changes_mind(&self) -> bool {
+        !self.first_target.is_empty()
+    }
+
+    /// Whether `other` is a trial of the same simulated person (scene, subject, target, first
+    /// target, repetition): the trials a paired comparison between modes matches.
+    pub fn same_person(&self, other: &TrialRow) -> bool {
+        self.scene == other.scene
+            && self.subject == other.subject
+            && self.target == other.target
+            && self.first_target == other.first_target
+            && self.repetition == other.repetition
+    }
+
     /// One recogniser's columns; `None` for goal inference in results written before it ran.
     pub fn recognizer(&self, kind: RecognizerKind) -> Option<RecognizerStats> {
         Some(match kind {
@@ -136,6 +165,7 @@ impl TrialRow {
                 late_object_accuracy: self.hmm_late_object_accuracy,
                 time_to_stable_s: self.hmm_time_to_stable_s,
                 assist_follows: self.assist_follows_hmm,
+                switch_time_s: self.hmm_switch_time_s,
             },
             RecognizerKind::MaxProjection => RecognizerStats {
                 fluctuations: self.max_projection_fluctuations,
@@ -146,6 +176,7 @@ impl TrialRow {
                 late_object_accuracy: self.max_projection_late_object_accuracy,
                 time_to_stable_s: self.max_projection_time_to_stable_s,
                 assist_follows: self.assist_follows_max_projection,
+                switch_time_s: self.max_projection_switch_time_s,
             },
             RecognizerKind::Goal if self.has_goal => RecognizerStats {
                 fluctuations: self.goal_fluctuations,
@@ -156,6 +187,7 @@ impl TrialRow {
                 late_object_accuracy: self.goal_late_object_accuracy,
                 time_to_stable_s: self.goal_time_to_stable_s,
                 assist_follows: self.assist_follows_goal,
+                switch_time_s: self.goal_switch_time_s,
             },
             RecognizerKind::Goal => return None,
         })
@@ -210,6 +242,9 @@ pub struct Results {
     pub manifest: Manifest,
     /// `trials.csv`, in file order.
     pub trials: Vec<TrialRow>,
+    /// Trials of `trials.csv` set aside ([`Results::split_changes_of_mind`]): their ticks are
+    /// skipped.
+    set_aside: std::collections::HashSet<u64>,
 }
 
 /// Column positions found from a CSV header, for errors that name the column.
@@ -487,8 +522,15 @@ fn check_values(path: &Path, line: u64, t: &TrialRow) -> Result<(), ReportError>
             t.max_projection_time_to_stable_s,
         ),
         ("goal_time_to_stable_s", t.goal_time_to_stable_s),
+        ("change_at_s", t.change_at_s),
+        ("hmm_switch_time_s", t.hmm_switch_time_s),
+        (
+            "max_projection_switch_time_s",
+            t.max_projection_switch_time_s,
+        ),
+        ("goal_switch_time_s", t.goal_switch_time_s),
     ] {
-        // NaN: never stable on the true target.
+        // NaN: never stable on the true target (no change of mind, never switched).
         if !(v.is_nan() || (v.is_finite() && v >= 0.0)) {
             return Err(bad(column, format!("`{v}` is neither NaN nor a time")));
         }
@@ -583,6 +625,12 @@ impl Results {
                 goal_late_object_accuracy: cols.later_number(&rec, "goal_late_object_accuracy")?,
                 assist_follows_goal: cols.later_number(&rec, "assist_follows_goal")?,
                 has_goal: cols.has("goal_accuracy"),
+                first_target: cols.later_raw(&rec, "first_target")?.to_string(),
+                change_at_s: cols.later_number(&rec, "change_at_s")?,
+                hmm_switch_time_s: cols.later_number(&rec, "hmm_switch_time_s")?,
+                max_projection_switch_time_s: cols
+                    .later_number(&rec, "max_projection_switch_time_s")?,
+                goal_switch_time_s: cols.later_number(&rec, "goal_switch_time_s")?,
             };
             check_values(&trials_path, rec.position().map_or(0, |p| p.line()), &row)?;
             trials.push(row);
@@ -618,19 +666,22 @@ impl Results {
             dir: dir.to_path_buf(),
             manifest,
             trials,
+            set_aside: Default::default(),
         };
         for (i, t) in results.trials.iter().enumerate() {
             let targets = results.scene_targets(&t.scene)?;
-            if !targets.contains(&t.target) {
-                return Err(ReportError::Field {
-                    path: trials_path.clone(),
-                    line: i as u64 + 2,
-                    column: "target".into(),
-                    message: format!(
-                        "`{}` is not a target of scene `{}` in the manifest",
-                        t.target, t.scene
-                    ),
-                });
+            for (column, label) in [("target", &t.target), ("first_target", &t.first_target)] {
+                if !(targets.contains(label) || column == "first_target" && label.is_empty()) {
+                    return Err(ReportError::Field {
+                        path: trials_path.clone(),
+                        line: i as u64 + 2,
+                        column: column.into(),
+                        message: format!(
+                            "`{label}` is not a target of scene `{}` in the manifest",
+                            t.scene
+                        ),
+                    });
+                }
             }
         }
         // The tick file's header is checked now, so a missing column fails before any work.
@@ -673,6 +724,30 @@ impl Results {
             })
     }
 
+    /// The trials without a change of mind, as results of their own (their ticks streamed as
+    /// before, the others' skipped), and the trials with one: the report compares the modes on
+    /// the first and gives the second a section of their own. Results with only one kind come
+    /// back whole, with the trials that change their mind (all or none) beside them.
+    pub fn split_changes_of_mind(&self) -> (Results, Vec<TrialRow>) {
+        let (changes, direct): (Vec<TrialRow>, Vec<TrialRow>) = self
+            .trials
+            .iter()
+            .cloned()
+            .partition(TrialRow::changes_mind);
+        if direct.is_empty() || changes.is_empty() {
+            return (self.clone(), changes);
+        }
+        let mut set_aside = self.set_aside.clone();
+        set_aside.extend(changes.iter().map(|t| t.trial_id));
+        let results = Results {
+            dir: self.dir.clone(),
+            manifest: self.manifest.clone(),
+            trials: direct,
+            set_aside,
+        };
+        (results, changes)
+    }
+
     /// The trial with id `id`.
     pub fn trial(&self, id: u64) -> Option<&TrialRow> {
         self.trials.iter().find(|t| t.trial_id == id)
@@ -712,7 +787,9 @@ impl Results {
                 None
             };
             let line = rec.position().map_or(0, |p| p.line());
+            let aside = id.is_some_and(|id| self.set_aside.contains(&id));
             let index = match id {
+                Some(_) if aside => None,
                 Some(id) => Some(*by_id.get(&id).ok_or_else(|| ReportError::Field {
                     path: path.clone(),
                     line,
@@ -731,7 +808,12 @@ impl Results {
                     current = None;
                 }
             }
-            let Some(i) = index else { break };
+            let Some(i) = index else {
+                if aside {
+                    continue;
+                }
+                break;
+            };
             if current.is_none() {
                 if done[i] {
                     return Err(ReportError::Field {

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use super::files::{read_text, relative_to, FileError};
 use super::plan::{fnv1a64, Study, TrialSpec};
 use super::record::{TrialObserver, TrialRecord};
-use super::trial::{run_trial, TrialError, TrialLabels, TrialSetup};
+use super::trial::{run_trial, MindChange, TrialError, TrialLabels, TrialSetup};
 use crate::intent::{build_recognizers, FeatureExtractor, ModelBank};
 use crate::kinematics::Chain;
 use crate::operator::{InputSource, SubjectProfile, SyntheticOperator};
@@ -211,6 +211,14 @@ impl LoadedStudy {
             mode: spec.mode,
             repetition: spec.repetition,
             seed: spec.seed,
+            change_of_mind: spec.first_target.as_ref().map(|first| MindChange {
+                first_target: first.clone(),
+                at_s: self
+                    .study
+                    .change_of_mind
+                    .as_ref()
+                    .map_or(f64::INFINITY, |c| c.after_s),
+            }),
         }
     }
 

@@ -14,8 +14,9 @@ pub use files::{read_text, relative_to, FileError};
 pub use load::{load_model, load_subject, LoadedScene, LoadedStudy, SceneLoadError};
 pub use manifest::{Manifest, SubjectEntry, MANIFEST_FORMAT};
 pub use plan::{
-    fnv1a64, person_seed, splitmix64, AssistSettings, HoldTimer, Mode, OutputSettings, Person,
-    Shard, Study, StudyError, TargetSelection, TaskCriterion, TrialSpec,
+    fnv1a64, next_object_targets, person_seed, splitmix64, AssistSettings, ChangeOfMind, HoldTimer,
+    Mode, OutputSettings, Person, Shard, Study, StudyError, TargetSelection, TaskCriterion,
+    TrialSpec, NEXT_OBJECT,
 };
 pub use record::{
     tick_header, write_scores, CsvObserver, ObjectLayout, SceneLayout, TableLayout, TargetLayout,

@@ -195,6 +195,35 @@ struct RawStudy {
     output: OutputSettings,
     #[serde(default)]
     assist: AssistSettings,
+    #[serde(default)]
+    change_of_mind: Option<Spanned<ChangeOfMind>>,
+}
+
+/// The rule that picks what a simulated person who changes their mind heads for first: the
+/// first of the study's targets on the next object (in the scene's order, after the last object
+/// back to the first) that has one.
+pub const NEXT_OBJECT: &str = "next-object";
+
+/// Trials in which the simulated person changes their mind (`[change_of_mind]`): they set out
+/// for a first target and, `after_s` into the trial, turn to the trial's own target, which is
+/// what the trial must reach. With the section the plan holds, after every trial without a
+/// change, one such trial for every (scene, subject, target, mode, repetition), so adding the
+/// section changes none of the other trials.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChangeOfMind {
+    /// When the person changes their mind, s into the trial.
+    pub after_s: f64,
+    /// What they head for first: [`NEXT_OBJECT`] (the only rule, and the default).
+    #[serde(default = "next_object")]
+    pub first: String,
+    /// The modes these trials run in, each one of the study's (default: all of them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modes: Option<Vec<Mode>>,
+}
+
+fn next_object() -> String {
+    NEXT_OBJECT.to_string()
 }
 
 /// Which recogniser each assisted mode follows (`[assist]`): by default each mode its own
@@ -304,6 +333,9 @@ pub struct Study {
     /// default.
     #[serde(default, skip_serializing_if = "AssistSettings::is_default")]
     pub assist: AssistSettings,
+    /// Trials in which the person changes their mind (`[change_of_mind]`), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub change_of_mind: Option<ChangeOfMind>,
 }
 
 fn all_targets() -> TargetSelection {
@@ -467,6 +499,41 @@ impl Study {
         raw.teleop
             .validate()
             .map_err(|e| invalid(0..0, "teleop", e.to_string()))?;
+        if let Some(c) = &raw.change_of_mind {
+            let span = c.span();
+            let c = c.get_ref();
+            if !(c.after_s > 0.0 && c.after_s < t.timeout_s) {
+                return Err(invalid(
+                    span,
+                    "change_of_mind.after_s",
+                    format!(
+                        "must be above zero and below the timeout ({} s), got {}",
+                        t.timeout_s, c.after_s
+                    ),
+                ));
+            }
+            if let Some(m) = c.modes.iter().flatten().find(|m| !modes.contains(m)) {
+                return Err(invalid(
+                    span,
+                    "change_of_mind.modes",
+                    format!("`{m}` is not one of the study's modes"),
+                ));
+            }
+            if c.modes.as_ref().is_some_and(|m| m.is_empty()) {
+                return Err(invalid(
+                    span,
+                    "change_of_mind.modes",
+                    "the list is empty".into(),
+                ));
+            }
+            if c.first != NEXT_OBJECT {
+                return Err(invalid(
+                    span,
+                    "change_of_mind.first",
+                    format!("`{}`: the only rule is \"{NEXT_OBJECT}\"", c.first),
+                ));
+            }
+        }
         raw.recognizer
             .get_ref()
             .validate()
@@ -486,6 +553,7 @@ impl Study {
             recognizer: raw.recognizer.into_inner(),
             output: raw.output,
             assist: raw.assist,
+            change_of_mind: raw.change_of_mind.map(Spanned::into_inner),
         })
     }
 
@@ -502,6 +570,7 @@ impl Study {
         subject_ids: &[String],
     ) -> Result<Vec<TrialSpec>, StudyError> {
         let mut out = Vec::new();
+        let mut selections = Vec::with_capacity(targets.len());
         for (si, scene_targets) in targets.iter().enumerate() {
             let labels: Vec<String> = match &self.targets {
                 TargetSelection::All(rule) if rule == ONE_GRASP_PER_OBJECT => {
@@ -525,39 +594,130 @@ impl Study {
                     l.clone()
                 }
             };
-            for subject in 0..self.subjects.len() {
-                for target in &labels {
-                    for &mode in &self.modes {
-                        for repetition in 0..self.repetitions {
-                            let id = out.len() as u64;
-                            let person = Person {
-                                scene: scene_names
-                                    .get(si)
-                                    .or(self.scenes.get(si))
-                                    .map_or("", |s| s.as_str()),
-                                subject: subject_ids
-                                    .get(subject)
-                                    .or(self.subjects.get(subject))
-                                    .map_or("", |s| s.as_str()),
-                                target,
-                                repetition,
-                            };
-                            out.push(TrialSpec {
-                                id,
-                                scene: si,
-                                subject,
-                                target: target.clone(),
-                                mode,
-                                repetition,
-                                seed: person_seed(self.seed, &person),
-                            });
-                        }
-                    }
-                }
+            let trials = Trials {
+                scene: si,
+                labels: &labels,
+                firsts: None,
+                modes: &self.modes,
+            };
+            self.push_trials(&mut out, &trials, scene_names, subject_ids);
+            selections.push(labels);
+        }
+        if self.change_of_mind.is_some() {
+            for (si, labels) in selections.iter().enumerate() {
+                let modes = self
+                    .change_of_mind
+                    .as_ref()
+                    .and_then(|c| c.modes.clone())
+                    .unwrap_or_else(|| self.modes.clone());
+                let firsts =
+                    next_object_targets(labels).map_err(|message| StudyError::Invalid {
+                        line: 0,
+                        field: "change_of_mind.first".into(),
+                        message: format!(
+                            "scene `{}`: {message}",
+                            self.scenes.get(si).map_or("?", |s| s.as_str())
+                        ),
+                    })?;
+                let trials = Trials {
+                    scene: si,
+                    labels,
+                    firsts: Some(&firsts),
+                    modes: &modes,
+                };
+                self.push_trials(&mut out, &trials, scene_names, subject_ids);
             }
         }
         Ok(out)
     }
+
+    /// Appends the trials of `trials` in (subject, target, mode, repetition) order.
+    fn push_trials(
+        &self,
+        out: &mut Vec<TrialSpec>,
+        trials: &Trials,
+        scene_names: &[String],
+        subject_ids: &[String],
+    ) {
+        let si = trials.scene;
+        for subject in 0..self.subjects.len() {
+            for (i, target) in trials.labels.iter().enumerate() {
+                let first = trials.firsts.and_then(|f| f.get(i));
+                for &mode in trials.modes {
+                    for repetition in 0..self.repetitions {
+                        let id = out.len() as u64;
+                        let person = Person {
+                            scene: scene_names
+                                .get(si)
+                                .or(self.scenes.get(si))
+                                .map_or("", |s| s.as_str()),
+                            subject: subject_ids
+                                .get(subject)
+                                .or(self.subjects.get(subject))
+                                .map_or("", |s| s.as_str()),
+                            target,
+                            first_target: first.map(String::as_str),
+                            repetition,
+                        };
+                        out.push(TrialSpec {
+                            id,
+                            scene: si,
+                            subject,
+                            target: target.clone(),
+                            mode,
+                            repetition,
+                            seed: person_seed(self.seed, &person),
+                            first_target: first.cloned(),
+                        });
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// One scene's block of a plan: its targets, each one's first target if the person changes
+/// their mind, and the modes.
+struct Trials<'a> {
+    scene: usize,
+    labels: &'a [String],
+    firsts: Option<&'a [String]>,
+    modes: &'a [Mode],
+}
+
+/// [`NEXT_OBJECT`] over a selection of target labels (`object/grasp`, each object's grasps
+/// together): for each label, the first label of the next object of the selection, the last
+/// object's being the first's. An error if the selection has one object only.
+pub fn next_object_targets(labels: &[String]) -> Result<Vec<String>, String> {
+    let object_of = |l: &str| l.split('/').next().unwrap_or_default().to_string();
+    let objects = {
+        let mut v: Vec<String> = Vec::new();
+        for l in labels {
+            let o = object_of(l);
+            if !v.contains(&o) {
+                v.push(o);
+            }
+        }
+        v
+    };
+    if objects.len() < 2 {
+        return Err(format!(
+            "a change of mind needs targets on two objects or more, the study has {}",
+            objects.len()
+        ));
+    }
+    labels
+        .iter()
+        .map(|l| {
+            let j = objects.iter().position(|o| *o == object_of(l)).unwrap_or(0);
+            let next = &objects[(j + 1) % objects.len()];
+            labels
+                .iter()
+                .find(|m| object_of(m) == *next)
+                .cloned()
+                .ok_or_else(|| format!("no target on `{next}`"))
+        })
+        .collect()
 }
 
 /// One trial of a study.
@@ -577,6 +737,10 @@ pub struct TrialSpec {
     pub repetition: u32,
     /// The trial's seed: the simulated person's ([`person_seed`]), the same in every mode.
     pub seed: u64,
+    /// In a trial with a change of mind ([`ChangeOfMind`]), the target the person heads for
+    /// first.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first_target: Option<String>,
 }
 
 /// The simulated person a trial is for: everything random about a trial that is not the mode's
@@ -589,6 +753,8 @@ pub struct Person<'a> {
     pub subject: &'a str,
     /// The true target's label.
     pub target: &'a str,
+    /// The target they head for first, if they change their mind.
+    pub first_target: Option<&'a str>,
     /// The repetition, from 0.
     pub repetition: u32,
 }
@@ -602,13 +768,17 @@ pub fn splitmix64(z: u64) -> u64 {
 }
 
 /// A trial's seed: SplitMix64 of the study seed, then of the FNV-1a hash of the person's scene,
-/// subject and target (separated by NUL) and of the repetition. It does not depend on the mode
+/// subject and target (separated by NUL; then the first target and a NUL for a person who
+/// changes their mind) and of the repetition. It does not depend on the mode
 /// or on the trial's place in the plan, so the modes of a (scene, subject, target, repetition)
 /// meet the same simulated person, and a trial can be run alone, on any machine, in any order,
 /// and draw the same numbers. The operator splits it into one stream per purpose.
 pub fn person_seed(study_seed: u64, person: &Person) -> u64 {
     let mut key = Vec::with_capacity(person.scene.len() + person.subject.len() + 40);
-    for part in [person.scene, person.subject, person.target] {
+    for part in [person.scene, person.subject, person.target]
+        .into_iter()
+        .chain(person.first_target)
+    {
         key.extend_from_slice(part.as_bytes());
         key.push(0);
     }

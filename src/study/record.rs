@@ -156,6 +156,17 @@ pub struct TrialRecord {
     pub goal_late_object_accuracy: f64,
     /// Of the assisted ticks, the fraction whose target was goal inference's confident answer.
     pub assist_follows_goal: f64,
+    /// In a trial with a change of mind, the target the person headed for first (empty: none).
+    pub first_target: String,
+    /// When the person changed their mind, s (NaN: no change).
+    pub change_at_s: f64,
+    /// From the change of mind to the HMM's first answer on the new target's object, s (NaN: no
+    /// change, or it never named it).
+    pub hmm_switch_time_s: f64,
+    /// The same for maximum projection, s.
+    pub max_projection_switch_time_s: f64,
+    /// The same for goal inference, s.
+    pub goal_switch_time_s: f64,
 }
 
 /// The `ticks.csv` header.
@@ -169,7 +180,7 @@ pub fn tick_header(n_joints: usize) -> String {
 }
 
 /// The `trials.csv` header.
-pub const TRIAL_HEADER: &str = "trial_id,scene,subject,skill,target,mode,repetition,seed,success,completion_time_s,master_path_m,master_rotation_rad,slave_path_m,slave_rotation_rad,clutches,hmm_fluctuations,max_projection_fluctuations,hmm_accuracy,hmm_object_accuracy,max_projection_accuracy,max_projection_object_accuracy,hmm_time_to_stable_s,max_projection_time_to_stable_s,final_position_error_m,final_orientation_error_rad,contact_ticks,max_object_displacement_m,objects_knocked,target_object_displacement_m,hmm_coverage,max_projection_coverage,hmm_late_accuracy,hmm_late_object_accuracy,max_projection_late_accuracy,max_projection_late_object_accuracy,assisted_fraction,assist_follows_hmm,assist_follows_max_projection,goal_fluctuations,goal_accuracy,goal_object_accuracy,goal_time_to_stable_s,goal_coverage,goal_late_accuracy,goal_late_object_accuracy,assist_follows_goal";
+pub const TRIAL_HEADER: &str = "trial_id,scene,subject,skill,target,mode,repetition,seed,success,completion_time_s,master_path_m,master_rotation_rad,slave_path_m,slave_rotation_rad,clutches,hmm_fluctuations,max_projection_fluctuations,hmm_accuracy,hmm_object_accuracy,max_projection_accuracy,max_projection_object_accuracy,hmm_time_to_stable_s,max_projection_time_to_stable_s,final_position_error_m,final_orientation_error_rad,contact_ticks,max_object_displacement_m,objects_knocked,target_object_displacement_m,hmm_coverage,max_projection_coverage,hmm_late_accuracy,hmm_late_object_accuracy,max_projection_late_accuracy,max_projection_late_object_accuracy,assisted_fraction,assist_follows_hmm,assist_follows_max_projection,goal_fluctuations,goal_accuracy,goal_object_accuracy,goal_time_to_stable_s,goal_coverage,goal_late_accuracy,goal_late_object_accuracy,assist_follows_goal,first_target,change_at_s,hmm_switch_time_s,max_projection_switch_time_s,goal_switch_time_s";
 
 fn b(v: bool) -> u8 {
     v as u8
@@ -228,7 +239,7 @@ impl TrialRecord {
     pub fn write_csv(&self, out: &mut dyn Write) -> std::io::Result<()> {
         writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{:.3},{:.6},{:.6},{:.6},{:.6},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.3},{:.3},{:.6},{:.6},{},{:.6},{},{:.6},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.4},{:.4},{:.3},{:.4},{:.4},{:.4},{:.4}",
+            "{},{},{},{},{},{},{},{},{},{:.3},{:.6},{:.6},{:.6},{:.6},{},{},{},{:.4},{:.4},{:.4},{:.4},{:.3},{:.3},{:.6},{:.6},{},{:.6},{},{:.6},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.4},{:.4},{:.3},{:.4},{:.4},{:.4},{:.4},{},{:.3},{:.3},{:.3},{:.3}",
             self.trial_id,
             self.scene,
             self.subject,
@@ -274,7 +285,12 @@ impl TrialRecord {
             self.goal_coverage,
             self.goal_late_accuracy,
             self.goal_late_object_accuracy,
-            self.assist_follows_goal
+            self.assist_follows_goal,
+            self.first_target,
+            self.change_at_s,
+            self.hmm_switch_time_s,
+            self.max_projection_switch_time_s,
+            self.goal_switch_time_s
         )
     }
 }
@@ -287,7 +303,8 @@ pub struct Tick<'a> {
     pub labels: &'a TrialLabels,
     /// The scene's targets, in order (answers index into them).
     pub targets: &'a [Target],
-    /// The true target's index.
+    /// The index of the target the person heads for on this tick: the true target, or before a
+    /// change of mind the first one.
     pub truth: usize,
     /// Tick number from 0.
     pub tick: u64,

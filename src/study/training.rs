@@ -368,6 +368,7 @@ pub fn kinematic_reach(
             tool,
             target: Some(target.pose_arm),
             surroundings: Some(&surroundings),
+            changes_of_mind: 0,
         };
         let Some(sample) = op.next_sample(&view) else {
             break;

@@ -104,6 +104,18 @@ pub struct TrialLabels {
     pub repetition: u32,
     /// Seed.
     pub seed: u64,
+    /// The person's change of mind, if they have one.
+    pub change_of_mind: Option<MindChange>,
+}
+
+/// A simulated person's change of mind: they head for `first_target` until `at_s`, then for the
+/// trial's target.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MindChange {
+    /// The target they head for first.
+    pub first_target: String,
+    /// When they turn to the trial's target, s into the trial.
+    pub at_s: f64,
 }
 
 /// What one recogniser said on one tick, against the truth.
@@ -130,6 +142,7 @@ struct AnswerStats {
     fluctuations: u32,
     verdicts: Vec<Verdict>,
     stable_since: Option<f64>,
+    switched_at: Option<f64>,
 }
 
 /// Accuracy over the answered ticks, object accuracy over the answered ticks and coverage (the
@@ -158,7 +171,10 @@ fn rates(verdicts: &[Verdict]) -> AnswerRates {
 }
 
 impl AnswerStats {
-    fn add(&mut self, a: Option<usize>, truth: usize, targets: &[Target], t_s: f64) {
+    /// One tick's answer `a` against the person's intention `truth` on it; `changed`: the
+    /// person has changed their mind by this tick (`t_s`), so the first answer on the new
+    /// target's object is the switch.
+    fn add(&mut self, a: Option<usize>, truth: usize, targets: &[Target], t_s: f64, changed: bool) {
         let object = |i: usize| targets.get(i).map(|t| t.object);
         let verdict = match a {
             None => Verdict::None,
@@ -167,6 +183,9 @@ impl AnswerStats {
             Some(_) => Verdict::Wrong,
         };
         self.verdicts.push(verdict);
+        if changed && matches!(verdict, Verdict::Right | Verdict::Object) {
+            self.switched_at.get_or_insert(t_s);
+        }
         let Some(x) = a else {
             return;
         };
@@ -216,12 +235,14 @@ pub struct TrialMetrics {
     ticks: u64,
     end_s: f64,
     success: bool,
+    change_at_s: Option<f64>,
 }
 
 impl TrialMetrics {
     /// Metrics of a trial under `task` whose tool starts at `start_tool`.
     pub fn new(task: TaskCriterion, start_tool: Pose) -> Self {
         Self {
+            change_at_s: None,
             task,
             hold: HoldTimer::new(task.hold_s),
             answers: vec![AnswerStats::default(); RecognizerKind::ALL.len()],
@@ -241,7 +262,15 @@ impl TrialMetrics {
         }
     }
 
-    /// Takes one tick in.
+    /// Metrics of a trial in which the person changes their mind at `at_s`: each recogniser's
+    /// switch time is from then to its first answer on the new target's object.
+    pub fn with_change_of_mind(mut self, at_s: f64) -> Self {
+        self.change_at_s = Some(at_s);
+        self
+    }
+
+    /// Takes one tick in. `tick.truth` is what the person heads for on that tick: the
+    /// recognisers' answers are judged against it.
     pub fn add(&mut self, tick: &Tick) {
         let inc = tick.increment;
         if self.was_clutched && !inc.clutch {
@@ -260,12 +289,14 @@ impl TrialMetrics {
                 *n += u64::from(answer.confident_target() == Some(target));
             }
         }
+        let changed = self.change_at_s.is_some_and(|at| tick.start_s >= at);
         for (stats, answer) in self.answers.iter_mut().zip(tick.answers) {
             stats.add(
                 answer.target_position,
                 tick.truth,
                 tick.targets,
                 tick.start_s,
+                changed,
             );
         }
         self.ticks = tick.tick + 1;
@@ -296,6 +327,10 @@ impl TrialMetrics {
         let (hmm, mp) = (of(RecognizerKind::Hmm), of(RecognizerKind::MaxProjection));
         let gi = of(RecognizerKind::Goal);
         let stable = |s: &AnswerStats| s.stable_since.unwrap_or(f64::NAN);
+        let switch = |s: &AnswerStats| match (s.switched_at, self.change_at_s) {
+            (Some(t), Some(at)) => t - at,
+            _ => f64::NAN,
+        };
         let (hmm_all, mp_all, goal_all) = (hmm.whole(), mp.whole(), gi.whole());
         let (hmm_late, mp_late) = (hmm.second_half(), mp.second_half());
         let goal_late = gi.second_half();
@@ -361,6 +396,14 @@ impl TrialMetrics {
             goal_late_accuracy: goal_late.accuracy,
             goal_late_object_accuracy: goal_late.object_accuracy,
             assist_follows_goal: follows(RecognizerKind::Goal),
+            first_target: labels
+                .change_of_mind
+                .as_ref()
+                .map_or(String::new(), |c| c.first_target.clone()),
+            change_at_s: self.change_at_s.unwrap_or(f64::NAN),
+            hmm_switch_time_s: switch(hmm),
+            max_projection_switch_time_s: switch(mp),
+            goal_switch_time_s: switch(gi),
         }
     }
 }
@@ -449,11 +492,24 @@ pub fn run_trial(
             got: recognizers.len(),
         });
     }
-    let truth = setup
-        .targets
-        .iter()
-        .position(|t| t.label == labels.target)
-        .ok_or_else(|| TrialError::UnknownTarget(labels.target.clone()))?;
+    let index_of = |label: &str| {
+        setup
+            .targets
+            .iter()
+            .position(|t| t.label == label)
+            .ok_or_else(|| TrialError::UnknownTarget(label.to_string()))
+    };
+    let truth = index_of(&labels.target)?;
+    // Before a change of mind the person heads for the first target: what they see as the
+    // target, what the oracle assists towards and what the recognisers are judged against.
+    let first = match &labels.change_of_mind {
+        Some(c) => Some((index_of(&c.first_target)?, c.at_s)),
+        None => None,
+    };
+    let intent_at = |t_s: f64| match first {
+        Some((i, at_s)) if t_s < at_s => i,
+        _ => truth,
+    };
     let mut goal = setup.targets[truth].pose_arm;
     let mut moving = MovingTargets::new(setup.scene, setup.targets);
     let mut surroundings = Surroundings::of_scene(setup.scene, Some(setup.targets[truth].object));
@@ -472,15 +528,25 @@ pub fn run_trial(
     let mut q = setup.scene.arm.home_q.clone();
     let mut tool = setup.chain.fk(&q).map_err(TeleopError::from)?;
     let mut metrics = TrialMetrics::new(setup.task, tool);
+    if let Some((_, at_s)) = first {
+        metrics = metrics.with_change_of_mind(at_s);
+    }
     let max_ticks = (setup.task.timeout_s / dt).ceil() as u64;
 
     for tick in 0..max_ticks {
         let start_s = tick as f64 * dt;
+        let intent = intent_at(start_s);
+        surroundings.target_object = setup.targets.get(intent).map(|t| t.object);
         let view = OperatorView {
             t_s: start_s,
             tool,
-            target: Some(goal),
+            target: Some(if intent == truth {
+                goal
+            } else {
+                moving.targets[intent].pose_arm
+            }),
             surroundings: Some(&surroundings),
+            changes_of_mind: u32::from(first.is_some_and(|(_, at_s)| start_s >= at_s)),
         };
         let Some(sample) = operator.next_sample(&view) else {
             break;
@@ -492,7 +558,7 @@ pub fn run_trial(
         }
         let chosen = labels
             .mode
-            .choose(setup.assist.follows(labels.mode), truth, &answers);
+            .choose(setup.assist.follows(labels.mode), intent, &answers);
         let target = chosen
             .and_then(|i| setup.targets.get(i))
             .map(|t| &t.pose_arm);
@@ -512,7 +578,7 @@ pub fn run_trial(
         let t = Tick {
             labels,
             targets: &moving.targets,
-            truth,
+            truth: intent,
             tick,
             start_s,
             end_s: (tick + 1) as f64 * dt,

@@ -154,6 +154,7 @@ impl<'a> Trial<'a> {
                 tool,
                 target: Some(target),
                 surroundings,
+                changes_of_mind: 0,
             };
             let Some(sample) = op.next_sample(&view) else {
                 break;

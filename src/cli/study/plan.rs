@@ -1,4 +1,5 @@
-//! `intent-teleop plan`: a study's trials, their ids and seeds.
+//! `intent-teleop plan`: a study's trials, their ids and seeds (and, for a person who changes
+//! their mind, the target they head for first).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -24,18 +25,22 @@ pub fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
     let loaded = load_study(&args.study)?;
     let shard = parse_shard(args.shard.as_deref())?;
     let mut out = std::io::stdout().lock();
-    writeln!(out, "trial_id,scene,subject,target,mode,repetition,seed")?;
+    writeln!(
+        out,
+        "trial_id,scene,subject,target,mode,repetition,seed,first_target"
+    )?;
     for t in loaded.plan().iter().filter(|t| shard.contains(t.id)) {
         writeln!(
             out,
-            "{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{}",
             t.id,
             loaded.scenes[t.scene].scene.name,
             loaded.subjects[t.subject].id,
             t.target,
             t.mode,
             t.repetition,
-            t.seed
+            t.seed,
+            t.first_target.as_deref().unwrap_or("")
         )?;
     }
     Ok(ExitCode::SUCCESS)

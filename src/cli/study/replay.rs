@@ -56,6 +56,7 @@ pub fn replay(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         mode,
         repetition: 0,
         seed: 0,
+        first_target: None,
     };
     let labels = TrialLabels {
         trial_id: 0,
@@ -65,6 +66,7 @@ pub fn replay(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         mode,
         repetition: 0,
         seed: 0,
+        change_of_mind: None,
     };
     let mut obs = CsvObserver {
         ticks: Vec::new(),

@@ -6,14 +6,17 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Args;
-use intent_teleop::study::{LoadedStudy, TrialSpec};
+use intent_teleop::study::{ChangeOfMind, LoadedStudy, TrialSpec, NEXT_OBJECT};
 
 use super::super::scene::load as load_scene;
 use super::*;
 
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Example:\n  intent-teleop trial --scene scenes/default.toml --subject subjects/s1-skilled.toml \\\n    --model results/models/default.json --target C2/top --mode hmm"
+    after_help = "Example:\n  intent-teleop trial --scene scenes/default.toml --subject subjects/s1-skilled.toml \\\n    --model results/models/default.json --target C2/top --mode hmm\n\n\
+A person who changes their mind (a study's [change_of_mind] trial; `intent-teleop plan` lists\n\
+its first target and seed):\n  intent-teleop trial --subject subjects/s1-skilled.toml --target C1/top \\\n    \
+--first-target B1/side --change-at-s 3 --mode hmm --seed 42"
 )]
 pub struct TrialArgs {
     /// The scene file.
@@ -34,6 +37,12 @@ pub struct TrialArgs {
     /// The trial's seed.
     #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     seed: u64,
+    /// The person heads for this target first and changes their mind (`B1/side`).
+    #[arg(long)]
+    first_target: Option<String>,
+    /// When they change their mind, s into the trial (with `--first-target`).
+    #[arg(long, default_value_t = 3.0, requires = "first_target")]
+    change_at_s: f64,
     /// Where to write ticks.csv and trials.csv.
     #[arg(long, default_value = "results/trial")]
     out: PathBuf,
@@ -45,6 +54,9 @@ pub fn trial(args: TrialArgs) -> anyhow::Result<ExitCode> {
     let subject = load_subject(&args.subject)?;
     let model = load_model(&args.model, &scene)?;
     check_target(&scene, &args.scene, &args.target)?;
+    if let Some(first) = &args.first_target {
+        check_target(&scene, &args.scene, first)?;
+    }
     let study = single_study(
         &args.scene,
         &args.subject,
@@ -53,7 +65,7 @@ pub fn trial(args: TrialArgs) -> anyhow::Result<ExitCode> {
         mode,
         args.seed,
     )?;
-    let loaded = LoadedStudy::new(
+    let mut loaded = LoadedStudy::new(
         study,
         &args.scene,
         vec![scene],
@@ -61,6 +73,22 @@ pub fn trial(args: TrialArgs) -> anyhow::Result<ExitCode> {
         vec![model],
         0,
     )?;
+    // The change of mind is this trial's alone: set after the study is loaded, since the
+    // study's own plan (one target) has no next object to change from.
+    if args.first_target.is_some() {
+        let timeout = loaded.study.task.timeout_s;
+        if !(args.change_at_s > 0.0 && args.change_at_s < timeout) {
+            anyhow::bail!(
+                "--change-at-s must be above zero and below the {timeout} s timeout, got {}",
+                args.change_at_s
+            );
+        }
+        loaded.study.change_of_mind = Some(ChangeOfMind {
+            after_s: args.change_at_s,
+            first: NEXT_OBJECT.into(),
+            modes: None,
+        });
+    }
     let spec = TrialSpec {
         id: 0,
         scene: 0,
@@ -69,6 +97,7 @@ pub fn trial(args: TrialArgs) -> anyhow::Result<ExitCode> {
         mode,
         repetition: 0,
         seed: args.seed,
+        first_target: args.first_target.clone(),
     };
     fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let bytes = run_one(&loaded, &spec)?;

@@ -50,6 +50,9 @@ pub struct ReportInputs<'a> {
     pub figures: Vec<Figure>,
     /// Figures that could not be drawn, with the reason.
     pub skipped: Vec<(String, String)>,
+    /// Trials in which the simulated person changes their mind, kept out of `results` when it
+    /// has others ([`Results::split_changes_of_mind`]): they have a section of their own.
+    pub changes_of_mind: Vec<TrialRow>,
 }
 
 impl<'a> ReportInputs<'a> {
@@ -77,6 +80,7 @@ impl<'a> ReportInputs<'a> {
             phases,
             figures,
             skipped: Vec::new(),
+            changes_of_mind: Vec::new(),
         }
     }
 }

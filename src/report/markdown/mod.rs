@@ -4,12 +4,14 @@
 //!
 //! The files: `inputs.rs` (what the report is drawn from), `phases.rs` (each trial's coarse
 //! approach and fine positioning), `paired.rs` (paired comparisons and the pairing of trials),
-//! `findings.rs` (the results held against the excerpt's findings), `format.rs` (how numbers are
+//! `findings.rs` (the results held against the excerpt's findings), `mind.rs`
+//! (trials in which the simulated person changes their mind), `format.rs` (how numbers are
 //! written) and `text.rs` (the markdown itself).
 
 mod findings;
 mod format;
 mod inputs;
+mod mind;
 mod paired;
 mod phases;
 mod text;

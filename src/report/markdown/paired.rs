@@ -33,15 +33,16 @@ impl Paired {
     }
 }
 
-/// Trials of two modes matched on (scene, subject, target, repetition), in the order of the
-/// first mode's trials.
+/// Trials of two modes matched on the simulated person (scene, subject, target, first target,
+/// repetition: [`TrialRow::same_person`]), in the order of the first mode's trials.
 pub fn pairs<'r>(trials: &'r [TrialRow], a: Mode, b: Mode) -> Vec<(&'r TrialRow, &'r TrialRow)> {
-    type Key<'k> = (&'k str, &'k str, &'k str, u32);
+    type Key<'k> = (&'k str, &'k str, &'k str, &'k str, u32);
     let key = |t: &'r TrialRow| -> Key<'r> {
         (
             t.scene.as_str(),
             t.subject.as_str(),
             t.target.as_str(),
+            t.first_target.as_str(),
             t.repetition,
         )
     };

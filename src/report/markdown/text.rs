@@ -351,6 +351,7 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
     let _ = writeln!(w);
 
     findings(w, inputs, &targets);
+    super::mind::change_of_mind_section(w, &inputs.changes_of_mind);
 
     if !inputs.figures.is_empty() || !inputs.skipped.is_empty() {
         let _ = writeln!(w, "## Figures\n");

@@ -270,6 +270,11 @@ mod tests {
             goal_late_object_accuracy: 0.7,
             assist_follows_goal: 0.0,
             has_goal: true,
+            first_target: String::new(),
+            change_at_s: f64::NAN,
+            hmm_switch_time_s: f64::NAN,
+            max_projection_switch_time_s: f64::NAN,
+            goal_switch_time_s: f64::NAN,
         }
     }
 
