@@ -10,3 +10,4 @@ pub mod scene;
 pub mod sim;
 pub mod study;
 pub mod teleop;
+pub mod viz;

@@ -40,12 +40,12 @@ fn spec(j: usize) -> Spec {
     } else {
         ("s2", "unskilled")
     };
-    let mode = if (j / 2) % 2 == 0 {
+    let mode = if (j / 2).is_multiple_of(2) {
         "max-projection"
     } else {
         "hmm"
     };
-    let (target, other_grasp, other_object) = if j % 2 == 0 {
+    let (target, other_grasp, other_object) = if j.is_multiple_of(2) {
         ("C1/top", "C1/side", "P1/top")
     } else {
         ("P1/top", "P1/front", "C1/top")
@@ -67,7 +67,7 @@ fn spec(j: usize) -> Spec {
 /// wrong grasp of the right object before) and from tick 8 in odd ones (no answer before);
 /// maximum projection answers the other object except on the last tick, which it gets right.
 fn answers(s: &Spec, i: usize) -> (&'static str, &'static str) {
-    let hmm = if s.id % 2 == 0 {
+    let hmm = if s.id.is_multiple_of(2) {
         if i >= 4 {
             s.target
         } else {

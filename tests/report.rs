@@ -721,7 +721,7 @@ at_most = 1000.0
     r.sort_by(f64::total_cmp);
     assert_eq!(out[2].values, r.len());
     let mid = r.len() / 2;
-    let want = if r.len() % 2 == 0 {
+    let want = if r.len().is_multiple_of(2) {
         (r[mid - 1] + r[mid]) / 2.0
     } else {
         r[mid]

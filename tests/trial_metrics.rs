@@ -158,6 +158,8 @@ fn run_script() -> Scripted {
             answers: &answers,
             assist_target: None,
             contact: matches!(k, 3..=5 | 17),
+            stylus: &tool,
+            objects_world: &[],
         };
         metrics.add(&tick);
         if metrics.success() && succeeded_at.is_none() {
@@ -284,6 +286,8 @@ fn a_wrong_last_answer_leaves_no_time_to_stable() {
             answers: &answers,
             assist_target: None,
             contact: false,
+            stylus: &tool,
+            objects_world: &[],
         });
     }
     let r = m.record(&labels, "scripted", &tool, &tool, &[]);
@@ -352,6 +356,8 @@ fn after_a_change_of_mind_answers_are_judged_against_the_new_target_and_the_swit
             answers: &answers,
             assist_target: None,
             contact: false,
+            stylus: &tool,
+            objects_world: &[],
         });
     }
     let r = m.record(&labels, "scripted", &tool, &tool, &[]);

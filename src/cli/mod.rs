@@ -2,6 +2,7 @@
 
 mod bench;
 mod demo;
+mod export;
 mod hmm;
 mod kin;
 mod output;
@@ -78,6 +79,8 @@ enum Command {
     Report(report::ReportArgs),
     /// Hold a results folder to a baseline's floors and ceilings; exit 1 on any miss.
     Check(report::CheckArgs),
+    /// Export one trial of a results folder to watch in 3D (MCAP for the Foxglove app).
+    Export(export::ExportArgs),
 }
 
 /// Runs the parsed command.
@@ -99,5 +102,6 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Bench(args) => bench::run(args),
         Command::Report(args) => report::report(args),
         Command::Check(args) => report::check(args),
+        Command::Export(args) => export::export(args),
     }
 }

@@ -328,6 +328,10 @@ pub struct Tick<'a> {
     pub assist_target: Option<usize>,
     /// The arm or gripper touched an object or the table at the tick's last physics step.
     pub contact: bool,
+    /// The stylus pose the tick began with, in the device's frame.
+    pub stylus: &'a Pose,
+    /// Every object's world pose at the end of the tick (empty where not known).
+    pub objects_world: &'a [Pose],
 }
 
 impl Tick<'_> {

@@ -590,6 +590,8 @@ pub fn run_trial(
             answers: &answers,
             assist_target,
             contact,
+            stylus: &sample.pose,
+            objects_world: &objects_now,
         };
         metrics.add(&t);
         observer.observe_tick(&t)?;

@@ -18,7 +18,7 @@ impl Cdr {
         Self::default()
     }
     fn align(&mut self, n: usize) {
-        while self.body.len() % n != 0 {
+        while !self.body.len().is_multiple_of(n) {
             self.body.push(0);
         }
     }

@@ -46,7 +46,7 @@ impl BandedTruncatedExponential {
         n_states: usize,
         upper: f64,
     ) -> Result<Self, HmmError> {
-        if n_states == 0 || rates.is_empty() || rates.len() % n_states != 0 {
+        if n_states == 0 || rates.is_empty() || !rates.len().is_multiple_of(n_states) {
             return Err(HmmError::InvalidParameter {
                 at: Location::field("rates"),
                 value: rates.len() as f64,

@@ -1,0 +1,226 @@
+//! `intent-teleop export RESULTS --trial ID --to mcap OUT.mcap`: one trial of a study's results
+//! as an MCAP file for Foxglove, re-run from the study and its seed and checked against the
+//! results' `ticks.csv`.
+
+use std::collections::BTreeMap;
+use std::io::Cursor;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{bail, Context};
+use clap::{Args, ValueEnum};
+use intent_teleop::report::Results;
+use intent_teleop::study::LoadedStudy;
+use intent_teleop::viz::{write_mcap, ArmGeometry, FrameRecorder, TrialScene};
+
+use super::output::write_atomic;
+
+/// The file formats a trial exports to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ExportFormat {
+    /// MCAP with the Foxglove SDK's schemas (open it in the Foxglove app).
+    Mcap,
+}
+
+/// `intent-teleop export`.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "Example:\n  intent-teleop run studies/guard.toml --out /tmp/guard\n  \
+intent-teleop export /tmp/guard --trial 17 --to mcap /tmp/trial-17.mcap\n\n\
+The trial is run again from the study file the manifest names (its fingerprint must match) and \
+the trial's seed; the re-run must give the tool positions of ticks.csv bit for bit, or nothing \
+is written. Open the file in the Foxglove app: the 3D panel shows the arm, the table, the \
+objects (a knocked one moves), every target preshape (the true one larger), a marker at each \
+recogniser's answer and the tool's path; the Plot panel draws /recognizers/*.posterior[i] and \
+/trial.position_error_m over the trial's clock."
+)]
+pub struct ExportArgs {
+    /// The results folder of a study (`manifest.json`, `trials.csv`, `ticks.csv`).
+    results: PathBuf,
+    /// The trial's id (`trials.csv`'s `trial_id`).
+    #[arg(long)]
+    trial: u64,
+    /// The format.
+    #[arg(long, value_enum, default_value = "mcap")]
+    to: ExportFormat,
+    /// The study file, if not where the manifest says it was run from.
+    #[arg(long)]
+    study: Option<PathBuf>,
+    /// The file to write (`trial-17.mcap`).
+    out: PathBuf,
+}
+
+pub fn export(args: ExportArgs) -> anyhow::Result<ExitCode> {
+    let results = Results::load(&args.results)
+        .with_context(|| format!("reading the results in {}", args.results.display()))?;
+    let trials_csv = args.results.join("trials.csv");
+    let Some(row) = results.trial(args.trial) else {
+        let ids = results.trials.iter().map(|t| t.trial_id);
+        let (lo, hi) = (ids.clone().min().unwrap_or(0), ids.max().unwrap_or(0));
+        bail!(
+            "{} has no trial {} (its trial ids run from {lo} to {hi})",
+            trials_csv.display(),
+            args.trial
+        );
+    };
+    let manifest_path = args.results.join("manifest.json");
+    let study_path = args
+        .study
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(&results.manifest.study_file));
+    let study = LoadedStudy::load(&study_path).with_context(|| {
+        format!(
+            "reading the study {} that {} names (give it with --study if it moved)",
+            study_path.display(),
+            manifest_path.display()
+        )
+    })?;
+    let hash = format!("{:016x}", study.hash);
+    if hash != results.manifest.study_hash {
+        bail!(
+            "{} or a file it names has changed since {} was made (fingerprint {hash}, the \
+             manifest says {}): the trial cannot be run again as it was",
+            study_path.display(),
+            args.results.display(),
+            results.manifest.study_hash
+        );
+    }
+    let Some(spec) = study.plan().into_iter().find(|s| s.id == args.trial) else {
+        bail!(
+            "the plan of {} has no trial {}",
+            study_path.display(),
+            args.trial
+        );
+    };
+    let subject = study
+        .subjects
+        .get(spec.subject)
+        .map_or("", |s| s.id.as_str());
+    if spec.target != row.target
+        || spec.mode != row.mode
+        || subject != row.subject
+        || spec.first_target.as_deref().unwrap_or("") != row.first_target
+    {
+        bail!(
+            "trial {} of {} is {subject} / {} / {}, but {} says {} / {} / {}",
+            args.trial,
+            study_path.display(),
+            spec.target,
+            spec.mode,
+            trials_csv.display(),
+            row.subject,
+            row.target,
+            row.mode
+        );
+    }
+    let mut recorder = FrameRecorder::default();
+    study
+        .run_trial(&spec, &mut recorder)
+        .with_context(|| format!("running trial {} again", args.trial))?;
+    check_rerun(&results, args.trial, &recorder)?;
+
+    let loaded = study
+        .scenes
+        .get(spec.scene)
+        .context("the trial's scene is not loaded")?;
+    let arm = ArmGeometry::from_urdf_str(&loaded.urdf_text, &loaded.chain)?;
+    let truth = loaded
+        .targets
+        .iter()
+        .position(|t| t.label == spec.target)
+        .context("the trial's target is not one of its scene's")?;
+    let record = recorder
+        .record
+        .as_ref()
+        .context("the trial left no record")?;
+    let mut labels = BTreeMap::new();
+    for (k, v) in [
+        ("study", results.manifest.name().to_string()),
+        ("trial_id", spec.id.to_string()),
+        ("scene", loaded.scene.name.clone()),
+        ("subject", record.subject.clone()),
+        ("skill", record.skill.clone()),
+        ("mode", record.mode.clone()),
+        ("target", record.target.clone()),
+        ("first_target", record.first_target.clone()),
+        ("repetition", record.repetition.to_string()),
+        ("seed", record.seed.to_string()),
+        ("success", record.success.to_string()),
+        (
+            "completion_time_s",
+            format!("{:.3}", record.completion_time_s),
+        ),
+        (
+            "program",
+            format!("intent-teleop {}", env!("CARGO_PKG_VERSION")),
+        ),
+        ("results_commit", results.manifest.git_commit.clone()),
+    ] {
+        labels.insert(k.to_string(), v);
+    }
+    let scene = TrialScene {
+        scene: &loaded.scene,
+        targets: &loaded.targets,
+        truth,
+        chain: &loaded.chain,
+        arm: &arm,
+        labels,
+    };
+    let bytes = match args.to {
+        ExportFormat::Mcap => {
+            write_mcap(&scene, &recorder.ticks, Cursor::new(Vec::new()))?.into_inner()
+        }
+    };
+    write_atomic(&args.out, |w| {
+        w.write_all(&bytes)?;
+        Ok(())
+    })
+    .with_context(|| format!("writing {}", args.out.display()))?;
+    println!(
+        "trial {} ({} ticks, {:.2} s) in {}",
+        args.trial,
+        recorder.ticks.len(),
+        record.completion_time_s,
+        args.out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Refuses a re-run whose tool positions are not `ticks.csv`'s, bit for bit (another build, or
+/// results that were edited).
+fn check_rerun(results: &Results, id: u64, recorder: &FrameRecorder) -> anyhow::Result<()> {
+    let ticks_csv = results.ticks_path();
+    let mut outcome: anyhow::Result<()> = Ok(());
+    results
+        .for_each_trial_ticks(
+            |t| t.trial_id == id,
+            |_, rows| {
+                if rows.len() != recorder.ticks.len() {
+                    outcome = Err(anyhow::anyhow!(
+                        "the re-run of trial {id} has {} ticks, {} has {}: the results were made \
+                         by another build, or changed",
+                        recorder.ticks.len(),
+                        ticks_csv.display(),
+                        rows.len()
+                    ));
+                    return Ok(());
+                }
+                for (k, (row, tick)) in rows.iter().zip(&recorder.ticks).enumerate() {
+                    let p = tick.tool.translation;
+                    if row.xyz_m != [p.x, p.y, p.z] {
+                        outcome = Err(anyhow::anyhow!(
+                            "the re-run of trial {id} puts the tool at {:?} m on tick {k}, {} \
+                             has {:?}: the results were made by another build, or changed",
+                            [p.x, p.y, p.z],
+                            ticks_csv.display(),
+                            row.xyz_m
+                        ));
+                        break;
+                    }
+                }
+                Ok::<(), intent_teleop::report::ReportError>(())
+            },
+        )
+        .with_context(|| format!("reading {}", ticks_csv.display()))?;
+    outcome
+}
