@@ -69,6 +69,18 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
     let modes_run: Vec<String> = study.modes.iter().map(|m| m.name().to_string()).collect();
     let _ = writeln!(w, "| modes | {} |", list(&modes_run));
     let _ = writeln!(w, "| repetitions | {} |", study.repetitions);
+    if let Some(c) = &study.change_of_mind {
+        let modes = c.modes.as_ref().map_or("every mode".to_string(), |m| {
+            m.iter().map(|m| m.name()).collect::<Vec<_>>().join(", ")
+        });
+        let _ = writeln!(
+            w,
+            "| change of mind | {} s into the trial, first to `{}`, in {modes} ({} trials, a section of their own) |",
+            c.after_s,
+            c.first,
+            inputs.changes_of_mind.len()
+        );
+    }
     let task = &study.task;
     let _ = writeln!(
         w,
