@@ -594,6 +594,73 @@ impl Workload for Trial30s {
     }
 }
 
+/// Exporting one 30-simulated-second trial to MCAP as `intent-teleop export` does: the trial run
+/// again with every tick recorded (as [`Trial30s`]: `C1/top` unassisted, the whole 30 s), then
+/// written with every topic into memory. Target: 2 s.
+pub struct ExportMcap30s {
+    trials: Trial30s,
+    arm: crate::viz::ArmGeometry,
+    seed: u64,
+}
+
+impl ExportMcap30s {
+    /// The workload.
+    pub fn new(seed: u64) -> Self {
+        let trials = Trial30s::new(seed);
+        let scene = &trials.study.scenes[0];
+        let arm = crate::viz::ArmGeometry::from_urdf_str(&scene.urdf_text, &scene.chain)
+            .expect("the shipped arm's URDF has its geometry");
+        Self { trials, arm, seed }
+    }
+
+    /// One export; returns the file's size in bytes.
+    pub fn export(&mut self) -> usize {
+        self.seed = self.seed.wrapping_add(1);
+        let mut recorder = crate::viz::FrameRecorder::default();
+        self.trials.trial_into(
+            self.seed,
+            "C1/top",
+            crate::study::Mode::Unassisted,
+            30.0,
+            1e-9,
+            &mut recorder,
+        );
+        let scene = &self.trials.study.scenes[0];
+        let truth = scene
+            .targets
+            .iter()
+            .position(|t| t.label == "C1/top")
+            .unwrap_or(0);
+        let trial = crate::viz::TrialScene {
+            scene: &scene.scene,
+            targets: &scene.targets,
+            truth,
+            chain: &scene.chain,
+            arm: &self.arm,
+            labels: [("trial_id".to_string(), "0".to_string())].into(),
+        };
+        crate::viz::write_mcap(&trial, &recorder.ticks, std::io::Cursor::new(Vec::new()))
+            .expect("a recorded trial writes")
+            .into_inner()
+            .len()
+    }
+}
+
+impl Workload for ExportMcap30s {
+    fn name(&self) -> &'static str {
+        "export_mcap_30s"
+    }
+    fn target_ns(&self) -> f64 {
+        2e9
+    }
+    fn run_once(&mut self) {
+        black_box(self.export());
+    }
+    fn simulated_s(&self) -> Option<f64> {
+        Some(30.0)
+    }
+}
+
 /// A study of 100 trials (the default subject, cycling through every target of the default
 /// scene and the five modes, 5 simulated seconds at most each) on a pool of `threads` threads.
 /// Targets: 100 trials at 60 times real time on one thread, and 1.8 times that throughput on two.
@@ -745,6 +812,7 @@ pub fn all_workloads(seed: u64) -> Vec<Box<dyn Workload>> {
         Box::new(PhysicsStep::new()),
         Box::new(RecognizerUpdate::new(seed)),
         Box::new(Trial30s::new(seed)),
+        Box::new(ExportMcap30s::new(seed)),
         Box::new(StudyThroughput::new(seed, 1)),
         Box::new(StudyThroughput::new(seed, 2)),
     ]
@@ -764,6 +832,7 @@ mod tests {
                 "physics_step",
                 "recognizer_update",
                 "trial_30s",
+                "export_mcap_30s",
                 "study_100_trials_1_thread",
                 "study_100_trials_2_threads",
             ]

@@ -352,3 +352,75 @@ fn an_export_that_cannot_be_made_says_why_and_leaves_no_file() {
     let partial = results.join(".edited.mcap.partial");
     assert!(!partial.exists());
 }
+
+/// The `/tf` count and the worst miss of the frames' tool position against `ticks.csv` in
+/// `dir`, for the MCAP file `mcap`.
+fn frames_against_ticks(dir: &Path, mcap: &Path) -> (usize, usize, f64) {
+    let r = read(mcap);
+    let positions = tool_positions(dir, 0);
+    let tf = &r.messages["/tf"];
+    let worst = tf
+        .iter()
+        .zip(&positions)
+        .map(|((_, data), want)| {
+            let msg = FrameTransforms::decode(&data[..]).expect("FrameTransforms");
+            let (_, p) = chain_to(&msg, "base_link", "tool").expect("a chain");
+            (p - Vector3::from(*want)).norm()
+        })
+        .fold(0.0, f64::max);
+    (tf.len(), positions.len(), worst)
+}
+
+#[test]
+fn trial_and_replay_write_mcap_beside_their_csv() {
+    let base = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("export-single");
+    let _ = std::fs::remove_dir_all(&base);
+    let trial = base.join("trial");
+    let trial_mcap = trial.join("trial.mcap");
+    let (code, stdout, stderr) = common::run_cli(&[
+        "trial",
+        "--subject",
+        "subjects/s1-skilled.toml",
+        "--target",
+        "C1/top",
+        "--mode",
+        "hmm",
+        "--seed",
+        "3",
+        "--out",
+        trial.to_str().expect("utf-8 path"),
+        "--mcap",
+        trial_mcap.to_str().expect("utf-8 path"),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let (n_tf, n_ticks, worst) = frames_against_ticks(&trial, &trial_mcap);
+    assert!(n_ticks > 100);
+    assert_eq!(n_tf, n_ticks);
+    assert!(worst < 1e-6, "{worst} m");
+    assert_eq!(read(&trial_mcap).metadata["mode"], "hmm");
+
+    let replay = base.join("replay");
+    let replay_mcap = replay.join("replay.mcap");
+    let (code, stdout, stderr) = common::run_cli(&[
+        "replay",
+        "data/recordings/wpi_geomagic_touch_pose.csv",
+        "--target",
+        "C1/top",
+        "--mode",
+        "unassisted",
+        "--out",
+        replay.to_str().expect("utf-8 path"),
+        "--mcap",
+        replay_mcap.to_str().expect("utf-8 path"),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let (n_tf, n_ticks, worst) = frames_against_ticks(&replay, &replay_mcap);
+    assert!(n_ticks > 100);
+    assert_eq!(n_tf, n_ticks);
+    assert!(worst < 1e-6, "{worst} m");
+    let md = read(&replay_mcap).metadata;
+    assert_eq!(
+        (md["skill"].as_str(), md["mode"].as_str()),
+        ("recorded", "unassisted")
+    );
+}

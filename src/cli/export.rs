@@ -4,13 +4,13 @@
 
 use std::collections::BTreeMap;
 use std::io::Cursor;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{bail, Context};
 use clap::{Args, ValueEnum};
 use intent_teleop::report::Results;
-use intent_teleop::study::LoadedStudy;
+use intent_teleop::study::{LoadedStudy, TrialRecord};
 use intent_teleop::viz::{write_mcap, ArmGeometry, FrameRecorder, TrialScene};
 
 use super::output::write_atomic;
@@ -119,63 +119,24 @@ pub fn export(args: ExportArgs) -> anyhow::Result<ExitCode> {
         .with_context(|| format!("running trial {} again", args.trial))?;
     check_rerun(&results, args.trial, &recorder)?;
 
-    let loaded = study
-        .scenes
-        .get(spec.scene)
-        .context("the trial's scene is not loaded")?;
-    let arm = ArmGeometry::from_urdf_str(&loaded.urdf_text, &loaded.chain)?;
-    let truth = loaded
-        .targets
-        .iter()
-        .position(|t| t.label == spec.target)
-        .context("the trial's target is not one of its scene's")?;
     let record = recorder
         .record
         .as_ref()
         .context("the trial left no record")?;
-    let mut labels = BTreeMap::new();
-    for (k, v) in [
-        ("study", results.manifest.name().to_string()),
-        ("trial_id", spec.id.to_string()),
-        ("scene", loaded.scene.name.clone()),
-        ("subject", record.subject.clone()),
-        ("skill", record.skill.clone()),
-        ("mode", record.mode.clone()),
-        ("target", record.target.clone()),
-        ("first_target", record.first_target.clone()),
-        ("repetition", record.repetition.to_string()),
-        ("seed", record.seed.to_string()),
-        ("success", record.success.to_string()),
-        (
-            "completion_time_s",
-            format!("{:.3}", record.completion_time_s),
-        ),
-        (
-            "program",
-            format!("intent-teleop {}", env!("CARGO_PKG_VERSION")),
-        ),
-        ("results_commit", results.manifest.git_commit.clone()),
-    ] {
-        labels.insert(k.to_string(), v);
+    let mut labels = trial_labels(record);
+    labels.insert("study".into(), results.manifest.name().to_string());
+    labels.insert("trial_id".into(), spec.id.to_string());
+    labels.insert("results_commit".into(), results.manifest.git_commit.clone());
+    match args.to {
+        ExportFormat::Mcap => write_recorded_mcap(
+            &study,
+            spec.scene,
+            &spec.target,
+            &recorder,
+            labels,
+            &args.out,
+        )?,
     }
-    let scene = TrialScene {
-        scene: &loaded.scene,
-        targets: &loaded.targets,
-        truth,
-        chain: &loaded.chain,
-        arm: &arm,
-        labels,
-    };
-    let bytes = match args.to {
-        ExportFormat::Mcap => {
-            write_mcap(&scene, &recorder.ticks, Cursor::new(Vec::new()))?.into_inner()
-        }
-    };
-    write_atomic(&args.out, |w| {
-        w.write_all(&bytes)?;
-        Ok(())
-    })
-    .with_context(|| format!("writing {}", args.out.display()))?;
     println!(
         "trial {} ({} ticks, {:.2} s) in {}",
         args.trial,
@@ -223,4 +184,68 @@ fn check_rerun(results: &Results, id: u64, recorder: &FrameRecorder) -> anyhow::
         )
         .with_context(|| format!("reading {}", ticks_csv.display()))?;
     outcome
+}
+
+/// The MCAP metadata of a trial from its record: scene, subject, skill, mode, target, first
+/// target, repetition, seed, success, completion time and the program.
+pub(super) fn trial_labels(record: &TrialRecord) -> BTreeMap<String, String> {
+    [
+        ("trial_id", record.trial_id.to_string()),
+        ("scene", record.scene.clone()),
+        ("subject", record.subject.clone()),
+        ("skill", record.skill.clone()),
+        ("mode", record.mode.clone()),
+        ("target", record.target.clone()),
+        ("first_target", record.first_target.clone()),
+        ("repetition", record.repetition.to_string()),
+        ("seed", record.seed.to_string()),
+        ("success", record.success.to_string()),
+        (
+            "completion_time_s",
+            format!("{:.3}", record.completion_time_s),
+        ),
+        (
+            "program",
+            format!("intent-teleop {}", env!("CARGO_PKG_VERSION")),
+        ),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), v))
+    .collect()
+}
+
+/// Writes the trial `recorder` kept (scene `scene` of `study`, true target `target`) as MCAP to
+/// `out`, whole or not at all.
+pub(super) fn write_recorded_mcap(
+    study: &LoadedStudy,
+    scene: usize,
+    target: &str,
+    recorder: &FrameRecorder,
+    labels: BTreeMap<String, String>,
+    out: &Path,
+) -> anyhow::Result<()> {
+    let loaded = study
+        .scenes
+        .get(scene)
+        .context("the trial's scene is not loaded")?;
+    let arm = ArmGeometry::from_urdf_str(&loaded.urdf_text, &loaded.chain)?;
+    let truth = loaded
+        .targets
+        .iter()
+        .position(|t| t.label == target)
+        .with_context(|| format!("`{target}` is not one of the scene's targets"))?;
+    let trial = TrialScene {
+        scene: &loaded.scene,
+        targets: &loaded.targets,
+        truth,
+        chain: &loaded.chain,
+        arm: &arm,
+        labels,
+    };
+    let bytes = write_mcap(&trial, &recorder.ticks, Cursor::new(Vec::new()))?.into_inner();
+    write_atomic(out, |w| {
+        w.write_all(&bytes)?;
+        Ok(())
+    })
+    .with_context(|| format!("writing {}", out.display()))
 }

@@ -20,5 +20,5 @@ pub use plan::{
 };
 pub use record::{
     tick_header, write_scores, CsvObserver, ObjectLayout, SceneLayout, TableLayout, TargetLayout,
-    Tick, TickRecord, TrialObserver, TrialRecord, SCORES_HEADER, TRIAL_HEADER,
+    Tee, Tick, TickRecord, TrialObserver, TrialRecord, SCORES_HEADER, TRIAL_HEADER,
 };

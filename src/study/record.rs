@@ -434,6 +434,20 @@ pub struct CsvObserver<W1: Write, W2: Write, W3: Write = Vec<u8>> {
     pub scores: Option<W3>,
 }
 
+/// Two observers as one: every tick and the trial's record go to the first, then the second.
+pub struct Tee<'a>(pub &'a mut dyn TrialObserver, pub &'a mut dyn TrialObserver);
+
+impl TrialObserver for Tee<'_> {
+    fn observe_tick(&mut self, tick: &Tick) -> std::io::Result<()> {
+        self.0.observe_tick(tick)?;
+        self.1.observe_tick(tick)
+    }
+    fn observe_trial(&mut self, trial: &TrialRecord) -> std::io::Result<()> {
+        self.0.observe_trial(trial)?;
+        self.1.observe_trial(trial)
+    }
+}
+
 impl<W1: Write, W2: Write, W3: Write> TrialObserver for CsvObserver<W1, W2, W3> {
     fn observe_tick(&mut self, tick: &Tick) -> std::io::Result<()> {
         if let Some(scores) = &mut self.scores {

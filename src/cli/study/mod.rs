@@ -56,14 +56,22 @@ struct TrialBytes {
 }
 
 /// Runs one trial; returns its tick rows, its trial row and (if the study's `[output]` asks)
-/// its score rows as CSV bytes.
-fn run_one(loaded: &LoadedStudy, spec: &TrialSpec) -> anyhow::Result<TrialBytes> {
+/// its score rows as CSV bytes. `extra` sees every tick too.
+fn run_one(
+    loaded: &LoadedStudy,
+    spec: &TrialSpec,
+    extra: Option<&mut dyn intent_teleop::study::TrialObserver>,
+) -> anyhow::Result<TrialBytes> {
     let mut obs = CsvObserver {
         ticks: Vec::new(),
         trials: Vec::new(),
         scores: loaded.study.output.scores.then(Vec::new),
     };
-    loaded.run_trial(spec, &mut obs).with_context(|| {
+    let ran = match extra {
+        Some(extra) => loaded.run_trial(spec, &mut intent_teleop::study::Tee(&mut obs, extra)),
+        None => loaded.run_trial(spec, &mut obs),
+    };
+    ran.with_context(|| {
         let subject = loaded
             .subjects
             .get(spec.subject)

@@ -36,6 +36,9 @@ pub struct ReplayArgs {
     /// Where to write ticks.csv and trials.csv.
     #[arg(long, default_value = "results/replay")]
     out: PathBuf,
+    /// Also write the replay as MCAP for the Foxglove app (as `intent-teleop export` does).
+    #[arg(long)]
+    mcap: Option<PathBuf>,
 }
 
 /// Replays a recording open loop through the same trial loop: the recorded motion drives the
@@ -73,7 +76,13 @@ pub fn replay(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         trials: Vec::new(),
         scores: None::<Vec<u8>>,
     };
-    loaded.run_input(&spec, &labels, &mut stream, &mut obs)?;
+    let mut recorder = intent_teleop::viz::FrameRecorder::default();
+    if args.mcap.is_some() {
+        let mut both = intent_teleop::study::Tee(&mut obs, &mut recorder);
+        loaded.run_input(&spec, &labels, &mut stream, &mut both)?;
+    } else {
+        loaded.run_input(&spec, &labels, &mut stream, &mut obs)?;
+    }
     fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     write_single(
         &args.out,
@@ -81,6 +90,18 @@ pub fn replay(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         &obs.ticks,
         &obs.trials,
     )?;
+    if let (Some(out), Some(record)) = (&args.mcap, &recorder.record) {
+        let labels = super::super::export::trial_labels(record);
+        super::super::export::write_recorded_mcap(
+            &loaded,
+            0,
+            &spec.target,
+            &recorder,
+            labels,
+            out,
+        )?;
+        println!("MCAP: {}", out.display());
+    }
     Ok(ExitCode::SUCCESS)
 }
 

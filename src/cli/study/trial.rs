@@ -46,6 +46,9 @@ pub struct TrialArgs {
     /// Where to write ticks.csv and trials.csv.
     #[arg(long, default_value = "results/trial")]
     out: PathBuf,
+    /// Also write the trial as MCAP for the Foxglove app (as `intent-teleop export` does).
+    #[arg(long)]
+    mcap: Option<PathBuf>,
 }
 
 pub fn trial(args: TrialArgs) -> anyhow::Result<ExitCode> {
@@ -100,12 +103,30 @@ pub fn trial(args: TrialArgs) -> anyhow::Result<ExitCode> {
         first_target: args.first_target.clone(),
     };
     fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    let bytes = run_one(&loaded, &spec)?;
+    let mut recorder = intent_teleop::viz::FrameRecorder::default();
+    let extra: Option<&mut dyn intent_teleop::study::TrialObserver> = if args.mcap.is_some() {
+        Some(&mut recorder)
+    } else {
+        None
+    };
+    let bytes = run_one(&loaded, &spec, extra)?;
     write_single(
         &args.out,
         loaded.scenes[0].chain.dof(),
         &bytes.ticks,
         &bytes.trial,
     )?;
+    if let (Some(out), Some(record)) = (&args.mcap, &recorder.record) {
+        let labels = super::super::export::trial_labels(record);
+        super::super::export::write_recorded_mcap(
+            &loaded,
+            0,
+            &spec.target,
+            &recorder,
+            labels,
+            out,
+        )?;
+        println!("MCAP: {}", out.display());
+    }
     Ok(ExitCode::SUCCESS)
 }
