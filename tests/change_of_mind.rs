@@ -139,3 +139,39 @@ fn the_person_heads_for_the_first_target_then_reaches_the_trials_own() {
         );
     }
 }
+
+#[test]
+fn a_change_of_mind_that_cannot_be_run_is_refused() {
+    // A first target in a study without [change_of_mind]: no time to change at.
+    let study = LoadedStudy::load(&common::path("tests/fixtures/studies/paired.toml")).unwrap();
+    let mut spec = study.plan()[0].clone();
+    spec.first_target = Some("P2/top".into());
+    let mut seen = Seen::default();
+    let e = study
+        .run_trial(&spec, &mut seen)
+        .expect_err("no change time")
+        .to_string();
+    assert!(
+        e.contains("P2/top") && e.contains("[change_of_mind]"),
+        "{e}"
+    );
+    // `trial --first-target` on the trial's own object, or not in the scene.
+    for (first, says) in [
+        ("C1/side0", "is on the object of --target C1/top"),
+        ("C9/top", "--first-target C9/top: the scene"),
+    ] {
+        let (code, stdout, stderr) = common::run_cli(&[
+            "trial",
+            "--subject",
+            "subjects/s1-skilled.toml",
+            "--target",
+            "C1/top",
+            "--first-target",
+            first,
+            "--out",
+            "/tmp/intent-teleop-never-written",
+        ]);
+        assert_ne!(code, 0, "{stdout}");
+        assert!(stderr.contains(says), "{stderr}");
+    }
+}

@@ -148,12 +148,13 @@ fn a_trial_exports_to_mcap_that_reproduces_its_ticks() {
             "protobuf",
             Some(n),
         ),
+        // Sent again whenever a knocked object moved its grasps (this trial knocks one).
         (
             "/targets",
             "foxglove.SceneUpdate",
             "protobuf",
             "protobuf",
-            Some(1),
+            None,
         ),
         (
             "/answers",
@@ -310,6 +311,37 @@ fn a_trial_exports_to_mcap_that_reproduces_its_ticks() {
         .map(|e| (centre(first, &e.id) - centre(last, &e.id)).norm())
         .fold(0.0, f64::max);
     assert!(moved > 0.005, "no object moved more than 5 mm ({moved} m)");
+    // The knocked object's grasps moved with it, and /targets said so.
+    let targets = &r.messages["/targets"];
+    assert!(
+        targets.len() > 1,
+        "/targets was sent {} times",
+        targets.len()
+    );
+    let triads = |data: &[u8]| {
+        SceneUpdate::decode(data)
+            .expect("SceneUpdate")
+            .entities
+            .iter()
+            .map(|e| {
+                let p = e.arrows[0]
+                    .pose
+                    .and_then(|p| p.position)
+                    .expect("a position");
+                (e.id.clone(), Vector3::new(p.x, p.y, p.z))
+            })
+            .collect::<Vec<_>>()
+    };
+    let (before, after) = (triads(&targets[0].1), triads(&targets[targets.len() - 1].1));
+    let shifted = before
+        .iter()
+        .zip(&after)
+        .map(|((_, a), (_, b))| (a - b).norm())
+        .fold(0.0, f64::max);
+    assert!(
+        shifted > 0.005,
+        "no target moved more than 5 mm ({shifted} m)"
+    );
 }
 
 #[test]

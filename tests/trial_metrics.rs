@@ -402,3 +402,74 @@ fn a_trial_without_a_change_of_mind_has_no_switch() {
     assert!(r.change_at_s.is_nan());
     assert!(r.hmm_switch_time_s.is_nan() && r.max_projection_switch_time_s.is_nan());
 }
+
+#[test]
+fn a_run_on_the_first_target_does_not_carry_over_a_gap_to_the_new_one() {
+    // Heading for T2 until 0.03 s, then T0. The HMM names T2 (right) on ticks 0-2, says nothing
+    // on ticks 3 and 4 (the change comes in the gap) and names T0 from tick 5: its run on the
+    // truth begins at 0.05 s, not at 0.
+    let targets = targets();
+    let labels = TrialLabels {
+        trial_id: 0,
+        subject: "s".into(),
+        skill: "skilled".into(),
+        target: targets[0].label.clone(),
+        mode: Mode::Unassisted,
+        repetition: 0,
+        seed: 0,
+        change_of_mind: Some(intent_teleop::study::trial::MindChange {
+            first_target: targets[2].label.clone(),
+            at_s: 0.03,
+        }),
+    };
+    let tool = Pose::identity();
+    let mut m = TrialMetrics::new(TaskCriterion::default(), tool).with_change_of_mind(0.03);
+    let increment = IncrementTrace {
+        clutch: true,
+        v_m: Twist::zeros(),
+        v_s: Twist::zeros(),
+        v_s_base: Twist::zeros(),
+        tool,
+    };
+    let hmm = [
+        Some(2),
+        Some(2),
+        Some(2),
+        None,
+        None,
+        Some(0),
+        Some(0),
+        Some(0),
+    ];
+    for (k, a) in hmm.into_iter().enumerate() {
+        let start_s = k as f64 * 0.01;
+        let answers = [answer(a), answer(None), answer(None)];
+        m.add(&Tick {
+            labels: &labels,
+            targets: &targets,
+            truth: if start_s < 0.03 { 2 } else { 0 },
+            tick: k as u64,
+            start_s,
+            end_s: start_s + 0.01,
+            increment: &increment,
+            tool: &tool,
+            q_rad: &[],
+            position_error_m: 1.0,
+            orientation_error_rad: 1.0,
+            answers: &answers,
+            assist_target: None,
+            contact: false,
+            stylus: &tool,
+            objects_world: &[],
+        });
+    }
+    let r = m.record(&labels, "scripted", &tool, &tool, &[]);
+    assert!(
+        close(r.hmm_time_to_stable_s, 0.05),
+        "{}",
+        r.hmm_time_to_stable_s
+    );
+    assert!(close(r.hmm_switch_time_s, 0.02));
+    assert!(close(r.hmm_accuracy, 1.0));
+    assert_eq!(r.hmm_fluctuations, 1);
+}

@@ -96,21 +96,27 @@ pub fn export(args: ExportArgs) -> anyhow::Result<ExitCode> {
         .subjects
         .get(spec.subject)
         .map_or("", |s| s.id.as_str());
+    let first = spec.first_target.as_deref().unwrap_or("");
     if spec.target != row.target
         || spec.mode != row.mode
         || subject != row.subject
-        || spec.first_target.as_deref().unwrap_or("") != row.first_target
+        || first != row.first_target
+        || spec.repetition != row.repetition
     {
         bail!(
-            "trial {} of {} is {subject} / {} / {}, but {} says {} / {} / {}",
+            "trial {} of {} is {subject} / {} / {} / first target `{first}` / repetition {}, \
+             but {} says {} / {} / {} / first target `{}` / repetition {}",
             args.trial,
             study_path.display(),
             spec.target,
             spec.mode,
+            spec.repetition,
             trials_csv.display(),
             row.subject,
             row.target,
-            row.mode
+            row.mode,
+            row.first_target,
+            row.repetition
         );
     }
     let mut recorder = FrameRecorder::default();
@@ -168,7 +174,12 @@ fn check_rerun(results: &Results, id: u64, recorder: &FrameRecorder) -> anyhow::
                 }
                 for (k, (row, tick)) in rows.iter().zip(&recorder.ticks).enumerate() {
                     let p = tick.tool.translation;
-                    if row.xyz_m != [p.x, p.y, p.z] {
+                    let same = row
+                        .xyz_m
+                        .iter()
+                        .zip([p.x, p.y, p.z])
+                        .all(|(a, b)| a.to_bits() == b.to_bits());
+                    if !same {
                         outcome = Err(anyhow::anyhow!(
                             "the re-run of trial {id} puts the tool at {:?} m on tick {k}, {} \
                              has {:?}: the results were made by another build, or changed",

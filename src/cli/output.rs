@@ -35,8 +35,10 @@ pub fn write_atomic(
         let _ = fs::remove_file(&tmp);
         return Err(e.context(format!("writing {}", path.display())));
     }
-    fs::rename(&tmp, path)
-        .with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))
+    fs::rename(&tmp, path).map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        anyhow::Error::new(e).context(format!("renaming {} to {}", tmp.display(), path.display()))
+    })
 }
 
 /// Writes JSON for people and programs alike: objects one key a line, rows of numbers on one

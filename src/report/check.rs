@@ -752,9 +752,30 @@ pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, Rep
             )));
         }
     }
-    // A time ceiling at or above the study's timeout cannot fail: every trial ends by then.
+    // A time ceiling at or above the study's timeout cannot fail: every trial ends by then; a
+    // switch time ends by the timeout less the earliest change of mind.
     let timeout = results.manifest.study.task.timeout_s;
+    let earliest_change = results
+        .trials
+        .iter()
+        .map(|t| t.change_at_s)
+        .filter(|t| t.is_finite())
+        .fold(f64::INFINITY, f64::min);
     for c in &baseline.checks {
+        let is_switch = c.metric.ends_with("_switch_time_s");
+        if let (true, Comparison::Each, Bound::AtMost(v)) = (is_switch, &c.comparison, &c.bound) {
+            let limit = timeout - earliest_change;
+            if earliest_change.is_finite() && *v >= limit {
+                return Err(ReportError::Baseline {
+                    path: baseline.path.clone(),
+                    line: c.line,
+                    message: format!(
+                        "a ceiling of {v} s on `{}` cannot fail: a switch comes by the {timeout} s timeout less the earliest change of mind ({earliest_change} s), {limit} s",
+                        c.metric
+                    ),
+                });
+            }
+        }
         let is_time = matches!(
             c.metric.as_str(),
             "completion_time_s"

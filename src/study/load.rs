@@ -292,6 +292,9 @@ impl LoadedStudy {
             .models
             .get(spec.scene)
             .ok_or(TrialError::NoScene(spec.scene))?;
+        if let (Some(first), None) = (&spec.first_target, &self.study.change_of_mind) {
+            return Err(TrialError::NoChangeTime(first.clone()));
+        }
         let mut recognizers = build_recognizers(bank, setup.scene, &self.study.recognizer)?;
         run_trial(setup, labels, input, &mut recognizers, observer)
     }

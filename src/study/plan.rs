@@ -200,8 +200,8 @@ struct RawStudy {
 }
 
 /// The rule that picks what a simulated person who changes their mind heads for first: the
-/// first of the study's targets on the next object (in the scene's order, after the last object
-/// back to the first) that has one.
+/// first of the study's targets on the next object (objects in the order the study's targets
+/// first name them, after the last back to the first).
 pub const NEXT_OBJECT: &str = "next-object";
 
 /// Trials in which the simulated person changes their mind (`[change_of_mind]`): they set out
@@ -517,6 +517,18 @@ impl Study {
                     span,
                     "change_of_mind.modes",
                     format!("`{m}` is not one of the study's modes"),
+                ));
+            }
+            if let Some(m) = c.modes.as_ref().and_then(|m| {
+                m.iter()
+                    .enumerate()
+                    .find(|(i, x)| m[..*i].contains(x))
+                    .map(|(_, x)| *x)
+            }) {
+                return Err(invalid(
+                    span,
+                    "change_of_mind.modes",
+                    format!("`{m}` is listed twice"),
                 ));
             }
             if c.modes.as_ref().is_some_and(|m| m.is_empty()) {

@@ -59,6 +59,9 @@ pub enum TrialError {
         /// How many it was given.
         got: usize,
     },
+    /// A trial whose person changes their mind in a study without `[change_of_mind]`.
+    #[error("the trial heads for `{0}` first, but the study has no [change_of_mind] to say when the person changes their mind")]
+    NoChangeTime(String),
     /// An observer failed to write.
     #[error("writing the results: {0}")]
     Io(#[from] std::io::Error),
@@ -141,7 +144,8 @@ struct AnswerStats {
     last: Option<usize>,
     fluctuations: u32,
     verdicts: Vec<Verdict>,
-    stable_since: Option<f64>,
+    /// The target of the current run of right answers and when it began.
+    stable_since: Option<(usize, f64)>,
     switched_at: Option<f64>,
 }
 
@@ -193,8 +197,12 @@ impl AnswerStats {
             self.fluctuations += 1;
         }
         self.last = Some(x);
+        // A run on the truth is a run on one target: after a change of mind, right answers on
+        // the first target do not carry over to the new one, whatever gap lies between.
         if x == truth {
-            self.stable_since.get_or_insert(t_s);
+            if self.stable_since.is_none_or(|(target, _)| target != truth) {
+                self.stable_since = Some((truth, t_s));
+            }
         } else {
             self.stable_since = None;
         }
@@ -326,7 +334,7 @@ impl TrialMetrics {
         let of = |k: RecognizerKind| self.answers.get(k.index()).unwrap_or(&none);
         let (hmm, mp) = (of(RecognizerKind::Hmm), of(RecognizerKind::MaxProjection));
         let gi = of(RecognizerKind::Goal);
-        let stable = |s: &AnswerStats| s.stable_since.unwrap_or(f64::NAN);
+        let stable = |s: &AnswerStats| s.stable_since.map_or(f64::NAN, |(_, t)| t);
         let switch = |s: &AnswerStats| match (s.switched_at, self.change_at_s) {
             (Some(t), Some(at)) => t - at,
             _ => f64::NAN,

@@ -4,7 +4,8 @@
 //! A trial is recorded tick by tick by a [`FrameRecorder`] (a [`TrialObserver`]), from a run or
 //! a re-run of the trial, and written by [`write_mcap`]. The topics (`docs/ARCHITECTURE.md`
 //! lists them with their schemas):
-//! - `/tf` (`foxglove.FrameTransforms`, every tick): `world` -> `base_link` (the arm's mount),
+//! - `/tf` (`foxglove.FrameTransforms`, every tick): `world` -> the arm's base link (its mount;
+//!   `base_link` on the default scene),
 //!   each link of the chain on the one before it (forward kinematics of the measured joints, so
 //!   the chain reproduces the tool pose of `ticks.csv`), the links off the chain (the fingers)
 //!   fixed on their parent, and `world` -> `master` -> `stylus` (the stylus in the device's
@@ -13,8 +14,9 @@
 //!   frame;
 //! - `/scene` (`foxglove.SceneUpdate`, every tick): the table and the objects where they stand
 //!   (a knocked object moves);
-//! - `/targets` (`foxglove.SceneUpdate`, once): every target preshape as an axes triad with its
-//!   label, the true target's drawn larger;
+//! - `/targets` (`foxglove.SceneUpdate`, on the first tick and whenever a knocked object moved
+//!   its grasps): every target preshape as an axes triad with its label, the true target's drawn
+//!   larger;
 //! - `/answers` (`foxglove.SceneUpdate`, every tick): a marker at the target each recogniser
 //!   names (and at the target assistance scales towards);
 //! - `/tool_path` (`foxglove.SceneUpdate`, every tick): the tool's path so far, as line strips of
@@ -122,6 +124,9 @@ pub struct FrameTick {
     pub stylus: Pose,
     /// Every object's world pose.
     pub objects_world: Vec<Pose>,
+    /// Every target's preshape where its object now stands, arm base frame (a knocked
+    /// object's grasps move with it).
+    pub targets_arm: Vec<Pose>,
     /// Every recogniser's answer, in [`RecognizerKind::ALL`] order.
     pub answers: Vec<Answer>,
     /// The target assistance scaled towards, if any.
@@ -153,6 +158,7 @@ impl TrialObserver for FrameRecorder {
             tool: *tick.tool,
             stylus: *tick.stylus,
             objects_world: tick.objects_world.to_vec(),
+            targets_arm: tick.targets.iter().map(|t| t.pose_arm).collect(),
             answers: tick.answers.iter().map(Answer::of).collect(),
             assist_target: tick.assist_target,
             intent: tick.truth,
@@ -421,6 +427,7 @@ pub fn write_mcap<W: Write + Seek + Send + 'static>(
 
     let scene = trial.scene;
     let mount = scene.arm.mount;
+    let base = trial.chain.base_link.as_str();
     let master = master_frame(scene);
     let labels: Vec<String> = trial.targets.iter().map(|t| t.label.clone()).collect();
     let t0 = log_time_ns(first.t_s);
@@ -436,32 +443,39 @@ pub fn write_mcap<W: Write + Seek + Send + 'static>(
         update.entities.push(e);
     }
     arm.log_with_time(&update, t0);
-    let mut update = SceneUpdate::default();
-    for (i, t) in trial.targets.iter().enumerate() {
-        let mut e = entity(t0, "base_link", &format!("target/{}", t.label));
-        let true_one = i == trial.truth;
-        triad(&mut e, &t.pose_arm, if true_one { 0.06 } else { 0.03 });
-        e.texts.push(TextPrimitive {
-            pose: Some(fg_pose(&Pose::from_translation(
-                t.pose_arm.translation + Vector3::new(0.0, 0.0, 0.02),
-            ))),
-            billboard: true,
-            font_size: if true_one { 16.0 } else { 10.0 },
-            scale_invariant: true,
-            color: Some(colour(if true_one { 0x000000 } else { 0x555555 }, 1.0)),
-            text: if true_one {
-                format!("{} (true)", t.label)
-            } else {
-                t.label.clone()
-            },
-        });
-        update.entities.push(e);
-    }
-    targets_ch.log_with_time(&update, t0);
-
+    // The targets where their objects stand: on the first tick and whenever one moved.
+    let targets_update = |ns: u64, poses: &[Pose]| {
+        let mut update = SceneUpdate::default();
+        for (i, (t, pose)) in trial.targets.iter().zip(poses).enumerate() {
+            let mut e = entity(ns, base, &format!("target/{}", t.label));
+            let true_one = i == trial.truth;
+            triad(&mut e, pose, if true_one { 0.06 } else { 0.03 });
+            e.texts.push(TextPrimitive {
+                pose: Some(fg_pose(&Pose::from_translation(
+                    pose.translation + Vector3::new(0.0, 0.0, 0.02),
+                ))),
+                billboard: true,
+                font_size: if true_one { 16.0 } else { 10.0 },
+                scale_invariant: true,
+                color: Some(colour(if true_one { 0x000000 } else { 0x555555 }, 1.0)),
+                text: if true_one {
+                    format!("{} (true)", t.label)
+                } else {
+                    t.label.clone()
+                },
+            });
+            update.entities.push(e);
+        }
+        update
+    };
+    let mut shown_targets: Option<&[Pose]> = None;
     let mut path: Vec<Point3> = Vec::new();
     for (k, tick) in ticks.iter().enumerate() {
         let ns = log_time_ns(tick.t_s);
+        if shown_targets != Some(tick.targets_arm.as_slice()) {
+            targets_ch.log_with_time(&targets_update(ns, &tick.targets_arm), ns);
+            shown_targets = Some(tick.targets_arm.as_slice());
+        }
         // Frames: the mount, the chain link by link, the fixed links, the master and stylus.
         let links = trial
             .chain
@@ -470,7 +484,7 @@ pub fn write_mcap<W: Write + Seek + Send + 'static>(
                 tick: k,
                 message: e.to_string(),
             })?;
-        let mut transforms = vec![transform(ns, "world", "base_link", &mount)];
+        let mut transforms = vec![transform(ns, "world", base, &mount)];
         for pair in links.windows(2) {
             let ((parent, a), (child, b)) = (&pair[0], &pair[1]);
             transforms.push(transform(ns, parent, child, &a.inverse().compose(b)));
@@ -524,23 +538,23 @@ pub fn write_mcap<W: Write + Seek + Send + 'static>(
         // Where each recogniser (and assistance) points.
         let mut update = SceneUpdate::default();
         for (j, (kind, a)) in RecognizerKind::ALL.iter().zip(&tick.answers).enumerate() {
-            let mut e = entity(ns, "base_link", &format!("answer/{}", kind.name()));
-            if let Some(t) = a.target.and_then(|i| trial.targets.get(i)) {
+            let mut e = entity(ns, base, &format!("answer/{}", kind.name()));
+            if let Some(t) = a.target.and_then(|i| tick.targets_arm.get(i)) {
                 let r = 0.012 + 0.004 * j as f64;
                 add_primitive(
                     &mut e,
-                    &Pose::from_translation(t.pose_arm.translation),
+                    &Pose::from_translation(t.translation),
                     &Primitive::Sphere { radius_m: r },
                     recognizer_colour(*kind),
                 );
             }
             update.entities.push(e);
         }
-        let mut e = entity(ns, "base_link", "assist");
-        if let Some(t) = tick.assist_target.and_then(|i| trial.targets.get(i)) {
+        let mut e = entity(ns, base, "assist");
+        if let Some(t) = tick.assist_target.and_then(|i| tick.targets_arm.get(i)) {
             add_primitive(
                 &mut e,
-                &Pose::from_translation(t.pose_arm.translation),
+                &Pose::from_translation(t.translation),
                 &Primitive::Box {
                     size_m: [0.035, 0.035, 0.035],
                 },
@@ -559,7 +573,7 @@ pub fn write_mcap<W: Write + Seek + Send + 'static>(
         });
         let chunk = k / PATH_CHUNK;
         let from = (chunk * PATH_CHUNK).saturating_sub(1);
-        let mut e = entity(ns, "base_link", &format!("tool_path/{chunk}"));
+        let mut e = entity(ns, base, &format!("tool_path/{chunk}"));
         e.lines.push(LinePrimitive {
             r#type: line_primitive::Type::LineStrip as i32,
             thickness: 0.003,

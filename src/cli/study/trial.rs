@@ -37,7 +37,8 @@ pub struct TrialArgs {
     /// The trial's seed.
     #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
     seed: u64,
-    /// The person heads for this target first and changes their mind (`B1/side`).
+    /// The person heads for this target first (on another object) and changes their mind
+    /// (`B1/side`).
     #[arg(long)]
     first_target: Option<String>,
     /// When they change their mind, s into the trial (with `--first-target`).
@@ -58,7 +59,29 @@ pub fn trial(args: TrialArgs) -> anyhow::Result<ExitCode> {
     let model = load_model(&args.model, &scene)?;
     check_target(&scene, &args.scene, &args.target)?;
     if let Some(first) = &args.first_target {
-        check_target(&scene, &args.scene, first)?;
+        let object_of = |label: &str| {
+            scene
+                .targets
+                .iter()
+                .find(|t| t.label == label)
+                .map(|t| t.object)
+        };
+        match (object_of(first), object_of(&args.target)) {
+            (None, _) => {
+                let all: Vec<&str> = scene.targets.iter().map(|t| t.label.as_str()).collect();
+                anyhow::bail!(
+                    "--first-target {first}: the scene {} has {}",
+                    args.scene.display(),
+                    all.join(", ")
+                );
+            }
+            (a, b) if a == b => anyhow::bail!(
+                "--first-target {first} is on the object of --target {}: a change of mind \
+                 turns to another object",
+                args.target
+            ),
+            _ => {}
+        }
     }
     let study = single_study(
         &args.scene,

@@ -40,7 +40,7 @@ fn median_iqr(x: &[f64]) -> String {
 }
 
 /// Writes the section for `changes` (trials with a change of mind); nothing if there are none.
-pub fn change_of_mind_section(w: &mut String, changes: &[TrialRow]) {
+pub fn change_of_mind_section(w: &mut String, changes: &[TrialRow], kept_apart: bool) {
     if changes.is_empty() {
         return;
     }
@@ -49,13 +49,19 @@ pub fn change_of_mind_section(w: &mut String, changes: &[TrialRow]) {
     let _ = writeln!(
         w,
         "In {} trials the simulated person set out for another target (the first target) and, \
-         {} s into the trial, turned to the trial's target, which the trial must reach. These \
-         trials are kept out of the sections above. Switch is the time from the change to a \
+         {} s into the trial, turned to the trial's target, which the trial must reach. {} \
+         Switch is the time from the change to a \
          recogniser's first answer on the new target's object (median [quartiles], over the \
          trials where it came; `switched` counts them). Accuracy is over the answered ticks, \
          each judged against what the person was heading for on it.\n",
         changes.len(),
-        fmt_num(median(&at), 2)
+        fmt_num(median(&at), 2),
+        if kept_apart {
+            "These trials are kept out of the sections above."
+        } else {
+            "Every trial of the study is one: the sections above are over them, judged tick by \
+             tick against what the person was heading for."
+        }
     );
     let kinds: Vec<RecognizerKind> = RecognizerKind::ALL
         .iter()

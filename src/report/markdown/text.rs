@@ -363,7 +363,8 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
     let _ = writeln!(w);
 
     findings(w, inputs, &targets);
-    super::mind::change_of_mind_section(w, &inputs.changes_of_mind);
+    let kept_apart = trials.iter().all(|t| !t.changes_mind());
+    super::mind::change_of_mind_section(w, &inputs.changes_of_mind, kept_apart);
 
     if !inputs.figures.is_empty() || !inputs.skipped.is_empty() {
         let _ = writeln!(w, "## Figures\n");
