@@ -975,6 +975,22 @@ at_least = 4.0
         e.contains("b.toml:2") && e.contains("trials `sometimes`"),
         "{e}"
     );
+    // A switch comes by the 30 s timeout less the 3 s change: a ceiling of 27 s cannot fail.
+    let never = Baseline::parse(
+        Path::new("b.toml"),
+        "study = \"changes\"\n[[check]]\nmetric = \"hmm_switch_time_s\"\ntrials = \"change-of-mind\"\nat_most = 27.0\n",
+    )
+    .expect("a baseline");
+    let e = check(&results, &never)
+        .expect_err("a ceiling that cannot fail")
+        .to_string();
+    assert!(e.contains("cannot fail") && e.contains("27"), "{e}");
+    let can = Baseline::parse(
+        Path::new("b.toml"),
+        "study = \"changes\"\n[[check]]\nmetric = \"hmm_switch_time_s\"\ntrials = \"change-of-mind\"\nat_most = 26.9\n",
+    )
+    .expect("a baseline");
+    assert!(check(&results, &can).is_ok());
 
     // The report compares the modes on the direct trials and gives the changes a section.
     let d = dir.to_str().expect("utf-8");

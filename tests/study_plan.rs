@@ -336,6 +336,10 @@ fn a_change_of_mind_that_cannot_be_is_refused_naming_its_field() {
         field_of("after_s = 2.0\nmodes = []\n"),
         "change_of_mind.modes"
     );
+    assert_eq!(
+        field_of("after_s = 2.0\nmodes = [\"hmm\", \"hmm\"]\n"),
+        "change_of_mind.modes"
+    );
     assert!(matches!(
         with_change("after = 2.0\n"),
         Err(StudyError::Parse { .. })
