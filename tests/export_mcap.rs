@@ -456,3 +456,163 @@ fn trial_and_replay_write_mcap_beside_their_csv() {
         ("recorded", "unassisted")
     );
 }
+
+/// The messages of every topic but the metadata: what two files of one trial share.
+fn same_messages(a: &Path, b: &Path) {
+    let (ra, rb) = (read(a), read(b));
+    assert_eq!(ra.channels, rb.channels);
+    for (topic, messages) in &ra.messages {
+        assert!(rb.messages[topic] == *messages, "{topic} differs");
+    }
+}
+
+#[test]
+fn trial_and_replay_folders_export_as_a_study_does() {
+    let base = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("export-folders");
+    let _ = std::fs::remove_dir_all(&base);
+    std::fs::create_dir_all(&base).expect("a folder");
+    let s = |p: &Path| p.to_str().expect("utf-8 path").to_string();
+    // Inputs copied, so that they can be changed afterwards.
+    let subject = base.join("subject.toml");
+    std::fs::copy("subjects/s1-skilled.toml", &subject).expect("a subject");
+    let recording = base.join("pose.csv");
+    std::fs::copy("data/recordings/wpi_geomagic_touch_pose.csv", &recording).expect("a recording");
+
+    // A person who changes their mind, run by `trial` with its own seed and first target.
+    let trial = base.join("trial");
+    let trial_mcap = base.join("trial.mcap");
+    let (code, stdout, stderr) = common::run_cli(&[
+        "trial",
+        "--subject",
+        &s(&subject),
+        "--target",
+        "C1/top",
+        "--first-target",
+        "B1/side",
+        "--change-at-s",
+        "2",
+        "--mode",
+        "goal",
+        "--seed",
+        "5",
+        "--out",
+        &s(&trial),
+        "--mcap",
+        &s(&trial_mcap),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let manifest: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(trial.join("manifest.json")).expect("a manifest"),
+    )
+    .expect("JSON");
+    assert_eq!(manifest["rerun"]["command"], "trial");
+    assert_eq!(manifest["rerun"]["arguments"]["first_target"], "B1/side");
+    let exported = base.join("trial-again.mcap");
+    let (code, text) = export(&trial, 0, &exported);
+    assert_eq!(code, 0, "{text}");
+    same_messages(&trial_mcap, &exported);
+    let md = read(&exported).metadata;
+    assert_eq!(
+        (md["first_target"].as_str(), md["mode"].as_str()),
+        ("B1/side", "goal")
+    );
+    // --study is for a study's folder.
+    let (code, _, stderr) = common::run_cli(&[
+        "export",
+        &s(&trial),
+        "--trial",
+        "0",
+        "--study",
+        "studies/guard.toml",
+        &s(&base.join("no.mcap")),
+    ]);
+    assert_ne!(code, 0);
+    assert!(stderr.contains("made by `intent-teleop trial`"), "{stderr}");
+
+    // A replay of a recorded stream, from another working directory.
+    let replay = base.join("replay");
+    let replay_mcap = base.join("replay.mcap");
+    let (code, stdout, stderr) = common::run_cli(&[
+        "replay",
+        &s(&recording),
+        "--target",
+        "B2/top",
+        "--mode",
+        "hmm",
+        "--out",
+        &s(&replay),
+        "--mcap",
+        &s(&replay_mcap),
+    ]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    let exported = base.join("replay-again.mcap");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_intent-teleop"))
+        .args(["export", &s(&replay), "--trial", "0", &s(&exported)])
+        .current_dir(&base)
+        .output()
+        .expect("the program runs");
+    assert!(out.status.success(), "{out:?}");
+    same_messages(&replay_mcap, &exported);
+
+    // Changed inputs are refused, naming them, and nothing is written.
+    std::fs::write(
+        &recording,
+        std::fs::read_to_string(&recording).expect("the recording") + "\n",
+    )
+    .expect("changed");
+    let refused = base.join("refused.mcap");
+    let (code, text) = export(&replay, 0, &refused);
+    assert_ne!(code, 0);
+    assert!(
+        text.contains("has changed") && text.contains("pose.csv"),
+        "{text}"
+    );
+    assert!(!refused.exists());
+    std::fs::write(
+        &subject,
+        std::fs::read_to_string(&subject).expect("the subject") + "\n",
+    )
+    .expect("changed");
+    let (code, text) = export(&trial, 0, &refused);
+    assert_ne!(code, 0);
+    assert!(
+        text.contains("has changed") && text.contains("subject.toml"),
+        "{text}"
+    );
+    assert!(!refused.exists());
+}
+
+#[test]
+fn a_live_view_that_cannot_be_served_says_why() {
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("live-refused");
+    let args = |speed: &str| {
+        common::run_cli(&[
+            "trial",
+            "--subject",
+            "subjects/s1-skilled.toml",
+            "--target",
+            "C1/top",
+            "--live",
+            "--live-port",
+            "0",
+            "--speed",
+            speed,
+            "--out",
+            out.to_str().expect("utf-8 path"),
+        ])
+    };
+    for speed in ["0", "-1", "1e9", "NaN"] {
+        let (code, _, stderr) = args(speed);
+        assert_ne!(code, 0);
+        assert!(
+            stderr.contains("--speed must be a number from 0.001 to 1000"),
+            "{speed}: {stderr}"
+        );
+    }
+    assert!(!out.join("ticks.csv").exists());
+    if !cfg!(feature = "live") {
+        let (code, _, stderr) = args("1");
+        assert_ne!(code, 0);
+        assert!(stderr.contains("--features live"), "{stderr}");
+    }
+}

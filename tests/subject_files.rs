@@ -33,6 +33,7 @@ fn shipped_subjects_parse_and_build() {
         match p.skill {
             Skill::Skilled => skilled += 1,
             Skill::Unskilled => unskilled += 1,
+            Skill::Recorded => panic!("{}: a subject file is a simulated person", path.display()),
         }
         SyntheticOperator::new(
             &p,
@@ -185,4 +186,13 @@ fn the_operator_refuses_what_does_not_fit_the_master() {
     let e =
         SyntheticOperator::new(&p, &FrameMapping::new(ControlFrame::Base), &slow, 0).unwrap_err();
     assert!(e.to_string().contains("Nyquist"), "{e}");
+}
+
+#[test]
+fn a_subject_file_cannot_say_it_is_a_recording() {
+    // `recorded` labels replayed people in results; a subject file is a simulated person.
+    let e =
+        SubjectProfile::from_toml_str("id = \"x\"\nskill = \"recorded\"\n").expect_err("refused");
+    assert!(e.to_string().contains("skill"), "{e}");
+    assert!(SubjectProfile::from_toml_str("id = \"x\"\nskill = \"unskilled\"\n").is_ok());
 }

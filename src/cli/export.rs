@@ -1,6 +1,6 @@
-//! `intent-teleop export RESULTS --trial ID --to mcap OUT.mcap`: one trial of a study's results
-//! as an MCAP file for Foxglove, re-run from the study and its seed and checked against the
-//! results' `ticks.csv`.
+//! `intent-teleop export RESULTS --trial ID --to mcap OUT.mcap`: one trial of a results folder
+//! (a study's, or that of `trial` or `replay`) as an MCAP file for Foxglove, re-run from what
+//! the manifest records and checked against the results' `ticks.csv`.
 
 use std::collections::BTreeMap;
 use std::io::Cursor;
@@ -10,10 +10,11 @@ use std::process::ExitCode;
 use anyhow::{bail, Context};
 use clap::{Args, ValueEnum};
 use intent_teleop::report::Results;
-use intent_teleop::study::{LoadedStudy, TrialRecord};
+use intent_teleop::study::{LoadedScene, LoadedStudy, Rerun, TrialRecord};
 use intent_teleop::viz::{write_mcap, ArmGeometry, FrameRecorder, TrialScene};
 
 use super::output::write_atomic;
+use super::study::{replay_prepare, trial_prepare, OneTrial, ReplayArgs, TrialArgs};
 
 /// The file formats a trial exports to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -26,16 +27,20 @@ pub enum ExportFormat {
 #[derive(Debug, Args)]
 #[command(
     after_help = "Example:\n  intent-teleop run studies/guard.toml --out /tmp/guard\n  \
-intent-teleop export /tmp/guard --trial 17 --to mcap /tmp/trial-17.mcap\n\n\
+intent-teleop export /tmp/guard --trial 17 --to mcap /tmp/trial-17.mcap\n  \
+intent-teleop trial --subject subjects/s1-skilled.toml --target C1/top --out /tmp/one\n  \
+intent-teleop export /tmp/one --trial 0 /tmp/one.mcap\n\n\
 The trial is run again from the study file the manifest names (its fingerprint must match) and \
-the trial's seed; the re-run must give the tool positions of ticks.csv bit for bit, or nothing \
+the trial's seed, or for a `trial` or `replay` folder from the command its manifest records (the \
+files it read unchanged); the re-run must give the tool positions of ticks.csv bit for bit, or nothing \
 is written. Open the file in the Foxglove app: the 3D panel shows the arm, the table, the \
 objects (a knocked one moves), every target preshape (the true one larger), a marker at each \
 recogniser's answer and the tool's path; the Plot panel draws /recognizers/*.posterior[i] and \
 /trial.position_error_m over the trial's clock."
 )]
 pub struct ExportArgs {
-    /// The results folder of a study (`manifest.json`, `trials.csv`, `ticks.csv`).
+    /// A results folder (`manifest.json`, `trials.csv`, `ticks.csv`): a study's, or that of
+    /// `trial` or `replay`.
     results: PathBuf,
     /// The trial's id (`trials.csv`'s `trial_id`).
     #[arg(long)]
@@ -64,50 +69,33 @@ pub fn export(args: ExportArgs) -> anyhow::Result<ExitCode> {
         );
     };
     let manifest_path = args.results.join("manifest.json");
-    let study_path = args
-        .study
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(&results.manifest.study_file));
-    let study = LoadedStudy::load(&study_path).with_context(|| {
-        format!(
-            "reading the study {} that {} names (give it with --study if it moved)",
-            study_path.display(),
-            manifest_path.display()
-        )
-    })?;
-    let hash = format!("{:016x}", study.hash);
-    if hash != results.manifest.study_hash {
-        bail!(
-            "{} or a file it names has changed since {} was made (fingerprint {hash}, the \
-             manifest says {}): the trial cannot be run again as it was",
-            study_path.display(),
-            args.results.display(),
-            results.manifest.study_hash
-        );
-    }
-    let Some(spec) = study.plan().into_iter().find(|s| s.id == args.trial) else {
-        bail!(
-            "the plan of {} has no trial {}",
-            study_path.display(),
-            args.trial
-        );
+    let mut one = match &results.manifest.rerun {
+        Some(rerun) => {
+            if args.study.is_some() {
+                bail!(
+                    "{} was made by `intent-teleop {}`, not from a study file: drop --study",
+                    args.results.display(),
+                    rerun.command
+                );
+            }
+            one_of_rerun(&results, rerun, &manifest_path)?
+        }
+        None => one_of_study(&results, &args, &manifest_path)?,
     };
-    let subject = study
-        .subjects
-        .get(spec.subject)
-        .map_or("", |s| s.id.as_str());
+    let spec = one.spec.clone();
+    let subject = one.subject().to_string();
     let first = spec.first_target.as_deref().unwrap_or("");
-    if spec.target != row.target
+    if spec.id != row.trial_id
+        || spec.target != row.target
         || spec.mode != row.mode
         || subject != row.subject
         || first != row.first_target
         || spec.repetition != row.repetition
     {
         bail!(
-            "trial {} of {} is {subject} / {} / {} / first target `{first}` / repetition {}, \
-             but {} says {} / {} / {} / first target `{}` / repetition {}",
+            "trial {} run again is {subject} / {} / {} / first target `{first}` / repetition \
+             {}, but {} says {} / {} / {} / first target `{}` / repetition {}",
             args.trial,
-            study_path.display(),
             spec.target,
             spec.mode,
             spec.repetition,
@@ -120,8 +108,7 @@ pub fn export(args: ExportArgs) -> anyhow::Result<ExitCode> {
         );
     }
     let mut recorder = FrameRecorder::default();
-    study
-        .run_trial(&spec, &mut recorder)
+    one.run(&mut recorder)
         .with_context(|| format!("running trial {} again", args.trial))?;
     check_rerun(&results, args.trial, &recorder)?;
 
@@ -135,7 +122,7 @@ pub fn export(args: ExportArgs) -> anyhow::Result<ExitCode> {
     labels.insert("results_commit".into(), results.manifest.git_commit.clone());
     match args.to {
         ExportFormat::Mcap => write_recorded_mcap(
-            &study,
+            &one.loaded,
             spec.scene,
             &spec.target,
             &recorder,
@@ -153,15 +140,112 @@ pub fn export(args: ExportArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// The trial `args.trial` of a study's folder, from the study file the manifest names (or
+/// `--study`), its fingerprint checked.
+fn one_of_study(
+    results: &Results,
+    args: &ExportArgs,
+    manifest_path: &Path,
+) -> anyhow::Result<OneTrial> {
+    let study_path = args
+        .study
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(&results.manifest.study_file));
+    let study = LoadedStudy::load(&study_path).with_context(|| {
+        format!(
+            "reading the study {} that {} names (give it with --study if it moved)",
+            study_path.display(),
+            manifest_path.display()
+        )
+    })?;
+    let hash = format!("{:016x}", study.hash);
+    if hash != results.manifest.study_hash {
+        bail!(
+            "{} or a file it names has changed since {} was made (fingerprint {hash}, the \
+             manifest says {}): the trial cannot be run again as it was",
+            study_path.display(),
+            results.dir.display(),
+            results.manifest.study_hash
+        );
+    }
+    let Some(spec) = study.plan().into_iter().find(|s| s.id == args.trial) else {
+        bail!(
+            "the plan of {} has no trial {}",
+            study_path.display(),
+            args.trial
+        );
+    };
+    Ok(OneTrial {
+        fingerprint: study.hash,
+        loaded: study,
+        spec,
+        replay: None,
+        rerun: None,
+        files: vec![study_path.clone()],
+        near: study_path,
+    })
+}
+
+/// The trial of a one-trial folder (`intent-teleop trial`, `replay`), from the command and
+/// arguments its manifest records, the files they read checked against its fingerprint.
+fn one_of_rerun(
+    results: &Results,
+    rerun: &Rerun,
+    manifest_path: &Path,
+) -> anyhow::Result<OneTrial> {
+    let bad = |e: serde_json::Error| {
+        anyhow::anyhow!(
+            "{}: `rerun.arguments` are not those of `intent-teleop {}`: {e}",
+            manifest_path.display(),
+            rerun.command
+        )
+    };
+    let again = || {
+        format!(
+            "running `intent-teleop {}` again as {} records it",
+            rerun.command,
+            manifest_path.display()
+        )
+    };
+    let one = match rerun.command.as_str() {
+        "trial" => {
+            let a: TrialArgs = serde_json::from_value(rerun.arguments.clone()).map_err(bad)?;
+            trial_prepare(&a).with_context(again)?
+        }
+        "replay" => {
+            let a: ReplayArgs = serde_json::from_value(rerun.arguments.clone()).map_err(bad)?;
+            replay_prepare(&a).with_context(again)?
+        }
+        other => bail!(
+            "{}: `rerun.command` is `{other}`; this program runs again `trial` and `replay`",
+            manifest_path.display()
+        ),
+    };
+    let hash = format!("{:016x}", one.fingerprint);
+    if hash != results.manifest.study_hash {
+        let files: Vec<String> = one.files.iter().map(|f| f.display().to_string()).collect();
+        bail!(
+            "a file the trial read ({}) has changed since {} was made (fingerprint {hash}, the \
+             manifest says {}): the trial cannot be run again as it was",
+            files.join(", "),
+            results.dir.display(),
+            results.manifest.study_hash
+        );
+    }
+    Ok(one)
+}
+
 /// Refuses a re-run whose tool positions are not `ticks.csv`'s, bit for bit (another build, or
 /// results that were edited).
 fn check_rerun(results: &Results, id: u64, recorder: &FrameRecorder) -> anyhow::Result<()> {
     let ticks_csv = results.ticks_path();
     let mut outcome: anyhow::Result<()> = Ok(());
+    let mut seen = false;
     results
         .for_each_trial_ticks(
             |t| t.trial_id == id,
             |_, rows| {
+                seen = true;
                 if rows.len() != recorder.ticks.len() {
                     outcome = Err(anyhow::anyhow!(
                         "the re-run of trial {id} has {} ticks, {} has {}: the results were made \
@@ -194,6 +278,12 @@ fn check_rerun(results: &Results, id: u64, recorder: &FrameRecorder) -> anyhow::
             },
         )
         .with_context(|| format!("reading {}", ticks_csv.display()))?;
+    if !seen {
+        bail!(
+            "{} has no ticks of trial {id}: the re-run cannot be checked",
+            ticks_csv.display()
+        );
+    }
     outcome
 }
 
@@ -225,16 +315,13 @@ pub(super) fn trial_labels(record: &TrialRecord) -> BTreeMap<String, String> {
     .collect()
 }
 
-/// Writes the trial `recorder` kept (scene `scene` of `study`, true target `target`) as MCAP to
-/// `out`, whole or not at all.
-pub(super) fn write_recorded_mcap(
-    study: &LoadedStudy,
+/// Scene `scene` of `study`, its arm's shapes and the index of the target `target`: what a
+/// [`TrialScene`] borrows.
+pub(super) fn arm_and_truth<'a>(
+    study: &'a LoadedStudy,
     scene: usize,
     target: &str,
-    recorder: &FrameRecorder,
-    labels: BTreeMap<String, String>,
-    out: &Path,
-) -> anyhow::Result<()> {
+) -> anyhow::Result<(&'a LoadedScene, ArmGeometry, usize)> {
     let loaded = study
         .scenes
         .get(scene)
@@ -245,6 +332,20 @@ pub(super) fn write_recorded_mcap(
         .iter()
         .position(|t| t.label == target)
         .with_context(|| format!("`{target}` is not one of the scene's targets"))?;
+    Ok((loaded, arm, truth))
+}
+
+/// Writes the trial `recorder` kept (scene `scene` of `study`, true target `target`) as MCAP to
+/// `out`, whole or not at all.
+pub(super) fn write_recorded_mcap(
+    study: &LoadedStudy,
+    scene: usize,
+    target: &str,
+    recorder: &FrameRecorder,
+    labels: BTreeMap<String, String>,
+    out: &Path,
+) -> anyhow::Result<()> {
+    let (loaded, arm, truth) = arm_and_truth(study, scene, target)?;
     let trial = TrialScene {
         scene: &loaded.scene,
         targets: &loaded.targets,

@@ -2,9 +2,15 @@
 
 use std::fs;
 use std::io::{BufWriter, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+
+/// A path made absolute against the working directory, so that what a folder records of it
+/// can be found from anywhere.
+pub fn absolute(p: &Path) -> anyhow::Result<PathBuf> {
+    std::path::absolute(p).with_context(|| format!("resolving {}", p.display()))
+}
 
 /// Writes a file through `write`, atomically: a reader never sees a half-written file.
 pub fn write_atomic(

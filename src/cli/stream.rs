@@ -12,6 +12,7 @@ use intent_teleop::operator::streams::{
     detect_format, mcap_topics, read_stream, ReadOptions, RecordedStream, StreamFormat,
     StreamSummary, TopicInfo, GAP_FACTOR, USF_DEFAULT_RATE_HZ,
 };
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use super::output::{write_atomic, write_json};
@@ -40,8 +41,10 @@ pub enum StreamCommand {
 }
 
 /// The input formats on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 enum FormatArg {
+    #[default]
     /// From the file's extension and content.
     Auto,
     /// The native pose CSV.
@@ -61,7 +64,8 @@ enum OutFormat {
     PoseCsv,
 }
 
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Default, Args, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct InputArgs {
     /// The recording to read.
     #[arg(value_name = "FILE")]
@@ -111,6 +115,23 @@ pub struct ConvertArgs {
 }
 
 impl InputArgs {
+    /// The same arguments with every path absolute.
+    pub fn absolute(&self) -> anyhow::Result<Self> {
+        let abs = super::output::absolute;
+        Ok(Self {
+            file: abs(&self.file)?,
+            urdf: self.urdf.as_deref().map(abs).transpose()?,
+            ..self.clone()
+        })
+    }
+
+    /// The files the stream is read from (the recording, and the device's URDF if any).
+    pub fn files(&self) -> Vec<&Path> {
+        std::iter::once(self.file.as_path())
+            .chain(self.urdf.as_deref())
+            .collect()
+    }
+
     /// The recording's file name, as a label.
     pub fn file_name(&self) -> String {
         self.file

@@ -16,6 +16,9 @@ pub enum Skill {
     Skilled,
     /// New to the device: a wrong internal model, slower, one thing at a time.
     Unskilled,
+    /// A recorded person replayed (`intent-teleop replay`): no subject file says it.
+    #[serde(skip_deserializing)]
+    Recorded,
 }
 
 impl std::fmt::Display for Skill {
@@ -30,20 +33,28 @@ impl std::str::FromStr for Skill {
         match s {
             "skilled" => Ok(Skill::Skilled),
             "unskilled" => Ok(Skill::Unskilled),
-            _ => Err(format!("unknown skill `{s}` (skilled, unskilled)")),
+            "recorded" => Ok(Skill::Recorded),
+            _ => Err(format!(
+                "unknown skill `{s}` (skilled, unskilled, recorded)"
+            )),
         }
     }
 }
 
 impl Skill {
-    /// Both skill levels, in the order results list them.
+    /// Both skill levels of simulated people, in the order results list them.
     pub const ALL: [Skill; 2] = [Skill::Skilled, Skill::Unskilled];
+
+    /// Every label a trial's person has, in the order results list them: the simulated
+    /// people's skills, then recorded people.
+    pub const LABELS: [Skill; 3] = [Skill::Skilled, Skill::Unskilled, Skill::Recorded];
 
     /// The name used in files (`skilled`, `unskilled`).
     pub fn name(self) -> &'static str {
         match self {
             Skill::Skilled => "skilled",
             Skill::Unskilled => "unskilled",
+            Skill::Recorded => "recorded",
         }
     }
 }

@@ -530,12 +530,8 @@ impl Baseline {
                 Some(m) => Some(m.parse::<Mode>().map_err(|e| err(line, e))?),
             };
             if let Some(s) = &c.skill {
-                if s != "skilled" && s != "unskilled" {
-                    return Err(err(
-                        line,
-                        format!("skill `{s}` is neither `skilled` nor `unskilled`"),
-                    ));
-                }
+                s.parse::<crate::operator::subject::Skill>()
+                    .map_err(|e| err(line, e))?;
             }
             if [c.at_least, c.at_most, c.near, c.tolerance]
                 .iter()

@@ -578,7 +578,7 @@ impl Results {
                 trial_id: cols.parse(&rec, "trial_id", "a trial id")?,
                 scene: cols.raw(&rec, "scene")?.to_string(),
                 subject: cols.raw(&rec, "subject")?.to_string(),
-                skill: cols.parse(&rec, "skill", "`skilled` or `unskilled`")?,
+                skill: cols.parse(&rec, "skill", "`skilled`, `unskilled` or `recorded`")?,
                 target: cols.raw(&rec, "target")?.to_string(),
                 mode,
                 repetition: cols.parse(&rec, "repetition", "a repetition number")?,

@@ -57,6 +57,20 @@ pub struct Manifest {
     /// The shard folders this one was merged from (none: not merged).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub merged_from: Vec<String>,
+    /// How a one-trial folder (`intent-teleop trial`, `replay`) was made, to run it again
+    /// (none: a study's folder, run again from `study_file`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rerun: Option<Rerun>,
+}
+
+/// The command that made a one-trial folder, with its arguments (every path absolute), and
+/// the fingerprint of the files it read in the manifest's `study_hash`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Rerun {
+    /// `trial` or `replay`.
+    pub command: String,
+    /// Its arguments, as the command's own names for them.
+    pub arguments: serde_json::Value,
 }
 
 fn all_shards() -> Shard {
@@ -116,6 +130,7 @@ impl Manifest {
                 .map(|bank| study.study.recognizer.goal_for(bank))
                 .collect(),
             merged_from: Vec::new(),
+            rerun: None,
         }
     }
 

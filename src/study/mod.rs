@@ -12,7 +12,7 @@ pub mod trial;
 
 pub use files::{read_text, relative_to, FileError};
 pub use load::{load_model, load_subject, LoadedScene, LoadedStudy, SceneLoadError};
-pub use manifest::{Manifest, SubjectEntry, MANIFEST_FORMAT};
+pub use manifest::{Manifest, Rerun, SubjectEntry, MANIFEST_FORMAT};
 pub use plan::{
     fnv1a64, next_object_targets, person_seed, splitmix64, AssistSettings, ChangeOfMind, HoldTimer,
     Mode, OutputSettings, Person, Shard, Study, StudyError, TargetSelection, TaskCriterion,

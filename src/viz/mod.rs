@@ -32,16 +32,19 @@
 //! success, completion time, program and commit) are the MCAP metadata record `trial`.
 
 pub mod geometry;
+#[cfg(feature = "live")]
+pub mod live;
 
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
+use std::sync::Arc;
 
 use foxglove::messages::{
     line_primitive, ArrowPrimitive, Color, CubePrimitive, CylinderPrimitive, FrameTransform,
     FrameTransforms, LinePrimitive, Point3, Pose as FgPose, PoseInFrame, Quaternion, SceneEntity,
     SceneUpdate, SpherePrimitive, TextPrimitive, Timestamp, Vector3 as FgVector3,
 };
-use foxglove::{Context, Encode, McapWriteOptions, Schema};
+use foxglove::{Channel, Context, Encode, McapWriteOptions, Schema};
 use nalgebra::{Rotation3, Vector3};
 use serde::Serialize;
 
@@ -73,7 +76,13 @@ pub enum VizError {
     /// Nothing to write.
     #[error("the trial has no ticks")]
     Empty,
+    /// The live view could not be served.
+    #[error("live view: {0}")]
+    Live(String),
 }
+
+/// The speeds a live view runs at, trial seconds per wall-clock second.
+pub const SPEEDS: std::ops::RangeInclusive<f64> = 1e-3..=1e3;
 
 /// Ticks a line strip of the tool path covers before the next begins.
 pub const PATH_CHUNK: usize = 50;
@@ -141,18 +150,10 @@ pub struct FrameTick {
     pub contact: bool,
 }
 
-/// Records every tick of a trial for [`write_mcap`], and the trial's record.
-#[derive(Debug, Default, Clone)]
-pub struct FrameRecorder {
-    /// The ticks, in order.
-    pub ticks: Vec<FrameTick>,
-    /// The trial's record, once it ended.
-    pub record: Option<TrialRecord>,
-}
-
-impl TrialObserver for FrameRecorder {
-    fn observe_tick(&mut self, tick: &Tick) -> std::io::Result<()> {
-        self.ticks.push(FrameTick {
+impl FrameTick {
+    /// The tick as the 3D view needs it.
+    pub fn of(tick: &Tick) -> Self {
+        Self {
             t_s: tick.end_s,
             q_rad: tick.q_rad.to_vec(),
             tool: *tick.tool,
@@ -165,7 +166,22 @@ impl TrialObserver for FrameRecorder {
             position_error_m: tick.position_error_m,
             orientation_error_rad: tick.orientation_error_rad,
             contact: tick.contact,
-        });
+        }
+    }
+}
+
+/// Records every tick of a trial for [`write_mcap`], and the trial's record.
+#[derive(Debug, Default, Clone)]
+pub struct FrameRecorder {
+    /// The ticks, in order.
+    pub ticks: Vec<FrameTick>,
+    /// The trial's record, once it ended.
+    pub record: Option<TrialRecord>,
+}
+
+impl TrialObserver for FrameRecorder {
+    fn observe_tick(&mut self, tick: &Tick) -> std::io::Result<()> {
+        self.ticks.push(FrameTick::of(tick));
         Ok(())
     }
 
@@ -243,6 +259,23 @@ json_encode!(
     RECOGNIZER_SCHEMA
 );
 json_encode!(TrialMessage, "intent_teleop.TrialState", TRIAL_SCHEMA);
+
+/// How a trial ended (`/trial_result`, live only; a file has it as metadata).
+#[cfg(feature = "live")]
+#[derive(Serialize)]
+pub(crate) struct ResultMessage {
+    pub t_s: f64,
+    pub success: bool,
+    pub completion_time_s: f64,
+    pub target: String,
+    pub mode: String,
+}
+
+#[cfg(feature = "live")]
+const RESULT_SCHEMA: &str = r#"{"type":"object","properties":{"t_s":{"type":"number"},"success":{"type":"boolean"},"completion_time_s":{"type":"number"},"target":{"type":"string"},"mode":{"type":"string"}}}"#;
+
+#[cfg(feature = "live")]
+json_encode!(ResultMessage, "intent_teleop.TrialResult", RESULT_SCHEMA);
 
 /// A time on the trial's clock as a log time, ns.
 pub fn log_time_ns(t_s: f64) -> u64 {
@@ -390,61 +423,76 @@ fn label_of(targets: &[Target], i: Option<usize>) -> &str {
         .map_or("", |t| t.label.as_str())
 }
 
-/// Writes the trial's ticks as MCAP into `out` (any `Write + Seek`: a file, a buffer) and
-/// returns it, finished.
-pub fn write_mcap<W: Write + Seek + Send + 'static>(
-    trial: &TrialScene,
-    ticks: &[FrameTick],
-    out: W,
-) -> Result<W, VizError> {
-    let Some(first) = ticks.first() else {
-        return Err(VizError::Empty);
-    };
-    let mcap_err = |e: foxglove::FoxgloveError| VizError::Mcap(e.to_string());
-    let ctx = Context::new();
-    let options = McapWriteOptions::new()
-        .compression(Some(foxglove::McapCompression::Zstd))
-        .compression_threads(0);
-    let writer = ctx
-        .mcap_writer_with_options(options)
-        .create(out)
-        .map_err(mcap_err)?;
-    let tf = ctx.channel_builder("/tf").build::<FrameTransforms>();
-    let arm = ctx.channel_builder("/arm").build::<SceneUpdate>();
-    let scene_ch = ctx.channel_builder("/scene").build::<SceneUpdate>();
-    let targets_ch = ctx.channel_builder("/targets").build::<SceneUpdate>();
-    let answers_ch = ctx.channel_builder("/answers").build::<SceneUpdate>();
-    let path_ch = ctx.channel_builder("/tool_path").build::<SceneUpdate>();
-    let stylus_ch = ctx.channel_builder("/stylus").build::<PoseInFrame>();
-    let recognizer_ch: Vec<_> = RecognizerKind::ALL
-        .iter()
-        .map(|k| {
-            let topic = format!("/recognizers/{}", k.name().replace('-', "_"));
-            ctx.channel_builder(topic).build::<RecognizerMessage>()
-        })
-        .collect();
-    let trial_ch = ctx.channel_builder("/trial").build::<TrialMessage>();
+/// The channels of a trial's topics on one [`Context`], and what they have sent so far: the
+/// sink (an MCAP file, a live view) is the context's.
+pub struct TrialLogger<'a> {
+    trial: &'a TrialScene<'a>,
+    tf: Channel<FrameTransforms>,
+    arm: Channel<SceneUpdate>,
+    scene: Channel<SceneUpdate>,
+    targets: Channel<SceneUpdate>,
+    answers: Channel<SceneUpdate>,
+    path: Channel<SceneUpdate>,
+    stylus: Channel<PoseInFrame>,
+    recognizers: Vec<Channel<RecognizerMessage>>,
+    state: Channel<TrialMessage>,
+    labels: Vec<String>,
+    master: Pose,
+    /// The targets' poses last sent on `/targets`.
+    shown_targets: Option<Vec<Pose>>,
+    /// The tool's path so far.
+    tool_path: Vec<Point3>,
+    /// Ticks logged.
+    ticks: usize,
+}
 
-    let scene = trial.scene;
-    let mount = scene.arm.mount;
-    let base = trial.chain.base_link.as_str();
-    let master = master_frame(scene);
-    let labels: Vec<String> = trial.targets.iter().map(|t| t.label.clone()).collect();
-    let t0 = log_time_ns(first.t_s);
-
-    // Once: the arm's shapes, the targets.
-    let mut update = SceneUpdate::default();
-    for g in &trial.arm.links {
-        let mut e = entity(t0, &g.link, &format!("arm/{}", g.link));
-        e.frame_locked = true;
-        for (pose, p) in &g.shapes {
-            add_primitive(&mut e, pose, p, colour(0x999999, 0.9));
+impl<'a> TrialLogger<'a> {
+    /// Every topic's channel on `ctx`, for `trial`.
+    pub fn new(ctx: &Arc<Context>, trial: &'a TrialScene<'a>) -> Self {
+        Self {
+            trial,
+            tf: ctx.channel_builder("/tf").build(),
+            arm: ctx.channel_builder("/arm").build(),
+            scene: ctx.channel_builder("/scene").build(),
+            targets: ctx.channel_builder("/targets").build(),
+            answers: ctx.channel_builder("/answers").build(),
+            path: ctx.channel_builder("/tool_path").build(),
+            stylus: ctx.channel_builder("/stylus").build(),
+            recognizers: RecognizerKind::ALL
+                .iter()
+                .map(|k| {
+                    let topic = format!("/recognizers/{}", k.name().replace('-', "_"));
+                    ctx.channel_builder(topic).build()
+                })
+                .collect(),
+            state: ctx.channel_builder("/trial").build(),
+            labels: trial.targets.iter().map(|t| t.label.clone()).collect(),
+            master: master_frame(trial.scene),
+            shown_targets: None,
+            tool_path: Vec::new(),
+            ticks: 0,
         }
-        update.entities.push(e);
     }
-    arm.log_with_time(&update, t0);
-    // The targets where their objects stand: on the first tick and whenever one moved.
-    let targets_update = |ns: u64, poses: &[Pose]| {
+
+    /// The arm's shapes on `/arm`, each locked to its link's frame (once in a file; again now
+    /// and then for a viewer that joins late).
+    pub fn log_arm(&self, ns: u64) {
+        let mut update = SceneUpdate::default();
+        for g in &self.trial.arm.links {
+            let mut e = entity(ns, &g.link, &format!("arm/{}", g.link));
+            e.frame_locked = true;
+            for (pose, p) in &g.shapes {
+                add_primitive(&mut e, pose, p, colour(0x999999, 0.9));
+            }
+            update.entities.push(e);
+        }
+        self.arm.log_with_time(&update, ns);
+    }
+
+    /// Every target where its object stands (`poses`, arm base frame) on `/targets`.
+    pub fn log_targets(&self, ns: u64, poses: &[Pose]) {
+        let trial = self.trial;
+        let base = trial.chain.base_link.as_str();
         let mut update = SceneUpdate::default();
         for (i, (t, pose)) in trial.targets.iter().zip(poses).enumerate() {
             let mut e = entity(ns, base, &format!("target/{}", t.label));
@@ -466,16 +514,31 @@ pub fn write_mcap<W: Write + Seek + Send + 'static>(
             });
             update.entities.push(e);
         }
-        update
-    };
-    let mut shown_targets: Option<&[Pose]> = None;
-    let mut path: Vec<Point3> = Vec::new();
-    for (k, tick) in ticks.iter().enumerate() {
-        let ns = log_time_ns(tick.t_s);
-        if shown_targets != Some(tick.targets_arm.as_slice()) {
-            targets_ch.log_with_time(&targets_update(ns, &tick.targets_arm), ns);
-            shown_targets = Some(tick.targets_arm.as_slice());
+        self.targets.log_with_time(&update, ns);
+    }
+
+    /// The targets as last sent, again (for a viewer that joins late).
+    pub fn log_targets_again(&self, ns: u64) {
+        if let Some(poses) = &self.shown_targets {
+            self.log_targets(ns, poses);
         }
+    }
+
+    /// One tick on every per-tick topic; the arm's shapes with the first, the targets with the
+    /// first and whenever a knocked object moved them.
+    pub fn log_tick(&mut self, tick: &FrameTick) -> Result<(), VizError> {
+        let ns = log_time_ns(tick.t_s);
+        let k = self.ticks;
+        if k == 0 {
+            self.log_arm(ns);
+        }
+        if self.shown_targets.as_deref() != Some(tick.targets_arm.as_slice()) {
+            self.log_targets(ns, &tick.targets_arm);
+            self.shown_targets = Some(tick.targets_arm.clone());
+        }
+        let trial = self.trial;
+        let scene = trial.scene;
+        let base = trial.chain.base_link.as_str();
         // Frames: the mount, the chain link by link, the fixed links, the master and stylus.
         let links = trial
             .chain
@@ -484,7 +547,7 @@ pub fn write_mcap<W: Write + Seek + Send + 'static>(
                 tick: k,
                 message: e.to_string(),
             })?;
-        let mut transforms = vec![transform(ns, "world", base, &mount)];
+        let mut transforms = vec![transform(ns, "world", base, &scene.arm.mount)];
         for pair in links.windows(2) {
             let ((parent, a), (child, b)) = (&pair[0], &pair[1]);
             transforms.push(transform(ns, parent, child, &a.inverse().compose(b)));
@@ -492,10 +555,10 @@ pub fn write_mcap<W: Write + Seek + Send + 'static>(
         for f in &trial.arm.fixed {
             transforms.push(transform(ns, &f.parent, &f.link, &f.origin));
         }
-        transforms.push(transform(ns, "world", "master", &master));
+        transforms.push(transform(ns, "world", "master", &self.master));
         transforms.push(transform(ns, "master", "stylus", &tick.stylus));
-        tf.log_with_time(&FrameTransforms { transforms }, ns);
-        stylus_ch.log_with_time(
+        self.tf.log_with_time(&FrameTransforms { transforms }, ns);
+        self.stylus.log_with_time(
             &PoseInFrame {
                 timestamp: Some(stamp(ns)),
                 frame_id: "master".into(),
@@ -517,15 +580,14 @@ pub fn write_mcap<W: Write + Seek + Send + 'static>(
             colour(0xC8B48C, 1.0),
         );
         update.entities.push(table);
+        let true_object = trial
+            .targets
+            .get(trial.truth)
+            .and_then(|t| scene.objects.get(t.object))
+            .map(|o| o.id.as_str());
         for (o, pose) in scene.objects.iter().zip(&tick.objects_world) {
             let mut e = entity(ns, "world", &format!("object/{}", o.id));
-            let is_target = trial.targets.get(trial.truth).is_some_and(|t| {
-                scene
-                    .objects
-                    .get(t.object)
-                    .is_some_and(|obj| obj.id == o.id)
-            });
-            let c = if is_target {
+            let c = if true_object == Some(o.id.as_str()) {
                 colour(0x56B4E9, 0.9)
             } else {
                 colour(0xBBBBBB, 0.9)
@@ -533,7 +595,7 @@ pub fn write_mcap<W: Write + Seek + Send + 'static>(
             add_primitive(&mut e, pose, &shape_primitive(&o.shape), c);
             update.entities.push(e);
         }
-        scene_ch.log_with_time(&update, ns);
+        self.scene.log_with_time(&update, ns);
 
         // Where each recogniser (and assistance) points.
         let mut update = SceneUpdate::default();
@@ -562,11 +624,11 @@ pub fn write_mcap<W: Write + Seek + Send + 'static>(
             );
         }
         update.entities.push(e);
-        answers_ch.log_with_time(&update, ns);
+        self.answers.log_with_time(&update, ns);
 
         // The path so far: the current chunk's strip grows each tick.
         let p = tick.tool.translation;
-        path.push(Point3 {
+        self.tool_path.push(Point3 {
             x: p.x,
             y: p.y,
             z: p.z,
@@ -577,11 +639,11 @@ pub fn write_mcap<W: Write + Seek + Send + 'static>(
         e.lines.push(LinePrimitive {
             r#type: line_primitive::Type::LineStrip as i32,
             thickness: 0.003,
-            points: path[from..].to_vec(),
+            points: self.tool_path[from..].to_vec(),
             color: Some(colour(0x000000, 0.8)),
             ..Default::default()
         });
-        path_ch.log_with_time(
+        self.path.log_with_time(
             &SceneUpdate {
                 deletions: Vec::new(),
                 entities: vec![e],
@@ -589,7 +651,7 @@ pub fn write_mcap<W: Write + Seek + Send + 'static>(
             ns,
         );
 
-        for (ch, a) in recognizer_ch.iter().zip(&tick.answers) {
+        for (ch, a) in self.recognizers.iter().zip(&tick.answers) {
             ch.log_with_time(
                 &RecognizerMessage {
                     t_s: tick.t_s,
@@ -597,12 +659,12 @@ pub fn write_mcap<W: Write + Seek + Send + 'static>(
                     probability: a.probability,
                     confident: a.confident,
                     posterior: a.scores.clone(),
-                    labels: labels.clone(),
+                    labels: self.labels.clone(),
                 },
                 ns,
             );
         }
-        trial_ch.log_with_time(
+        self.state.log_with_time(
             &TrialMessage {
                 t_s: tick.t_s,
                 heading_for: label_of(trial.targets, Some(tick.intent)).to_string(),
@@ -613,6 +675,33 @@ pub fn write_mcap<W: Write + Seek + Send + 'static>(
             },
             ns,
         );
+        self.ticks += 1;
+        Ok(())
+    }
+}
+
+/// Writes the trial's ticks as MCAP into `out` (any `Write + Seek`: a file, a buffer) and
+/// returns it, finished.
+pub fn write_mcap<W: Write + Seek + Send + 'static>(
+    trial: &TrialScene,
+    ticks: &[FrameTick],
+    out: W,
+) -> Result<W, VizError> {
+    if ticks.is_empty() {
+        return Err(VizError::Empty);
+    }
+    let mcap_err = |e: foxglove::FoxgloveError| VizError::Mcap(e.to_string());
+    let ctx = Context::new();
+    let options = McapWriteOptions::new()
+        .compression(Some(foxglove::McapCompression::Zstd))
+        .compression_threads(0);
+    let writer = ctx
+        .mcap_writer_with_options(options)
+        .create(out)
+        .map_err(mcap_err)?;
+    let mut logger = TrialLogger::new(&ctx, trial);
+    for tick in ticks {
+        logger.log_tick(tick)?;
     }
     writer
         .write_metadata("trial", trial.labels.clone())

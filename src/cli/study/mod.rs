@@ -10,15 +10,17 @@ mod merge;
 mod plan;
 mod replay;
 mod run;
+mod single;
 mod train;
 mod trial;
 
 pub use merge::{merge, MergeArgs};
 pub use plan::{plan, PlanArgs};
-pub use replay::{replay, ReplayArgs};
+pub use replay::{prepare as replay_prepare, replay, ReplayArgs};
 pub use run::{run, run_study_into, RunArgs};
+pub use single::OneTrial;
 pub use train::{train, train_model, TrainArgs, TrainRequest};
-pub use trial::{trial, TrialArgs};
+pub use trial::{prepare as trial_prepare, trial, TrialArgs};
 
 use std::io::Write;
 use std::path::Path;
@@ -123,8 +125,14 @@ fn check_target(scene: &LoadedScene, path: &Path, label: &str) -> anyhow::Result
     Ok(())
 }
 
-/// Writes one trial's rows under headers into `dir` and prints its summary.
-fn write_single(dir: &Path, n_joints: usize, ticks: &[u8], trial: &[u8]) -> anyhow::Result<()> {
+/// Writes one trial's rows under headers and its manifest into `dir` and prints its summary.
+fn write_single(
+    dir: &Path,
+    n_joints: usize,
+    ticks: &[u8],
+    trial: &[u8],
+    manifest: &study::Manifest,
+) -> anyhow::Result<()> {
     write_atomic(&dir.join("ticks.csv"), |w| {
         writeln!(w, "{}", tick_header(n_joints))?;
         Ok(w.write_all(ticks)?)
@@ -132,6 +140,10 @@ fn write_single(dir: &Path, n_joints: usize, ticks: &[u8], trial: &[u8]) -> anyh
     write_atomic(&dir.join("trials.csv"), |w| {
         writeln!(w, "{TRIAL_HEADER}")?;
         Ok(w.write_all(trial)?)
+    })?;
+    write_atomic(&dir.join("manifest.json"), |w| {
+        serde_json::to_writer_pretty(&mut *w, manifest)?;
+        Ok(())
     })?;
     let row = String::from_utf8_lossy(trial);
     let mut out = std::io::stdout().lock();

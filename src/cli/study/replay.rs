@@ -1,18 +1,23 @@
 //! `intent-teleop replay`: a recording through the trial loop.
 
-use std::fs;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context;
 use clap::Args;
+use intent_teleop::operator::subject::Skill;
 use intent_teleop::study::trial::TrialLabels;
-use intent_teleop::study::{CsvObserver, LoadedStudy, Study, TrialSpec};
+use intent_teleop::study::{LoadedStudy, Rerun, Study, TrialSpec};
+use serde::{Deserialize, Serialize};
 
+use super::super::output::absolute;
 use super::super::scene::load as load_scene;
+use super::single::{fingerprint, run_and_write, LiveArgs, OneTrial};
 use super::*;
 
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Args, Serialize, Deserialize)]
+// The manifest of a `replay` folder records these (`export` reads them back): an argument
+// added later needs `#[serde(default)]`, or older folders no longer export.
+#[serde(deny_unknown_fields)]
 #[command(
     after_help = "Example:\n  intent-teleop replay data/recordings/wpi_geomagic_touch_pose.csv --target C1/top --mode hmm\n  \
     intent-teleop replay data/recordings/usf_omni_increments_trans.txt --rate 100 --mode unassisted --target B2/top"
@@ -33,22 +38,35 @@ pub struct ReplayArgs {
     /// unassisted, max-projection, hmm, goal or oracle.
     #[arg(long, default_value = "hmm")]
     mode: String,
-    /// Where to write ticks.csv and trials.csv.
+    /// Where to write ticks.csv, trials.csv and manifest.json.
     #[arg(long, default_value = "results/replay")]
+    #[serde(skip)]
     out: PathBuf,
     /// Also write the replay as MCAP for the Foxglove app (as `intent-teleop export` does).
     #[arg(long)]
+    #[serde(skip)]
     mcap: Option<PathBuf>,
+    #[command(flatten)]
+    #[serde(skip)]
+    live: LiveArgs,
 }
 
 /// Replays a recording open loop through the same trial loop: the recorded motion drives the
 /// arm in every mode, and every recogniser reports what it saw.
 pub fn replay(args: ReplayArgs) -> anyhow::Result<ExitCode> {
+    let mut one = prepare(&args)?;
+    run_and_write(&mut one, &args.out, args.mcap.as_deref(), &args.live)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The replay `args` name, ready to run (by `replay`, and by `export` on its folder).
+pub fn prepare(args: &ReplayArgs) -> anyhow::Result<OneTrial> {
     let mode = parse_mode(&args.mode)?;
     let scene = load_scene(&args.scene)?;
     let model = load_model(&args.model, &scene)?;
     check_target(&scene, &args.scene, &args.target)?;
-    let mut stream = super::super::stream::load_stream(&args.input)?;
+    let urdf = intent_teleop::study::relative_to(&args.scene, &scene.scene.arm.urdf);
+    let stream = super::super::stream::load_stream(&args.input)?;
     let study = Study::from_toml_str("name = \"replay\"\nseed = 0\nscenes = [\"-\"]\nsubjects = [\"-\"]\ntargets = \"all\"\nmodes = [\"hmm\"]\n")?;
     let loaded = LoadedStudy::new(study, &args.scene, vec![scene], Vec::new(), vec![model], 0)?;
     let spec = TrialSpec {
@@ -64,45 +82,34 @@ pub fn replay(args: ReplayArgs) -> anyhow::Result<ExitCode> {
     let labels = TrialLabels {
         trial_id: 0,
         subject: args.input_name(),
-        skill: "recorded".into(),
+        skill: Skill::Recorded.name().into(),
         target: args.target.clone(),
         mode,
         repetition: 0,
         seed: 0,
         change_of_mind: None,
     };
-    let mut obs = CsvObserver {
-        ticks: Vec::new(),
-        trials: Vec::new(),
-        scores: None::<Vec<u8>>,
+    let mut files = vec![args.scene.clone(), urdf, args.model.clone()];
+    files.extend(args.input.files().into_iter().map(PathBuf::from));
+    let fingerprint = fingerprint(&files)?;
+    let absolute = ReplayArgs {
+        input: args.input.absolute()?,
+        scene: absolute(&args.scene)?,
+        model: absolute(&args.model)?,
+        ..args.clone()
     };
-    let mut recorder = intent_teleop::viz::FrameRecorder::default();
-    if args.mcap.is_some() {
-        let mut both = intent_teleop::study::Tee(&mut obs, &mut recorder);
-        loaded.run_input(&spec, &labels, &mut stream, &mut both)?;
-    } else {
-        loaded.run_input(&spec, &labels, &mut stream, &mut obs)?;
-    }
-    fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    write_single(
-        &args.out,
-        loaded.scenes[0].chain.dof(),
-        &obs.ticks,
-        &obs.trials,
-    )?;
-    if let (Some(out), Some(record)) = (&args.mcap, &recorder.record) {
-        let labels = super::super::export::trial_labels(record);
-        super::super::export::write_recorded_mcap(
-            &loaded,
-            0,
-            &spec.target,
-            &recorder,
-            labels,
-            out,
-        )?;
-        println!("MCAP: {}", out.display());
-    }
-    Ok(ExitCode::SUCCESS)
+    Ok(OneTrial {
+        loaded,
+        spec,
+        replay: Some((labels, stream)),
+        files,
+        fingerprint,
+        rerun: Some(Rerun {
+            command: "replay".into(),
+            arguments: serde_json::to_value(&absolute)?,
+        }),
+        near: args.scene.clone(),
+    })
 }
 
 impl ReplayArgs {

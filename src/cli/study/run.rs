@@ -64,7 +64,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn git_commit(near: &Path) -> String {
+pub(super) fn git_commit(near: &Path) -> String {
     let dir = near
         .parent()
         .filter(|p| !p.as_os_str().is_empty())

@@ -1,22 +1,29 @@
 //! `intent-teleop trial`: one trial, to debug.
 
-use std::fs;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context;
 use clap::Args;
-use intent_teleop::study::{ChangeOfMind, LoadedStudy, TrialSpec, NEXT_OBJECT};
+use intent_teleop::study::{ChangeOfMind, LoadedStudy, Rerun, TrialSpec, NEXT_OBJECT};
+use serde::{Deserialize, Serialize};
 
+use super::super::output::absolute;
 use super::super::scene::load as load_scene;
+use super::single::{fingerprint, run_and_write, LiveArgs, OneTrial};
 use super::*;
 
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Args, Serialize, Deserialize)]
+// The manifest of a `trial` folder records these (`export` reads them back): an argument added
+// later needs `#[serde(default)]`, or older folders no longer export.
+#[serde(deny_unknown_fields)]
 #[command(
     after_help = "Example:\n  intent-teleop trial --scene scenes/default.toml --subject subjects/s1-skilled.toml \\\n    --model results/models/default.json --target C2/top --mode hmm\n\n\
 A person who changes their mind (a study's [change_of_mind] trial; `intent-teleop plan` lists\n\
 its first target and seed):\n  intent-teleop trial --subject subjects/s1-skilled.toml --target C1/top \\\n    \
---first-target B1/side --change-at-s 3 --mode hmm --seed 42"
+--first-target B1/side --change-at-s 3 --mode hmm --seed 42\n\n\
+Watch it in the Foxglove app while it runs (a build with `--features live`), or afterwards:\n  \
+intent-teleop trial --subject subjects/s1-skilled.toml --target C1/top --live --speed 0.5\n  \
+intent-teleop export results/trial --trial 0 --to mcap trial.mcap"
 )]
 pub struct TrialArgs {
     /// The scene file.
@@ -44,20 +51,33 @@ pub struct TrialArgs {
     /// When they change their mind, s into the trial (with `--first-target`).
     #[arg(long, default_value_t = 3.0, requires = "first_target")]
     change_at_s: f64,
-    /// Where to write ticks.csv and trials.csv.
+    /// Where to write ticks.csv, trials.csv and manifest.json.
     #[arg(long, default_value = "results/trial")]
+    #[serde(skip)]
     out: PathBuf,
     /// Also write the trial as MCAP for the Foxglove app (as `intent-teleop export` does).
     #[arg(long)]
+    #[serde(skip)]
     mcap: Option<PathBuf>,
+    #[command(flatten)]
+    #[serde(skip)]
+    live: LiveArgs,
 }
 
 pub fn trial(args: TrialArgs) -> anyhow::Result<ExitCode> {
+    let mut one = prepare(&args)?;
+    run_and_write(&mut one, &args.out, args.mcap.as_deref(), &args.live)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The trial `args` name, ready to run (by `trial`, and by `export` on its folder).
+pub fn prepare(args: &TrialArgs) -> anyhow::Result<OneTrial> {
     let mode = parse_mode(&args.mode)?;
     let scene = load_scene(&args.scene)?;
     let subject = load_subject(&args.subject)?;
     let model = load_model(&args.model, &scene)?;
     check_target(&scene, &args.scene, &args.target)?;
+    let urdf = intent_teleop::study::relative_to(&args.scene, &scene.scene.arm.urdf);
     if let Some(first) = &args.first_target {
         let object_of = |label: &str| {
             scene
@@ -125,31 +145,29 @@ pub fn trial(args: TrialArgs) -> anyhow::Result<ExitCode> {
         seed: args.seed,
         first_target: args.first_target.clone(),
     };
-    fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    let mut recorder = intent_teleop::viz::FrameRecorder::default();
-    let extra: Option<&mut dyn intent_teleop::study::TrialObserver> = if args.mcap.is_some() {
-        Some(&mut recorder)
-    } else {
-        None
+    let files = vec![
+        args.scene.clone(),
+        urdf,
+        args.subject.clone(),
+        args.model.clone(),
+    ];
+    let fingerprint = fingerprint(&files)?;
+    let absolute = TrialArgs {
+        scene: absolute(&args.scene)?,
+        subject: absolute(&args.subject)?,
+        model: absolute(&args.model)?,
+        ..args.clone()
     };
-    let bytes = run_one(&loaded, &spec, extra)?;
-    write_single(
-        &args.out,
-        loaded.scenes[0].chain.dof(),
-        &bytes.ticks,
-        &bytes.trial,
-    )?;
-    if let (Some(out), Some(record)) = (&args.mcap, &recorder.record) {
-        let labels = super::super::export::trial_labels(record);
-        super::super::export::write_recorded_mcap(
-            &loaded,
-            0,
-            &spec.target,
-            &recorder,
-            labels,
-            out,
-        )?;
-        println!("MCAP: {}", out.display());
-    }
-    Ok(ExitCode::SUCCESS)
+    Ok(OneTrial {
+        loaded,
+        spec,
+        replay: None,
+        files,
+        fingerprint,
+        rerun: Some(Rerun {
+            command: "trial".into(),
+            arguments: serde_json::to_value(&absolute)?,
+        }),
+        near: args.scene.clone(),
+    })
 }

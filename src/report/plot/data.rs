@@ -36,9 +36,9 @@ pub fn subject_order(results: &Results) -> Vec<(String, String)> {
     out
 }
 
-/// The skill levels present: `skilled`, then `unskilled`.
+/// The skill levels present: `skilled`, then `unskilled`, then `recorded`.
 pub fn skill_order(results: &Results) -> Vec<String> {
-    Skill::ALL
+    Skill::LABELS
         .into_iter()
         .filter(|s| results.trials.iter().any(|t| t.skill == *s))
         .map(|s| s.name().to_string())
