@@ -257,6 +257,8 @@ struct ObjectTrack {
     obs: BandedObservation,
     log_em: Vec<f64>,
     score: f64,
+    /// `exp(score - max score)` on the last informative tick: the softmax's numerator.
+    relative: f64,
 }
 
 /// The HMM recogniser: one HMM per shape class, one online filter and decoder per object.
@@ -313,6 +315,7 @@ impl HmmRecognizer {
                 },
                 log_em: vec![0.0; k],
                 score: 0.0,
+                relative: 1.0,
             });
         }
         let n = extractor.n_targets();
@@ -446,10 +449,13 @@ impl HmmRecognizer {
             self.out.confident = false;
             return;
         }
-        let total: f64 = self.objects.iter().map(|t| (t.score - max).exp()).sum();
+        for t in &mut self.objects {
+            t.relative = (t.score - max).exp();
+        }
+        let total: f64 = self.objects.iter().map(|t| t.relative).sum();
         let mut best: Option<(usize, f64)> = None;
         for (o, track) in self.objects.iter().enumerate() {
-            let p_obj = (track.score - max).exp() / total;
+            let p_obj = track.relative / total;
             let range = self.extractor.object_targets(o);
             let filtered = track.forward.filtered_log();
             for (g, s) in self

@@ -118,6 +118,17 @@ impl Emission for BandedTruncatedExponential {
         }
     }
 
+    fn fill_log_likelihoods(&self, obs: &BandedObservation, out: &mut [f64]) {
+        for (s, slot) in out.iter_mut().enumerate() {
+            *slot = match obs.bands.get(s) {
+                Some(&band) if s < self.n_states && band < self.n_bands => self
+                    .rows
+                    .row_log_likelihood_checked(band * self.n_states + s, &obs.values),
+                _ => f64::NEG_INFINITY,
+            };
+        }
+    }
+
     fn check_observation(&self, obs: &BandedObservation) -> Result<(), ObservationError> {
         self.rows.check_observation(&obs.values)?;
         if obs.bands.len() != self.n_states {
@@ -172,6 +183,51 @@ impl Reestimate for BandedTruncatedExponential {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_state_filled_at_once_is_each_state_bit_for_bit() {
+        // Rates of every sign, values across the support, missing ones, both bands.
+        let rates = [
+            [1.5, -2.0, 0.0, 7.25],
+            [3.0, 4.0, -0.5, 0.125],
+            [0.0, 0.5, 9.0, -3.0],
+            [5.0, -1.0, 2.5, 1.0],
+            [0.3, 0.7, -8.0, 4.0],
+            [2.0, 2.0, 2.0, -2.0],
+        ];
+        let e = BandedTruncatedExponential::new(&rates, 3, 2.0).unwrap();
+        let mut seen_finite = 0;
+        for k in 0..64u32 {
+            let x = |i: u32| {
+                let v = f64::from((k * 7 + i * 13) % 41) / 20.0;
+                if (k + i).is_multiple_of(5) {
+                    f64::NAN
+                } else {
+                    v
+                }
+            };
+            let obs = BandedObservation {
+                values: (0..4).map(x).collect(),
+                bands: (0..3).map(|s| ((k >> s) & 1) as usize).collect(),
+            };
+            e.check_observation(&obs).unwrap();
+            let mut all = [0.0; 4];
+            e.fill_log_likelihoods(&obs, &mut all);
+            for (s, &v) in all.iter().enumerate() {
+                assert_eq!(v.to_bits(), e.log_likelihood(s, &obs).to_bits(), "{k} {s}");
+                seen_finite += usize::from(v.is_finite());
+            }
+            // A state beyond the model's is impossible, as log_likelihood says.
+            assert_eq!(all[3], f64::NEG_INFINITY);
+            let mut plain = [0.0; 6];
+            e.rows().fill_log_likelihoods(&obs.values, &mut plain);
+            for (row, &v) in plain.iter().enumerate() {
+                let want = e.rows().log_likelihood(row, &obs.values);
+                assert_eq!(v.to_bits(), want.to_bits(), "{k} row {row}");
+            }
+        }
+        assert_eq!(seen_finite, 64 * 3);
+    }
 
     #[test]
     fn each_state_emits_by_its_band_row() {

@@ -31,6 +31,15 @@ pub trait Emission {
     fn parameter_name(&self) -> &'static str {
         "emission"
     }
+
+    /// Every state's [`Emission::log_likelihood`] of an observation that
+    /// [`Emission::check_observation`] accepted, into `out` (one per state; states beyond the
+    /// model's get `-inf`). A model may compute them together, to the same bits.
+    fn fill_log_likelihoods(&self, obs: &Self::Obs, out: &mut [f64]) {
+        for (s, slot) in out.iter_mut().enumerate() {
+            *slot = self.log_likelihood(s, obs);
+        }
+    }
 }
 
 /// An emission model that is a product of independent one-dimensional densities.
@@ -127,10 +136,9 @@ pub fn fill_log_emissions<E: Emission + ?Sized>(
     emission
         .check_observation(obs)
         .map_err(|error| HmmError::Observation { t, error })?;
-    for (s, slot) in out.iter_mut().enumerate() {
-        let v = emission.log_likelihood(s, obs);
+    emission.fill_log_likelihoods(obs, out);
+    for (s, &v) in out.iter().enumerate() {
         check_log_likelihood(t, s, v)?;
-        *slot = v;
     }
     Ok(())
 }

@@ -95,6 +95,29 @@ impl TruncatedExponential {
     pub fn rates(&self) -> Vec<Vec<f64>> {
         rows_of(&self.rates, self.n_dims)
     }
+
+    /// `sum_d ln p_d(x_d | row)` over the present (non-NaN) values, for values that
+    /// [`Emission::check_observation`] accepted (one per dimension, each in the support): the
+    /// sum [`Emission::log_likelihood`] makes, term by term in the same order, without its
+    /// per-value checks. `-inf` for an unknown row.
+    #[inline]
+    pub(super) fn row_log_likelihood_checked(&self, row: usize, values: &[f64]) -> f64 {
+        let d = self.n_dims;
+        let span = row.checked_mul(d).and_then(|a| Some(a..a.checked_add(d)?));
+        let (Some(rates), Some(norms)) = (
+            span.clone().and_then(|r| self.rates.get(r)),
+            span.and_then(|r| self.log_norm.get(r)),
+        ) else {
+            return f64::NEG_INFINITY;
+        };
+        let mut sum = 0.0;
+        for ((&x, &r), &ln) in values.iter().zip(rates).zip(norms) {
+            if !x.is_nan() {
+                sum += ln - r * x;
+            }
+        }
+        sum
+    }
 }
 
 impl PerDimension for TruncatedExponential {
@@ -134,6 +157,12 @@ impl Emission for TruncatedExponential {
 
     fn check_observation(&self, obs: &[f64]) -> Result<(), ObservationError> {
         check_per_dimension(self, obs)
+    }
+
+    fn fill_log_likelihoods(&self, obs: &[f64], out: &mut [f64]) {
+        for (s, slot) in out.iter_mut().enumerate() {
+            *slot = self.row_log_likelihood_checked(s, obs);
+        }
     }
 
     fn parameter_name(&self) -> &'static str {
