@@ -33,11 +33,11 @@ pub use goal::{
     MAX_BETA_PER_M, MAX_FIT_RHO_M_PER_RAD,
 };
 pub use hmm::{
-    baum_welch, fill_log_emissions, truncated_exponential_log_normaliser, BandedObservation,
-    BandedTruncatedExponential, BaumWelchConfig, BaumWelchFit, Categorical, DimensionCounts,
-    Emission, Evaluation, Exponential, Hmm, HmmError, Location, Memory, ObservationError,
-    OnlineForward, OnlineViterbi, PerDimension, Reestimate, TruncatedExponential, ViterbiPath,
-    ROW_SUM_TOLERANCE,
+    baum_welch, fill_log_emissions, lazy_log_trans, truncated_exponential_log_normaliser,
+    BandedObservation, BandedTruncatedExponential, BaumWelchConfig, BaumWelchFit, Categorical,
+    DimensionCounts, Emission, Evaluation, Exponential, Hmm, HmmError, LazyChain, Location, Memory,
+    ObservationError, OnlineForward, OnlineViterbi, PerDimension, Reestimate, TruncatedExponential,
+    ViterbiPath, ROW_SUM_TOLERANCE,
 };
 pub use kinds::{build_recognizers, RecognizerKind, RecognizerSettings};
 pub use model::{ModelBank, ModelFile, ShapeModel, ShapeModelFile, MODEL_FORMAT_VERSION};

@@ -79,7 +79,8 @@ use serde::{Deserialize, Serialize};
 
 use super::{
     fill_log_emissions, BandedObservation, BandedTruncatedExponential, Cosines, FeatureConfig,
-    FeatureExtractor, IntentError, Memory, ModelBank, Observation, OnlineForward, OnlineViterbi,
+    FeatureExtractor, IntentError, LazyChain, Memory, ModelBank, Observation, OnlineForward,
+    OnlineViterbi,
 };
 use crate::scene::Scene;
 
@@ -267,6 +268,9 @@ pub struct HmmRecognizer {
     extractor: FeatureExtractor,
     config: HmmRecognizerConfig,
     models: Vec<super::Hmm<BandedTruncatedExponential>>,
+    /// Each model's lazy chain for the tick's evidence weight, shared by its objects' filters
+    /// and decoders.
+    chains: Vec<LazyChain>,
     objects: Vec<ObjectTrack>,
     informative: usize,
     null_log_density: f64,
@@ -323,6 +327,10 @@ impl HmmRecognizer {
             null_log_density: bank.features().map.null_log_density(),
             extractor,
             config,
+            chains: models
+                .iter()
+                .map(|m| LazyChain::new(m.n_states()))
+                .collect(),
             models,
             objects,
             informative: 0,
@@ -388,6 +396,11 @@ impl HmmRecognizer {
 
     fn step(&mut self, observation: &Observation) {
         let weight = self.evidence_weight(observation);
+        for (chain, hmm) in self.chains.iter_mut().zip(&self.models) {
+            // A weight outside [0, 1] is refused and leaves the chain's old weight, which the
+            // objects below then skip.
+            let _ = chain.set(hmm, weight);
+        }
         let mut any = false;
         for (o, track) in self.objects.iter_mut().enumerate() {
             let present = self
@@ -419,16 +432,21 @@ impl HmmRecognizer {
             for slot in track.log_em.iter_mut() {
                 *slot -= shift;
             }
+            let Some(chain) = self
+                .chains
+                .get(track.model)
+                .filter(|c| c.weight() == weight)
+            else {
+                continue;
+            };
             if track
                 .forward
-                .update_weighted_log_emissions(hmm, &track.log_em, weight)
+                .update_lazy(hmm, &track.log_em, chain)
                 .is_err()
             {
                 continue;
             }
-            let _ = track
-                .viterbi
-                .update_weighted_log_emissions(hmm, &track.log_em, weight);
+            let _ = track.viterbi.update_lazy(hmm, &track.log_em, chain);
             track.score = track.forward.log_likelihood() / divisor;
             any = true;
         }

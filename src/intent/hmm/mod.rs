@@ -74,7 +74,7 @@ pub use error::{HmmError, Location, ObservationError};
 pub use exponential::Exponential;
 pub use forward_backward::Evaluation;
 pub use model::Hmm;
-pub use online::{Memory, OnlineForward, OnlineViterbi};
+pub use online::{lazy_log_trans, LazyChain, Memory, OnlineForward, OnlineViterbi};
 pub use params::ROW_SUM_TOLERANCE;
 pub use reestimate::{DimensionCounts, Reestimate};
 pub use truncated_exponential::{truncated_exponential_log_normaliser, TruncatedExponential};

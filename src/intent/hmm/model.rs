@@ -13,6 +13,8 @@ pub struct Hmm<E> {
     pub(super) transmat: Vec<f64>,
     pub(super) log_start: Vec<f64>,
     pub(super) log_trans: Vec<f64>,
+    /// `exp(ln A(i, i))`: the diagonal as the lazy chain of a weighted update uses it.
+    pub(super) stay: Vec<f64>,
     pub(super) emission: E,
 }
 
@@ -80,10 +82,12 @@ impl<E: Emission> Hmm<E> {
             });
         }
         let transmat = flatten(transmat);
+        let log_trans: Vec<f64> = transmat.iter().map(|p| p.ln()).collect();
         Ok(Self {
             n_states: k,
             log_start: startprob.iter().map(|p| p.ln()).collect(),
-            log_trans: transmat.iter().map(|p| p.ln()).collect(),
+            stay: (0..k).map(|i| log_trans[i * k + i].exp()).collect(),
+            log_trans,
             startprob: startprob.to_vec(),
             transmat,
             emission,

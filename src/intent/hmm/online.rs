@@ -88,6 +88,69 @@ pub fn lazy_log_trans(log_trans: &[f64], k: usize, weight: f64, out: &mut [f64])
     }
 }
 
+/// [`lazy_log_trans`] of `hmm` with its diagonal's `exp(ln A(i, i))` taken once, when the
+/// model was made: the same bits.
+fn lazy_log_trans_of<E>(hmm: &Hmm<E>, weight: f64, out: &mut [f64]) {
+    let k = hmm.n_states;
+    let ln_w = weight.ln();
+    for i in 0..k {
+        for j in 0..k {
+            let a = hmm.log_trans[i * k + j];
+            out[i * k + j] = if i == j {
+                (weight * hmm.stay[i] + (1.0 - weight)).ln()
+            } else {
+                ln_w + a
+            };
+        }
+    }
+}
+
+/// The lazy chain of one weighted update ([`lazy_log_trans`] of one model and weight),
+/// computed once and shared by an object's online filter and decoder
+/// ([`OnlineForward::update_lazy`], [`OnlineViterbi::update_lazy`]).
+#[derive(Debug, Clone)]
+pub struct LazyChain {
+    k: usize,
+    weight: f64,
+    log_trans: Vec<f64>,
+}
+
+impl LazyChain {
+    /// A chain for models with `n_states` states (a full step until [`LazyChain::set`]).
+    pub fn new(n_states: usize) -> Self {
+        Self {
+            k: n_states,
+            weight: 1.0,
+            log_trans: vec![0.0; n_states * n_states],
+        }
+    }
+
+    /// The lazy chain of `hmm` for an observation that counts `weight` (in `[0, 1]`); an error
+    /// (changing nothing) for a weight outside it or a model of another size.
+    pub fn set<E: Emission>(&mut self, hmm: &Hmm<E>, weight: f64) -> Result<(), HmmError> {
+        check_weight(weight)?;
+        check_states(hmm, self.k, "lazy chain")?;
+        if weight != 1.0 {
+            lazy_log_trans_of(hmm, weight, &mut self.log_trans);
+        }
+        self.weight = weight;
+        Ok(())
+    }
+
+    /// The weight it was set for.
+    pub fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    fn trans<'a, E>(&'a self, hmm: &'a Hmm<E>) -> &'a [f64] {
+        if self.weight == 1.0 {
+            &hmm.log_trans
+        } else {
+            &self.log_trans
+        }
+    }
+}
+
 /// Refuses an observation weight outside `[0, 1]` (or NaN).
 fn check_weight(weight: f64) -> Result<(), HmmError> {
     if (0.0..=1.0).contains(&weight) {
@@ -219,17 +282,38 @@ impl OnlineForward {
         Ok(self.advance_weighted(hmm, weight))
     }
 
+    /// [`OnlineForward::update_weighted_log_emissions`] by a lazy chain already computed for
+    /// `hmm` and the observation's weight ([`LazyChain::set`]), to the same bits.
+    pub fn update_lazy<E: Emission>(
+        &mut self,
+        hmm: &Hmm<E>,
+        log_emissions: &[f64],
+        chain: &LazyChain,
+    ) -> Result<f64, HmmError> {
+        check_states(hmm, self.k, "online filter")?;
+        check_states(hmm, chain.k, "lazy chain")?;
+        take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
+        temper(&mut self.log_em, chain.weight);
+        Ok(self.advance_by(hmm, chain.trans(hmm), chain.weight))
+    }
+
     fn advance<E>(&mut self, hmm: &Hmm<E>) -> f64 {
         self.advance_weighted(hmm, 1.0)
     }
 
     fn advance_weighted<E>(&mut self, hmm: &Hmm<E>, weight: f64) -> f64 {
-        let trans: &[f64] = if weight == 1.0 {
-            &hmm.log_trans
-        } else {
-            lazy_log_trans(&hmm.log_trans, self.k, weight, &mut self.lazy_trans);
-            &self.lazy_trans
-        };
+        if weight != 1.0 {
+            lazy_log_trans_of(hmm, weight, &mut self.lazy_trans);
+        }
+        // Out of `self` while the step borrows it (no allocation: an empty Vec takes its place).
+        let lazy = std::mem::take(&mut self.lazy_trans);
+        let trans: &[f64] = if weight == 1.0 { &hmm.log_trans } else { &lazy };
+        let c = self.advance_by(hmm, trans, weight);
+        self.lazy_trans = lazy;
+        c
+    }
+
+    fn advance_by<E>(&mut self, hmm: &Hmm<E>, trans: &[f64], weight: f64) -> f64 {
         let step = |em: &[f64], prev: &[f64], out: &mut [f64], first: bool| {
             if first {
                 forward_first(&hmm.log_start, em, out)
@@ -438,17 +522,37 @@ impl OnlineViterbi {
         Ok(self.advance_weighted(hmm, weight))
     }
 
+    /// [`OnlineViterbi::update_weighted_log_emissions`] by a lazy chain already computed for
+    /// `hmm` and the observation's weight ([`LazyChain::set`]), to the same bits.
+    pub fn update_lazy<E: Emission>(
+        &mut self,
+        hmm: &Hmm<E>,
+        log_emissions: &[f64],
+        chain: &LazyChain,
+    ) -> Result<usize, HmmError> {
+        check_states(hmm, self.k, "online Viterbi decoder")?;
+        check_states(hmm, chain.k, "lazy chain")?;
+        take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
+        temper(&mut self.log_em, chain.weight);
+        Ok(self.advance_by(hmm, chain.trans(hmm)))
+    }
+
     fn advance<E>(&mut self, hmm: &Hmm<E>) -> usize {
         self.advance_weighted(hmm, 1.0)
     }
 
     fn advance_weighted<E>(&mut self, hmm: &Hmm<E>, weight: f64) -> usize {
-        let trans: &[f64] = if weight == 1.0 {
-            &hmm.log_trans
-        } else {
-            lazy_log_trans(&hmm.log_trans, self.k, weight, &mut self.lazy_trans);
-            &self.lazy_trans
-        };
+        if weight != 1.0 {
+            lazy_log_trans_of(hmm, weight, &mut self.lazy_trans);
+        }
+        let lazy = std::mem::take(&mut self.lazy_trans);
+        let trans: &[f64] = if weight == 1.0 { &hmm.log_trans } else { &lazy };
+        let best = self.advance_by(hmm, trans);
+        self.lazy_trans = lazy;
+        best
+    }
+
+    fn advance_by<E>(&mut self, hmm: &Hmm<E>, trans: &[f64]) -> usize {
         let step = |em: &[f64], prev: &[f64], out: &mut [f64], first: bool| {
             if first {
                 viterbi_first(&hmm.log_start, em, out)
