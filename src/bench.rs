@@ -22,6 +22,44 @@ pub trait Workload {
     fn simulated_s(&self) -> Option<f64> {
         None
     }
+    /// A figure of how well the operation does its job, measured apart from the timing (None:
+    /// none).
+    fn quality(&self) -> Option<Quality> {
+        None
+    }
+}
+
+/// How well a timed operation does its job: what a faster version must keep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Quality {
+    /// Its name in `intent-teleop bench` (`physics_step_tracking`).
+    pub name: &'static str,
+    /// The figure.
+    pub value: f64,
+    /// The most it may be.
+    pub at_most: f64,
+    /// Its unit (`mrad`).
+    pub unit: &'static str,
+}
+
+/// The most a joint of [`PhysicsStep`]'s arm lags its moving target, rad: `max |q(t) - q*(t)|`
+/// over every joint and step from 0.5 s to `duration_s`, the joints at the end of a step
+/// against the target at that time (as `../shared/peers/physics_mujoco.py` measures MuJoCo on
+/// the same workload).
+pub fn physics_tracking_rad(duration_s: f64) -> f64 {
+    let mut w = PhysicsStep::new();
+    let steps = (duration_s * 1e3).round() as usize;
+    let mut worst: f64 = 0.0;
+    for k in 0..steps {
+        let q_target = w.target(k + 1);
+        w.run_once();
+        if k >= 500 {
+            for (q, t) in w.world.joint_positions().iter().zip(&q_target) {
+                worst = worst.max((q - t).abs());
+            }
+        }
+    }
+    worst
 }
 
 /// One IK tick of the 7-DOF arm: FK, Jacobian, manipulability, Chan-Dubey weights and the
@@ -218,6 +256,23 @@ impl Workload for PhysicsStep {
         let _ = self.world.set_joint_targets(&q, &qd);
         self.world.step();
         black_box(self.world.contacts());
+    }
+    fn quality(&self) -> Option<Quality> {
+        Some(Quality {
+            name: "physics_step_tracking",
+            value: physics_tracking_rad(8.0) * 1e3,
+            at_most: 0.4,
+            unit: "mrad",
+        })
+    }
+}
+
+impl PhysicsStep {
+    /// The joint targets of step `k`, as `run_once` commands them.
+    fn target(&self, k: usize) -> Vec<f64> {
+        let t = (k % 4000) as f64 * 1e-3;
+        let w = 2.0 * std::f64::consts::PI / 4.0;
+        self.home.iter().map(|h| h + 0.1 * (w * t).sin()).collect()
     }
 }
 

@@ -44,18 +44,26 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
         None
     };
     let mut rows = Vec::new();
+    let mut qualities = Vec::new();
     for mut w in all_workloads(args.seed) {
         if args.only.as_deref().is_some_and(|o| !w.name().contains(o)) {
             continue;
         }
         let median = measure(w.as_mut(), budget);
         rows.push((w.name(), median, w.target_ns(), w.simulated_s()));
+        qualities.extend(w.quality().map(|q| (w.name(), q)));
     }
     let mut out = std::io::stdout().lock();
     if args.json {
         let v: Vec<_> = rows
             .iter()
-            .map(|(n, m, t, _)| json!({"name": n, "median_ns": m, "target_ns": t}))
+            .map(|(n, m, t, _)| {
+                let mut row = json!({"name": n, "median_ns": m, "target_ns": t});
+                if let Some((_, q)) = qualities.iter().find(|(name, _)| name == n) {
+                    row[q.name] = json!({"value": q.value, "at_most": q.at_most, "unit": q.unit});
+                }
+                row
+            })
             .collect();
         write_json(&mut out, &serde_json::Value::Array(v))?;
     } else {
@@ -78,6 +86,18 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
                 "{n:<28} {:>14} {:>14}  {verdict}{factor}",
                 fmt_ns(*m),
                 fmt_ns(*t)
+            )?;
+        }
+        for (_, q) in &qualities {
+            let verdict = if q.value <= q.at_most {
+                "ok"
+            } else {
+                "ABOVE TARGET"
+            };
+            writeln!(
+                out,
+                "{:<28} {:>9.3} {:<4} {:>9.3} {:<4}  {verdict}",
+                q.name, q.value, q.unit, q.at_most, q.unit
             )?;
         }
         let median_of = |name: &str| rows.iter().find(|r| r.0 == name).map(|r| r.1);
