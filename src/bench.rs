@@ -44,8 +44,8 @@ pub struct Quality {
 
 /// The most a joint of [`PhysicsStep`]'s arm lags its moving target, rad: `max |q(t) - q*(t)|`
 /// over every joint and step from 0.5 s to `duration_s`, the joints at the end of a step
-/// against the target at that time (as `../shared/peers/physics_mujoco.py` measures MuJoCo on
-/// the same workload).
+/// against the target at that time (as the MuJoCo peer script, `physics_mujoco.py`, measures
+/// MuJoCo on the same workload).
 pub fn physics_tracking_rad(duration_s: f64) -> f64 {
     let mut w = PhysicsStep::new();
     let steps = (duration_s * 1e3).round() as usize;

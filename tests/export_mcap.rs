@@ -555,31 +555,21 @@ fn trial_and_replay_folders_export_as_a_study_does() {
     same_messages(&replay_mcap, &exported);
 
     // Changed inputs are refused, naming them, and nothing is written.
-    std::fs::write(
-        &recording,
-        std::fs::read_to_string(&recording).expect("the recording") + "\n",
-    )
-    .expect("changed");
     let refused = base.join("refused.mcap");
-    let (code, text) = export(&replay, 0, &refused);
-    assert_ne!(code, 0);
-    assert!(
-        text.contains("has changed") && text.contains("pose.csv"),
-        "{text}"
-    );
-    assert!(!refused.exists());
-    std::fs::write(
-        &subject,
-        std::fs::read_to_string(&subject).expect("the subject") + "\n",
-    )
-    .expect("changed");
-    let (code, text) = export(&trial, 0, &refused);
-    assert_ne!(code, 0);
-    assert!(
-        text.contains("has changed") && text.contains("subject.toml"),
-        "{text}"
-    );
-    assert!(!refused.exists());
+    for (input, folder, name) in [
+        (&recording, &replay, "pose.csv"),
+        (&subject, &trial, "subject.toml"),
+    ] {
+        let text = std::fs::read_to_string(input).expect("the input") + "\n";
+        std::fs::write(input, text).expect("changed");
+        let (code, text) = export(folder, 0, &refused);
+        assert_ne!(code, 0);
+        assert!(
+            text.contains("has changed") && text.contains(name),
+            "{text}"
+        );
+        assert!(!refused.exists());
+    }
 }
 
 #[test]

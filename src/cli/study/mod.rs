@@ -58,36 +58,33 @@ struct TrialBytes {
 }
 
 /// Runs one trial; returns its tick rows, its trial row and (if the study's `[output]` asks)
-/// its score rows as CSV bytes. `extra` sees every tick too.
-fn run_one(
-    loaded: &LoadedStudy,
-    spec: &TrialSpec,
-    extra: Option<&mut dyn intent_teleop::study::TrialObserver>,
-) -> anyhow::Result<TrialBytes> {
+/// its score rows as CSV bytes.
+fn run_one(loaded: &LoadedStudy, spec: &TrialSpec) -> anyhow::Result<TrialBytes> {
     let mut obs = CsvObserver {
         ticks: Vec::new(),
         trials: Vec::new(),
         scores: loaded.study.output.scores.then(Vec::new),
     };
-    let ran = match extra {
-        Some(extra) => loaded.run_trial(spec, &mut intent_teleop::study::Tee(&mut obs, extra)),
-        None => loaded.run_trial(spec, &mut obs),
-    };
-    ran.with_context(|| {
+    loaded.run_trial(spec, &mut obs).with_context(|| {
         let subject = loaded
             .subjects
             .get(spec.subject)
             .map_or("?", |s| s.id.as_str());
-        format!(
-            "trial {} ({} / {} / {})",
-            spec.id, subject, spec.target, spec.mode
-        )
+        which_trial(spec, subject)
     })?;
     Ok(TrialBytes {
         ticks: obs.ticks,
         trial: obs.trials,
         scores: obs.scores,
     })
+}
+
+/// A trial as an error names it: `trial 7 (s1-skilled / C1/top / hmm)`.
+fn which_trial(spec: &TrialSpec, subject: &str) -> String {
+    format!(
+        "trial {} ({subject} / {} / {})",
+        spec.id, spec.target, spec.mode
+    )
 }
 
 fn parse_shard(arg: Option<&str>) -> anyhow::Result<Shard> {

@@ -6,12 +6,12 @@ use std::process::ExitCode;
 use clap::Args;
 use intent_teleop::operator::subject::Skill;
 use intent_teleop::study::trial::TrialLabels;
-use intent_teleop::study::{LoadedStudy, Rerun, Study, TrialSpec};
+use intent_teleop::study::{LoadedStudy, Study, TrialSpec};
 use serde::{Deserialize, Serialize};
 
 use super::super::output::absolute;
 use super::super::scene::load as load_scene;
-use super::single::{fingerprint, run_and_write, LiveArgs, OneTrial};
+use super::single::{run_and_write, LiveArgs, OneTrial};
 use super::*;
 
 #[derive(Debug, Clone, Args, Serialize, Deserialize)]
@@ -91,25 +91,21 @@ pub fn prepare(args: &ReplayArgs) -> anyhow::Result<OneTrial> {
     };
     let mut files = vec![args.scene.clone(), urdf, args.model.clone()];
     files.extend(args.input.files().into_iter().map(PathBuf::from));
-    let fingerprint = fingerprint(&files)?;
     let absolute = ReplayArgs {
         input: args.input.absolute()?,
         scene: absolute(&args.scene)?,
         model: absolute(&args.model)?,
         ..args.clone()
     };
-    Ok(OneTrial {
+    OneTrial::of_command(
         loaded,
         spec,
-        replay: Some((labels, stream)),
+        Some((labels, stream)),
         files,
-        fingerprint,
-        rerun: Some(Rerun {
-            command: "replay".into(),
-            arguments: serde_json::to_value(&absolute)?,
-        }),
-        near: args.scene.clone(),
-    })
+        "replay",
+        &absolute,
+        &args.scene,
+    )
 }
 
 impl ReplayArgs {

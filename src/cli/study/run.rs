@@ -179,7 +179,7 @@ pub fn run_study(args: &RunArgs) -> anyhow::Result<RunOutcome> {
         let results: Vec<anyhow::Result<TrialBytes>> = pool.install(|| {
             c.par_iter()
                 .map(|t| {
-                    let r = run_one(&loaded, t, None);
+                    let r = run_one(&loaded, t);
                     bar.inc(1);
                     r
                 })

@@ -38,6 +38,32 @@ pub struct OneTrial {
 }
 
 impl OneTrial {
+    /// The trial `spec` of the one-trial study `loaded` that the command `command` (`trial`,
+    /// `replay`) made from `arguments` (its arguments with every path absolute), which read
+    /// `files`; the program's commit is looked up beside `near`.
+    pub fn of_command(
+        loaded: LoadedStudy,
+        spec: TrialSpec,
+        replay: Option<(TrialLabels, RecordedStream)>,
+        files: Vec<PathBuf>,
+        command: &str,
+        arguments: &impl Serialize,
+        near: &Path,
+    ) -> anyhow::Result<Self> {
+        Ok(Self {
+            loaded,
+            spec,
+            replay,
+            fingerprint: fingerprint(&files)?,
+            files,
+            rerun: Some(Rerun {
+                command: command.into(),
+                arguments: serde_json::to_value(arguments)?,
+            }),
+            near: near.to_path_buf(),
+        })
+    }
+
     /// Runs the trial; `observer` sees every tick.
     pub fn run(&mut self, observer: &mut dyn TrialObserver) -> anyhow::Result<TrialRecord> {
         run_in(&self.loaded, &self.spec, &mut self.replay, observer)
@@ -89,19 +115,11 @@ fn run_in(
         Some((labels, stream)) => loaded.run_input(spec, labels, stream, observer),
         None => loaded.run_trial(spec, observer),
     };
-    ran.with_context(|| {
-        format!(
-            "trial {} ({} / {} / {})",
-            spec.id,
-            subject_of(loaded, spec, replay),
-            spec.target,
-            spec.mode
-        )
-    })
+    ran.with_context(|| super::which_trial(spec, subject_of(loaded, spec, replay)))
 }
 
 /// The fingerprint of the bytes of `files`, in order.
-pub(super) fn fingerprint(files: &[PathBuf]) -> anyhow::Result<u64> {
+fn fingerprint(files: &[PathBuf]) -> anyhow::Result<u64> {
     let mut bytes = Vec::new();
     for f in files {
         bytes.extend(fs::read(f).with_context(|| format!("reading {}", f.display()))?);

@@ -4,12 +4,12 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use intent_teleop::study::{ChangeOfMind, LoadedStudy, Rerun, TrialSpec, NEXT_OBJECT};
+use intent_teleop::study::{ChangeOfMind, LoadedStudy, TrialSpec, NEXT_OBJECT};
 use serde::{Deserialize, Serialize};
 
 use super::super::output::absolute;
 use super::super::scene::load as load_scene;
-use super::single::{fingerprint, run_and_write, LiveArgs, OneTrial};
+use super::single::{run_and_write, LiveArgs, OneTrial};
 use super::*;
 
 #[derive(Debug, Clone, Args, Serialize, Deserialize)]
@@ -151,23 +151,11 @@ pub fn prepare(args: &TrialArgs) -> anyhow::Result<OneTrial> {
         args.subject.clone(),
         args.model.clone(),
     ];
-    let fingerprint = fingerprint(&files)?;
     let absolute = TrialArgs {
         scene: absolute(&args.scene)?,
         subject: absolute(&args.subject)?,
         model: absolute(&args.model)?,
         ..args.clone()
     };
-    Ok(OneTrial {
-        loaded,
-        spec,
-        replay: None,
-        files,
-        fingerprint,
-        rerun: Some(Rerun {
-            command: "trial".into(),
-            arguments: serde_json::to_value(&absolute)?,
-        }),
-        near: args.scene.clone(),
-    })
+    OneTrial::of_command(loaded, spec, None, files, "trial", &absolute, &args.scene)
 }

@@ -75,31 +75,30 @@ pub struct OnlineForward {
 /// row-major like `log_trans`). Off the diagonal it is `ln weight + ln A(i, j)`; `weight = 0` is
 /// the identity. Every row still sums to 1.
 pub fn lazy_log_trans(log_trans: &[f64], k: usize, weight: f64, out: &mut [f64]) {
-    let ln_w = weight.ln();
-    for i in 0..k {
-        for j in 0..k {
-            let a = log_trans[i * k + j];
-            out[i * k + j] = if i == j {
-                (weight * a.exp() + (1.0 - weight)).ln()
-            } else {
-                ln_w + a
-            };
-        }
-    }
+    fill_lazy_log_trans(log_trans, k, weight, |i| log_trans[i * k + i].exp(), out);
 }
 
 /// [`lazy_log_trans`] of `hmm` with its diagonal's `exp(ln A(i, i))` taken once, when the
 /// model was made: the same bits.
 fn lazy_log_trans_of<E>(hmm: &Hmm<E>, weight: f64, out: &mut [f64]) {
-    let k = hmm.n_states;
+    fill_lazy_log_trans(&hmm.log_trans, hmm.n_states, weight, |i| hmm.stay[i], out);
+}
+
+/// [`lazy_log_trans`] with `stay(i) = A(i, i)` given.
+fn fill_lazy_log_trans(
+    log_trans: &[f64],
+    k: usize,
+    weight: f64,
+    stay: impl Fn(usize) -> f64,
+    out: &mut [f64],
+) {
     let ln_w = weight.ln();
     for i in 0..k {
         for j in 0..k {
-            let a = hmm.log_trans[i * k + j];
             out[i * k + j] = if i == j {
-                (weight * hmm.stay[i] + (1.0 - weight)).ln()
+                (weight * stay(i) + (1.0 - weight)).ln()
             } else {
-                ln_w + a
+                ln_w + log_trans[i * k + j]
             };
         }
     }
