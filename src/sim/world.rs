@@ -17,6 +17,10 @@ const MAX_BODY_SPEED_M_S: f32 = 10.0;
 /// The objects' angular damping, 1/s: Rapier has no rolling resistance, and without it a ball
 /// or a cylinder on its side knocked off the table rolls on for ever.
 const OBJECT_ANGULAR_DAMPING_PER_S: f32 = 2.0;
+/// How far the floor reaches from the world's origin along x and y, m.
+const FLOOR_HALF_SIZE_M: f32 = 100.0;
+/// Half the floor's thickness, m: its top face is z = 0.
+const FLOOR_HALF_THICKNESS_M: f32 = 0.5;
 
 impl SimWorld {
     /// Builds the world of `scene`, with the arm from `urdf_text` (whose chain is `chain`) at its
@@ -167,11 +171,20 @@ impl SimWorld {
             Some(table_body),
         );
 
-        // The floor, the plane z = 0 (a half-space: nothing rolls off its edge), so that an
-        // object knocked off the table comes to rest on it.
-        let floor_body = sim.world.insert_body(RigidBodyBuilder::fixed());
+        // The floor, its top face the plane z = 0, so that an object knocked off the table comes
+        // to rest on it. A slab, not a half-space: a half-space's box is the whole world, and the
+        // broad phase paired it with every link of the arm every step, though the arm stands on
+        // the table far above it. The slab reaches [`FLOOR_HALF_SIZE_M`] from the origin, so
+        // nothing rolls off its edge.
+        let floor_body = sim
+            .world
+            .insert_body(RigidBodyBuilder::fixed().translation(Vec3::new(
+                0.0,
+                0.0,
+                -FLOOR_HALF_THICKNESS_M,
+            )));
         sim.world.insert_collider(
-            ColliderBuilder::halfspace(rapier3d::na::Unit::new_unchecked(Vec3::Z))
+            ColliderBuilder::cuboid(FLOOR_HALF_SIZE_M, FLOOR_HALF_SIZE_M, FLOOR_HALF_THICKNESS_M)
                 .friction(config.friction as f32),
             Some(floor_body),
         );
