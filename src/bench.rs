@@ -244,7 +244,8 @@ impl Workload for PhysicsStep {
         "physics_step"
     }
     fn target_ns(&self) -> f64 {
-        25_000.0
+        // Ahead of MuJoCo on the same workload (its C rollout measured 6.6-9.7 us a step here).
+        8_000.0
     }
     fn run_once(&mut self) {
         // A slow 4-second cycle, so the arm keeps moving but stays near home.
@@ -638,7 +639,8 @@ impl Workload for Trial30s {
         "trial_30s"
     }
     fn target_ns(&self) -> f64 {
-        0.5e9
+        // 100 times real time.
+        0.3e9
     }
     fn run_once(&mut self) {
         black_box(self.run());

@@ -296,6 +296,50 @@ impl SimWorld {
             })
             .sum()
     }
+
+    /// Has the arm's body Jacobians and mass matrices computed as upstream Rapier computes them
+    /// (`true`) or by the faster equivalents of the project's Rapier (`false`, the default;
+    /// `docs/RAPIER_PATCH.md`): for tests that compare the two.
+    #[doc(hidden)]
+    pub fn set_upstream_multibody_dynamics(&mut self, upstream: bool) {
+        if let Some(first) = self.joints.first() {
+            if let Some((mb, _)) = self.world.multibody_joints.get_mut(first.handle) {
+                mb.set_reference_dynamics(upstream);
+            }
+        }
+    }
+
+    /// The largest differences between the faster and the upstream computation of the arm's
+    /// dynamics on its present state, each relative to the largest entry of the upstream
+    /// result: `[body Jacobians, mass matrix, mass matrix with the gyroscopic and Coriolis
+    /// terms]`.
+    #[doc(hidden)]
+    pub fn multibody_dynamics_differences(&mut self) -> [f64; 3] {
+        let dt = self.world.integration_parameters.dt;
+        let Some(first) = self.joints.first() else {
+            return [0.0; 3];
+        };
+        let Some((mb, _)) = self.world.multibody_joints.get_mut(first.handle) else {
+            return [0.0; 3];
+        };
+        let [fast, upstream] = mb.dynamics_and_reference(dt, &self.world.bodies);
+        fn relative<'a>(pairs: impl Iterator<Item = (&'a f32, &'a f32)> + Clone) -> f64 {
+            let scale = pairs.clone().map(|(_, u)| u.abs()).fold(0.0_f32, f32::max);
+            let diff = pairs.map(|(f, u)| (f - u).abs()).fold(0.0_f32, f32::max);
+            (diff / scale.max(f32::MIN_POSITIVE)) as f64
+        }
+        let jacobians = relative(
+            fast.0
+                .iter()
+                .zip(&upstream.0)
+                .flat_map(|(f, u)| f.iter().zip(u.iter())),
+        );
+        [
+            jacobians,
+            relative(fast.1.iter().zip(upstream.1.iter())),
+            relative(fast.2.iter().zip(upstream.2.iter())),
+        ]
+    }
 }
 
 fn principal_inertia_mean(b: &RigidBody) -> f64 {

@@ -1,0 +1,277 @@
+//! The project's Rapier computes the arm's body Jacobians and mass matrices faster than
+//! upstream Rapier, the same equations summed in another order (`docs/RAPIER_PATCH.md`). These
+//! tests hold it to upstream's code, which the fork keeps beside it:
+//! - on a moving arm, both computations agree to f32 rounding;
+//! - the arm pushing an object, pressing on the table and stopped at a joint limit, simulated
+//!   with each, measure the same;
+//! - an object off the table falls to the floor (a slab whose top face is z = 0) and rests on it.
+
+mod common;
+
+use intent_teleop::kinematics::{Chain, Pose};
+use intent_teleop::scene::Scene;
+use intent_teleop::sim::check::{approach, ReachSettings};
+use intent_teleop::sim::{SimConfig, SimWorld};
+use nalgebra::Vector3;
+
+fn default_scene() -> (Scene, String, Chain) {
+    let text = std::fs::read_to_string(common::path("scenes/default.toml")).unwrap();
+    let scene = Scene::from_toml_str(&text).unwrap();
+    let urdf = std::fs::read_to_string(common::path("scenes/robots/wmra7.urdf")).unwrap();
+    let chain = Chain::from_urdf_str(&urdf, "base_link", "tool").unwrap();
+    (scene, urdf, chain)
+}
+
+fn world(scene: &Scene, urdf: &str, chain: &Chain, upstream: bool) -> SimWorld {
+    let mut w = SimWorld::new(scene, urdf, chain, SimConfig::default()).unwrap();
+    w.set_upstream_multibody_dynamics(upstream);
+    w
+}
+
+#[test]
+fn faster_dynamics_equal_upstream_on_a_moving_arm() {
+    let (scene, urdf, chain) = default_scene();
+    let mut w = world(&scene, &urdf, &chain, false);
+    let home = scene.arm.home_q.clone();
+    // Every joint swings 0.3 rad about home at its own period (1.3 s to 2.5 s), fast enough
+    // that the gyroscopic and Coriolis terms are far from zero.
+    let periods: Vec<f64> = (0..7).map(|j| 1.3 + 0.2 * j as f64).collect();
+    let mut worst = [0.0_f64; 3];
+    let mut checks = 0;
+    for step in 1..=3000 {
+        let t = step as f64 * 1e-3;
+        let (q, qd): (Vec<f64>, Vec<f64>) = periods
+            .iter()
+            .zip(&home)
+            .map(|(p, h)| {
+                let w = std::f64::consts::TAU / p;
+                (h + 0.3 * (w * t).sin(), 0.3 * w * (w * t).cos())
+            })
+            .unzip();
+        w.set_joint_targets(&q, &qd).unwrap();
+        w.step();
+        if step % 50 == 0 {
+            let d = w.multibody_dynamics_differences();
+            for (worst, d) in worst.iter_mut().zip(d) {
+                *worst = worst.max(d);
+            }
+            checks += 1;
+        }
+    }
+    eprintln!(
+        "over {checks} states: body Jacobians differ by at most {:.2e}, the mass matrix by \
+         {:.2e}, the one with gyroscopic and Coriolis terms by {:.2e} (relative to the largest \
+         entry)",
+        worst[0], worst[1], worst[2]
+    );
+    // f32 has a relative epsilon of 1.2e-7; sums of a few dozen terms in another order differ
+    // by a few of them.
+    for (what, d) in ["body Jacobians", "mass matrix", "accelerated mass matrix"]
+        .iter()
+        .zip(worst)
+    {
+        assert!(d < 2e-6, "{what} differ by {d:e} of their largest entry");
+    }
+    assert_eq!(checks, 60);
+    // Two computations were compared, not one twice: sums in another order round differently.
+    assert!(
+        worst[1] > 0.0 && worst[2] > 0.0,
+        "the two computations are the same code"
+    );
+}
+
+/// How far C1 moves when the gripper is driven 20 cm through it along its side approach, m.
+fn push_distance_m(upstream: bool) -> f64 {
+    let (scene, urdf, chain) = default_scene();
+    let mut w = world(&scene, &urdf, &chain, upstream);
+    let c1 = scene.target("C1/side0").unwrap();
+    let s = ReachSettings::default();
+    let (q_pre, pe, _) = approach(&chain, &scene.arm.home_q, &c1.pose_arm, &s);
+    assert!(pe < 1e-3);
+    w.set_joint_positions(&q_pre).unwrap();
+    let a = c1.pose_arm.rotation * Vector3::z();
+    let mut q = q_pre.clone();
+    let mut touched = 0;
+    for i in 1..=200 {
+        let goal = Pose::new(
+            c1.pose_arm.rotation,
+            c1.pose_arm.translation + a * (0.001 * i as f64),
+        );
+        let (next, _, _) = approach(&chain, &q, &goal, &ReachSettings { max_ticks: 50, ..s });
+        let qd: Vec<f64> = next.iter().zip(&q).map(|(n, o)| (n - o) / 0.01).collect();
+        q = next;
+        for _ in 0..10 {
+            w.set_joint_targets(&q, &qd).unwrap();
+            w.step();
+            touched += w.contacts().objects_touched.contains(&0) as usize;
+        }
+    }
+    assert!(touched > 100, "C1 touched on {touched} steps only");
+    w.object_displacements_m()[0]
+}
+
+#[test]
+fn the_arm_pushes_an_object_as_with_upstream_dynamics() {
+    let (fast, upstream) = (push_distance_m(false), push_distance_m(true));
+    eprintln!("push: C1 moved {fast:.5} m, with upstream dynamics {upstream:.5} m");
+    assert!(upstream > 0.02, "C1 moved only {upstream} m");
+    assert!(
+        (fast - upstream).abs() < 2e-3,
+        "C1 moved {fast} m, with upstream dynamics {upstream} m"
+    );
+}
+
+/// The hand pointing down at C1's top preshape with only the table in the scene, driven over
+/// 1 s from 10 cm above the table's top to 10 cm into it and held there for 1 s: the tool's
+/// lowest and final height above the table's top, m, and the share of steps in contact.
+fn press_on_table(upstream: bool) -> (f64, f64, f64) {
+    let (full, urdf, chain) = default_scene();
+    let mut scene = full.clone();
+    scene.objects.truncate(1);
+    scene.objects[0].pose.translation.x += 3.0;
+    let up = scene.arm.mount.rotation.inverse() * Vector3::z();
+    let top = scene.arm.mount.inverse();
+    let top_base = top.rotation * scene.table.top_centre_m + top.translation;
+    let c1 = full.target("C1/top").unwrap();
+    let height = |p: &Pose| up.dot(&(p.translation - top_base));
+    let at = |h: f64| {
+        Pose::new(
+            c1.pose_arm.rotation,
+            c1.pose_arm.translation + up * (h - height(&c1.pose_arm)),
+        )
+    };
+    let s = ReachSettings {
+        max_ticks: 4000,
+        ..ReachSettings::default()
+    };
+    let (q0, pe, _) = approach(&chain, &scene.arm.home_q, &at(0.1), &s);
+    assert!(pe < 1e-3);
+    let mut w = world(&scene, &urdf, &chain, upstream);
+    w.set_joint_positions(&q0).unwrap();
+    let mut q = q0;
+    let (mut lowest, mut contact) = (f64::INFINITY, 0usize);
+    for tick in 1..=200 {
+        let h = 0.1 - 0.2 * (tick as f64 / 100.0).min(1.0);
+        let (next, _, _) = approach(&chain, &q, &at(h), &ReachSettings { max_ticks: 50, ..s });
+        let qd: Vec<f64> = next.iter().zip(&q).map(|(n, o)| (n - o) / 0.01).collect();
+        q = next;
+        for _ in 0..10 {
+            w.set_joint_targets(&q, &qd).unwrap();
+            w.step();
+            contact += w.contacts().arm_table as usize;
+            let tool = chain.fk(&w.joint_positions()).unwrap();
+            lowest = lowest.min(height(&tool));
+        }
+    }
+    let tool = chain.fk(&w.joint_positions()).unwrap();
+    (lowest, height(&tool), contact as f64 / 2000.0)
+}
+
+#[test]
+fn the_arm_presses_on_the_table_as_with_upstream_dynamics() {
+    let (fast, upstream) = (press_on_table(false), press_on_table(true));
+    eprintln!(
+        "press: tool lowest {:.5} m, final {:.5} m above the table, in contact {:.3} of the \
+         steps; with upstream dynamics {:.5} m, {:.5} m, {:.3}",
+        fast.0, fast.1, fast.2, upstream.0, upstream.1, upstream.2
+    );
+    // The table stops the hand well above where it was sent (10 cm into the table).
+    assert!(upstream.0 > -0.02, "the tool sank to {} m", upstream.0);
+    assert!(
+        upstream.2 > 0.3,
+        "in contact on {} of the steps",
+        upstream.2
+    );
+    assert!((fast.0 - upstream.0).abs() < 1e-3);
+    assert!((fast.1 - upstream.1).abs() < 1e-3);
+    assert!((fast.2 - upstream.2).abs() < 0.02);
+}
+
+/// Joint 6 aimed 0.5 rad past each end, slowly and then at once: how far it went past, rad.
+fn limit_overshoot_rad(upstream: bool) -> [f64; 2] {
+    let (mut scene, urdf, chain) = default_scene();
+    scene.objects.truncate(1);
+    scene.objects[0].pose.translation.x += 3.0;
+    scene.table.top_centre_m.x += 3.0;
+    let mut w = world(&scene, &urdf, &chain, upstream);
+    let home = scene.arm.home_q.clone();
+    let zero = vec![0.0; 7];
+    let j = 5;
+    let (lower, upper) = (chain.joints[j].limits.lower, chain.joints[j].limits.upper);
+    let mut worst = [0.0_f64; 2];
+    for (end, past) in [(upper, upper + 0.5), (lower, lower - 0.5)] {
+        let start = w.joint_positions()[j];
+        for k in 1..=3000 {
+            let mut q = home.clone();
+            q[j] = start + (past - start) * (k as f64 / 2000.0).min(1.0);
+            w.set_joint_targets(&q, &zero).unwrap();
+            w.step();
+            worst[0] = worst[0].max((w.joint_positions()[j] - end) * (past - end).signum());
+        }
+        let mut q = home.clone();
+        q[j] = (lower + upper) / 2.0;
+        w.set_joint_positions(&q).unwrap();
+        q[j] = past;
+        for _ in 0..1000 {
+            w.set_joint_targets(&q, &zero).unwrap();
+            w.step();
+            worst[1] = worst[1].max((w.joint_positions()[j] - end) * (past - end).signum());
+        }
+    }
+    worst
+}
+
+#[test]
+fn a_joint_stops_at_its_limit_as_with_upstream_dynamics() {
+    let (fast, upstream) = (limit_overshoot_rad(false), limit_overshoot_rad(true));
+    eprintln!(
+        "limit: joint 6 went {:.5} rad (slowly) and {:.5} rad (at once) past an end; with \
+         upstream dynamics {:.5} and {:.5}",
+        fast[0], fast[1], upstream[0], upstream[1]
+    );
+    for (f, u) in fast.iter().zip(&upstream) {
+        assert!(*u > 0.0 && *u < 0.1, "overshoot {u} rad");
+        assert!((f - u).abs() < 1e-3, "overshoot {f} rad, upstream {u} rad");
+    }
+}
+
+#[test]
+fn an_object_off_the_table_falls_to_the_floor_and_rests_on_it() {
+    let (mut scene, urdf, chain) = default_scene();
+    // B1 (a ball of radius 0.045 m) and P1 (a box 0.06 x 0.08 x 0.10 m), 3 m to the side of the
+    // table, start at the table's height, 0.6 m above the floor.
+    let keep = ["B1", "P1"];
+    scene.objects.retain(|o| keep.contains(&o.id.as_str()));
+    for o in &mut scene.objects {
+        o.pose.translation.y += 3.0;
+    }
+    let start: Vec<Vector3<f64>> = scene.objects.iter().map(|o| o.pose.translation).collect();
+    let mut w = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
+    let home = scene.arm.home_q.clone();
+    let zero = vec![0.0; 7];
+    for _ in 0..3000 {
+        w.set_joint_targets(&home, &zero).unwrap();
+        w.step();
+    }
+    // The ball rests on its radius; the box on one of its faces (it may topple as it lands),
+    // at half its size across that face.
+    let rest: [&[f64]; 2] = [&[0.045], &[0.03, 0.04, 0.05]];
+    for ((o, pose), (heights, s)) in scene
+        .objects
+        .iter()
+        .zip(w.object_poses())
+        .zip(rest.iter().zip(&start))
+    {
+        let p = pose.translation;
+        eprintln!("floor: {} came to rest at {p:?}", o.id);
+        assert!(
+            heights.iter().any(|z| (p.z - z).abs() < 2e-3),
+            "{} rests at z = {} m, not at any of {heights:?}",
+            o.id,
+            p.z
+        );
+        let slid = ((p.x - s.x).powi(2) + (p.y - s.y).powi(2)).sqrt();
+        assert!(slid < 0.2, "{} slid {slid} m along the floor", o.id);
+        assert!(w.kinetic_energy_j() < 1e-3, "still moving after 3 s");
+    }
+}
