@@ -4,7 +4,7 @@
 use std::borrow::Borrow;
 
 use super::model::Table;
-use super::recursion::{forward_first, forward_next, log_sum_exp_by};
+use super::recursion::{forward_first, forward_next_linear, log_sum_exp_by};
 use super::{Emission, Hmm, HmmError, ViterbiPath};
 
 /// Everything [`Hmm::evaluate`] computes for one sequence.
@@ -30,12 +30,20 @@ impl<E: Emission> Hmm<E> {
         let k = self.n_states;
         let mut cur = vec![0.0; k];
         let mut next = vec![0.0; k];
+        let mut scratch = vec![0.0; k];
         let mut total = forward_first(&self.log_start, table.row(0), &mut cur);
         for t in 1..table.len() {
             if total == f64::NEG_INFINITY {
                 break;
             }
-            total += forward_next(&self.log_trans, &cur, table.row(t), &mut next);
+            total += forward_next_linear(
+                &self.transmat,
+                &self.log_trans,
+                &cur,
+                table.row(t),
+                &mut scratch,
+                &mut next,
+            );
             std::mem::swap(&mut cur, &mut next);
         }
         total
@@ -45,6 +53,7 @@ impl<E: Emission> Hmm<E> {
         let (k, n) = (self.n_states, table.len());
         let mut log_alpha = vec![0.0; n * k];
         let mut log_c = Vec::with_capacity(n);
+        let mut scratch = vec![0.0; k];
         let c = forward_first(&self.log_start, table.row(0), &mut log_alpha[..k]);
         log_c.push(c);
         for t in 1..n {
@@ -52,10 +61,12 @@ impl<E: Emission> Hmm<E> {
                 break;
             }
             let (done, rest) = log_alpha.split_at_mut(t * k);
-            let c = forward_next(
+            let c = forward_next_linear(
+                &self.transmat,
                 &self.log_trans,
                 &done[(t - 1) * k..],
                 table.row(t),
+                &mut scratch,
                 &mut rest[..k],
             );
             log_c.push(c);

@@ -2,7 +2,9 @@
 //! the best end state of the Viterbi path.
 
 use super::emission::check_log_likelihood;
-use super::recursion::{first_argmax, forward_first, forward_next, viterbi_first, viterbi_next};
+use super::recursion::{
+    first_argmax, forward_first, forward_next_linear, viterbi_first, viterbi_next,
+};
 use super::{fill_log_emissions, Emission, Hmm, HmmError, Location};
 
 /// How much of the past the online forward filter's score remembers.
@@ -58,6 +60,10 @@ pub struct OnlineForward {
     log_em: Vec<f64>,
     /// The lazy chain's log transition matrix of a weighted update ([`lazy_log_trans`]).
     lazy_trans: Vec<f64>,
+    /// The same in probability space.
+    lazy_linear: Vec<f64>,
+    /// `exp(prev - max prev)` of a forward step.
+    probabilities: Vec<f64>,
     ticks: usize,
     total: f64,
     discounted: f64,
@@ -82,6 +88,18 @@ pub fn lazy_log_trans(log_trans: &[f64], k: usize, weight: f64, out: &mut [f64])
 /// model was made: the same bits.
 fn lazy_log_trans_of<E>(hmm: &Hmm<E>, weight: f64, out: &mut [f64]) {
     fill_lazy_log_trans(&hmm.log_trans, hmm.n_states, weight, |i| hmm.stay[i], out);
+}
+
+/// The lazy chain's matrix in probability space, `weight A(i, j) + (1 - weight) [i = j]`.
+fn lazy_trans_of<E>(hmm: &Hmm<E>, weight: f64, out: &mut [f64]) {
+    let k = hmm.n_states;
+    for (n, (o, &a)) in out.iter_mut().zip(&hmm.transmat).enumerate() {
+        *o = if n / k == n % k {
+            weight * a + (1.0 - weight)
+        } else {
+            weight * a
+        };
+    }
 }
 
 /// [`lazy_log_trans`] with `stay(i) = A(i, i)` given.
@@ -112,6 +130,8 @@ pub struct LazyChain {
     k: usize,
     weight: f64,
     log_trans: Vec<f64>,
+    /// The same matrix in probability space, `weight A(i, j) + (1 - weight) [i = j]`.
+    trans: Vec<f64>,
 }
 
 impl LazyChain {
@@ -121,6 +141,7 @@ impl LazyChain {
             k: n_states,
             weight: 1.0,
             log_trans: vec![0.0; n_states * n_states],
+            trans: vec![0.0; n_states * n_states],
         }
     }
 
@@ -131,6 +152,7 @@ impl LazyChain {
         check_states(hmm, self.k, "lazy chain")?;
         if weight != 1.0 {
             lazy_log_trans_of(hmm, weight, &mut self.log_trans);
+            lazy_trans_of(hmm, weight, &mut self.trans);
         }
         self.weight = weight;
         Ok(())
@@ -146,6 +168,14 @@ impl LazyChain {
             &hmm.log_trans
         } else {
             &self.log_trans
+        }
+    }
+
+    fn linear_trans<'a, E>(&'a self, hmm: &'a Hmm<E>) -> &'a [f64] {
+        if self.weight == 1.0 {
+            &hmm.transmat
+        } else {
+            &self.trans
         }
     }
 }
@@ -209,6 +239,8 @@ impl OnlineForward {
             scratch: vec![0.0; n_states],
             log_em: vec![0.0; n_states],
             lazy_trans: vec![0.0; n_states * n_states],
+            lazy_linear: vec![0.0; n_states * n_states],
+            probabilities: vec![0.0; n_states],
             ticks: 0,
             total: 0.0,
             discounted: 0.0,
@@ -293,7 +325,7 @@ impl OnlineForward {
         check_states(hmm, chain.k, "lazy chain")?;
         take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
         temper(&mut self.log_em, chain.weight);
-        Ok(self.advance_by(hmm, chain.trans(hmm), chain.weight))
+        Ok(self.advance_by(hmm, chain.linear_trans(hmm), chain.trans(hmm), chain.weight))
     }
 
     fn advance<E>(&mut self, hmm: &Hmm<E>) -> f64 {
@@ -303,21 +335,36 @@ impl OnlineForward {
     fn advance_weighted<E>(&mut self, hmm: &Hmm<E>, weight: f64) -> f64 {
         if weight != 1.0 {
             lazy_log_trans_of(hmm, weight, &mut self.lazy_trans);
+            lazy_trans_of(hmm, weight, &mut self.lazy_linear);
         }
         // Out of `self` while the step borrows it (no allocation: an empty Vec takes its place).
         let lazy = std::mem::take(&mut self.lazy_trans);
-        let trans: &[f64] = if weight == 1.0 { &hmm.log_trans } else { &lazy };
-        let c = self.advance_by(hmm, trans, weight);
+        let lazy_linear = std::mem::take(&mut self.lazy_linear);
+        let (linear, log): (&[f64], &[f64]) = if weight == 1.0 {
+            (&hmm.transmat, &hmm.log_trans)
+        } else {
+            (&lazy_linear, &lazy)
+        };
+        let c = self.advance_by(hmm, linear, log, weight);
         self.lazy_trans = lazy;
+        self.lazy_linear = lazy_linear;
         c
     }
 
-    fn advance_by<E>(&mut self, hmm: &Hmm<E>, trans: &[f64], weight: f64) -> f64 {
-        let step = |em: &[f64], prev: &[f64], out: &mut [f64], first: bool| {
+    /// One filter step by the transition matrix `trans` (`log_trans` its logarithm).
+    fn advance_by<E>(
+        &mut self,
+        hmm: &Hmm<E>,
+        trans: &[f64],
+        log_trans: &[f64],
+        weight: f64,
+    ) -> f64 {
+        let probabilities = &mut self.probabilities;
+        let mut step = |em: &[f64], prev: &[f64], out: &mut [f64], first: bool| {
             if first {
                 forward_first(&hmm.log_start, em, out)
             } else {
-                forward_next(trans, prev, em, out)
+                forward_next_linear(trans, log_trans, prev, em, probabilities, out)
             }
         };
         let first = self.ticks == 0;
