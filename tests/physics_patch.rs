@@ -4,7 +4,8 @@
 //! - on a moving arm, both computations agree to f32 rounding;
 //! - the arm pushing an object, pressing on the table and stopped at a joint limit, simulated
 //!   with each, measure the same;
-//! - an object off the table falls to the floor (a slab whose top face is z = 0) and rests on it.
+//! - an object off the table falls to the floor (a slab whose top face is z = 0) and rests on it;
+//! - the project's parry bounds a cylinder in closed form: the same box as the support map's.
 
 mod common;
 
@@ -274,4 +275,44 @@ fn an_object_off_the_table_falls_to_the_floor_and_rests_on_it() {
         assert!(slid < 0.2, "{} slid {slid} m along the floor", o.id);
         assert!(w.kinetic_energy_j() < 1e-3, "still moving after 3 s");
     }
+}
+
+#[test]
+fn a_cylinders_closed_form_box_is_its_support_map_box() {
+    use rand::RngExt;
+    use rapier3d::math::{Pose, Vec3};
+    use rapier3d::parry::shape::Cylinder;
+    let mut rng = common::rng(29);
+    let mut worst = 0.0_f32;
+    for k in 0..2000 {
+        let c = Cylinder::new(rng.random_range(0.005..0.3), rng.random_range(0.005..0.1));
+        // Random orientations, and the axis along each world axis (where a rim term is 0).
+        let rotation = match k % 4 {
+            0 => rapier3d::math::Rot3::IDENTITY,
+            1 => rapier3d::math::Rot3::from_rotation_x(std::f32::consts::FRAC_PI_2),
+            2 => rapier3d::math::Rot3::from_rotation_z(std::f32::consts::FRAC_PI_2),
+            _ => rapier3d::math::Rot3::from_xyzw(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            )
+            .normalize(),
+        };
+        let t = Vec3::new(
+            rng.random_range(-2.0..2.0),
+            rng.random_range(-2.0..2.0),
+            rng.random_range(0.0..2.0),
+        );
+        let pose = Pose::from_parts(t, rotation);
+        let (fast, support) = (c.aabb(&pose), c.support_map_aabb(&pose));
+        let d = (fast.mins - support.mins)
+            .abs()
+            .max((fast.maxs - support.maxs).abs())
+            .max_element();
+        worst = worst.max(d);
+    }
+    eprintln!("cylinder boxes: closed form and support map differ by at most {worst:e} m");
+    // f32 rounding on coordinates of up to 2 m (a few units in the last place).
+    assert!(worst < 1e-6, "the boxes differ by {worst} m");
 }
