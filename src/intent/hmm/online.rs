@@ -58,10 +58,8 @@ pub struct OnlineForward {
     filtered: Vec<f64>,
     scratch: Vec<f64>,
     log_em: Vec<f64>,
-    /// The lazy chain's log transition matrix of a weighted update ([`lazy_log_trans`]).
-    lazy_trans: Vec<f64>,
-    /// The same in probability space.
-    lazy_linear: Vec<f64>,
+    /// The lazy chain of a weighted update not given one ([`lazy_log_trans`]).
+    chain: LazyChain,
     /// `exp(prev - max prev)` of a forward step.
     probabilities: Vec<f64>,
     ticks: usize,
@@ -150,12 +148,17 @@ impl LazyChain {
     pub fn set<E: Emission>(&mut self, hmm: &Hmm<E>, weight: f64) -> Result<(), HmmError> {
         check_weight(weight)?;
         check_states(hmm, self.k, "lazy chain")?;
+        self.fill(hmm, weight);
+        Ok(())
+    }
+
+    /// [`LazyChain::set`] for a weight and model already checked.
+    fn fill<E>(&mut self, hmm: &Hmm<E>, weight: f64) {
         if weight != 1.0 {
             lazy_log_trans_of(hmm, weight, &mut self.log_trans);
             lazy_trans_of(hmm, weight, &mut self.trans);
         }
         self.weight = weight;
-        Ok(())
     }
 
     /// The weight it was set for.
@@ -238,8 +241,7 @@ impl OnlineForward {
             filtered: vec![0.0; n_states],
             scratch: vec![0.0; n_states],
             log_em: vec![0.0; n_states],
-            lazy_trans: vec![0.0; n_states * n_states],
-            lazy_linear: vec![0.0; n_states * n_states],
+            chain: LazyChain::new(n_states),
             probabilities: vec![0.0; n_states],
             ticks: 0,
             total: 0.0,
@@ -333,21 +335,12 @@ impl OnlineForward {
     }
 
     fn advance_weighted<E>(&mut self, hmm: &Hmm<E>, weight: f64) -> f64 {
-        if weight != 1.0 {
-            lazy_log_trans_of(hmm, weight, &mut self.lazy_trans);
-            lazy_trans_of(hmm, weight, &mut self.lazy_linear);
-        }
-        // Out of `self` while the step borrows it (no allocation: an empty Vec takes its place).
-        let lazy = std::mem::take(&mut self.lazy_trans);
-        let lazy_linear = std::mem::take(&mut self.lazy_linear);
-        let (linear, log): (&[f64], &[f64]) = if weight == 1.0 {
-            (&hmm.transmat, &hmm.log_trans)
-        } else {
-            (&lazy_linear, &lazy)
-        };
-        let c = self.advance_by(hmm, linear, log, weight);
-        self.lazy_trans = lazy;
-        self.lazy_linear = lazy_linear;
+        // Out of `self` while the step borrows it (no allocation: an empty chain takes its
+        // place).
+        let mut chain = std::mem::replace(&mut self.chain, LazyChain::new(0));
+        chain.fill(hmm, weight);
+        let c = self.advance_by(hmm, chain.linear_trans(hmm), chain.trans(hmm), weight);
+        self.chain = chain;
         c
     }
 
@@ -491,8 +484,8 @@ pub struct OnlineViterbi {
     delta: Vec<f64>,
     scratch: Vec<f64>,
     log_em: Vec<f64>,
-    /// The lazy chain's log transition matrix of a weighted update ([`lazy_log_trans`]).
-    lazy_trans: Vec<f64>,
+    /// The lazy chain of a weighted update not given one ([`lazy_log_trans`]).
+    chain: LazyChain,
     offset: f64,
     ticks: usize,
     best: usize,
@@ -513,7 +506,7 @@ impl OnlineViterbi {
             delta: vec![0.0; n_states],
             scratch: vec![0.0; n_states],
             log_em: vec![0.0; n_states],
-            lazy_trans: vec![0.0; n_states * n_states],
+            chain: LazyChain::new(n_states),
             offset: 0.0,
             ticks: 0,
             best: 0,
@@ -588,13 +581,10 @@ impl OnlineViterbi {
     }
 
     fn advance_weighted<E>(&mut self, hmm: &Hmm<E>, weight: f64) -> usize {
-        if weight != 1.0 {
-            lazy_log_trans_of(hmm, weight, &mut self.lazy_trans);
-        }
-        let lazy = std::mem::take(&mut self.lazy_trans);
-        let trans: &[f64] = if weight == 1.0 { &hmm.log_trans } else { &lazy };
-        let best = self.advance_by(hmm, trans);
-        self.lazy_trans = lazy;
+        let mut chain = std::mem::replace(&mut self.chain, LazyChain::new(0));
+        chain.fill(hmm, weight);
+        let best = self.advance_by(hmm, chain.trans(hmm));
+        self.chain = chain;
         best
     }
 
