@@ -15,14 +15,6 @@ use intent_teleop::sim::check::{approach, ReachSettings};
 use intent_teleop::sim::{SimConfig, SimWorld};
 use nalgebra::Vector3;
 
-fn default_scene() -> (Scene, String, Chain) {
-    let text = std::fs::read_to_string(common::path("scenes/default.toml")).unwrap();
-    let scene = Scene::from_toml_str(&text).unwrap();
-    let urdf = std::fs::read_to_string(common::path("scenes/robots/wmra7.urdf")).unwrap();
-    let chain = Chain::from_urdf_str(&urdf, "base_link", "tool").unwrap();
-    (scene, urdf, chain)
-}
-
 fn world(scene: &Scene, urdf: &str, chain: &Chain, upstream: bool) -> SimWorld {
     let mut w = SimWorld::new(scene, urdf, chain, SimConfig::default()).unwrap();
     w.set_upstream_multibody_dynamics(upstream);
@@ -31,7 +23,7 @@ fn world(scene: &Scene, urdf: &str, chain: &Chain, upstream: bool) -> SimWorld {
 
 #[test]
 fn faster_dynamics_equal_upstream_on_a_moving_arm() {
-    let (scene, urdf, chain) = default_scene();
+    let (scene, urdf, chain) = common::default_scene();
     let mut w = world(&scene, &urdf, &chain, false);
     let home = scene.arm.home_q.clone();
     // Every joint swings 0.3 rad about home at its own period (1.3 s to 2.5 s), fast enough
@@ -83,32 +75,11 @@ fn faster_dynamics_equal_upstream_on_a_moving_arm() {
 
 /// How far C1 moves when the gripper is driven 20 cm through it along its side approach, m.
 fn push_distance_m(upstream: bool) -> f64 {
-    let (scene, urdf, chain) = default_scene();
+    let (scene, urdf, chain) = common::default_scene();
     let mut w = world(&scene, &urdf, &chain, upstream);
-    let c1 = scene.target("C1/side0").unwrap();
-    let s = ReachSettings::default();
-    let (q_pre, pe, _) = approach(&chain, &scene.arm.home_q, &c1.pose_arm, &s);
-    assert!(pe < 1e-3);
-    w.set_joint_positions(&q_pre).unwrap();
-    let a = c1.pose_arm.rotation * Vector3::z();
-    let mut q = q_pre.clone();
-    let mut touched = 0;
-    for i in 1..=200 {
-        let goal = Pose::new(
-            c1.pose_arm.rotation,
-            c1.pose_arm.translation + a * (0.001 * i as f64),
-        );
-        let (next, _, _) = approach(&chain, &q, &goal, &ReachSettings { max_ticks: 50, ..s });
-        let qd: Vec<f64> = next.iter().zip(&q).map(|(n, o)| (n - o) / 0.01).collect();
-        q = next;
-        for _ in 0..10 {
-            w.set_joint_targets(&q, &qd).unwrap();
-            w.step();
-            touched += w.contacts().objects_touched.contains(&0) as usize;
-        }
-    }
+    let (moved, touched) = common::push_c1(&mut w, &scene, &chain);
     assert!(touched > 100, "C1 touched on {touched} steps only");
-    w.object_displacements_m()[0]
+    moved
 }
 
 #[test]
@@ -126,7 +97,7 @@ fn the_arm_pushes_an_object_as_with_upstream_dynamics() {
 /// 1 s from 10 cm above the table's top to 10 cm into it and held there for 1 s: the tool's
 /// lowest and final height above the table's top, m, and the share of steps in contact.
 fn press_on_table(upstream: bool) -> (f64, f64, f64) {
-    let (full, urdf, chain) = default_scene();
+    let (full, urdf, chain) = common::default_scene();
     let mut scene = full.clone();
     scene.objects.truncate(1);
     scene.objects[0].pose.translation.x += 3.0;
@@ -190,36 +161,9 @@ fn the_arm_presses_on_the_table_as_with_upstream_dynamics() {
 
 /// Joint 6 aimed 0.5 rad past each end, slowly and then at once: how far it went past, rad.
 fn limit_overshoot_rad(upstream: bool) -> [f64; 2] {
-    let (mut scene, urdf, chain) = default_scene();
-    scene.objects.truncate(1);
-    scene.objects[0].pose.translation.x += 3.0;
-    scene.table.top_centre_m.x += 3.0;
+    let (scene, urdf, chain) = common::open_space();
     let mut w = world(&scene, &urdf, &chain, upstream);
-    let home = scene.arm.home_q.clone();
-    let zero = vec![0.0; 7];
-    let j = 5;
-    let (lower, upper) = (chain.joints[j].limits.lower, chain.joints[j].limits.upper);
-    let mut worst = [0.0_f64; 2];
-    for (end, past) in [(upper, upper + 0.5), (lower, lower - 0.5)] {
-        let start = w.joint_positions()[j];
-        for k in 1..=3000 {
-            let mut q = home.clone();
-            q[j] = start + (past - start) * (k as f64 / 2000.0).min(1.0);
-            w.set_joint_targets(&q, &zero).unwrap();
-            w.step();
-            worst[0] = worst[0].max((w.joint_positions()[j] - end) * (past - end).signum());
-        }
-        let mut q = home.clone();
-        q[j] = (lower + upper) / 2.0;
-        w.set_joint_positions(&q).unwrap();
-        q[j] = past;
-        for _ in 0..1000 {
-            w.set_joint_targets(&q, &zero).unwrap();
-            w.step();
-            worst[1] = worst[1].max((w.joint_positions()[j] - end) * (past - end).signum());
-        }
-    }
-    worst
+    common::aim_joint_6_past_its_limits(&mut w, &scene, &chain)
 }
 
 #[test]
@@ -238,7 +182,7 @@ fn a_joint_stops_at_its_limit_as_with_upstream_dynamics() {
 
 #[test]
 fn an_object_off_the_table_falls_to_the_floor_and_rests_on_it() {
-    let (mut scene, urdf, chain) = default_scene();
+    let (mut scene, urdf, chain) = common::default_scene();
     // B1 (a ball of radius 0.045 m) and P1 (a box 0.06 x 0.08 x 0.10 m), 3 m to the side of the
     // table, start at the table's height, 0.6 m above the floor.
     let keep = ["B1", "P1"];

@@ -15,36 +15,9 @@ use intent_teleop::teleop::{TeleopConfig, TeleopPipeline};
 use nalgebra::Vector3;
 use rand::RngExt;
 
-fn default_scene() -> (Scene, String, Chain) {
-    let text = std::fs::read_to_string(common::path("scenes/default.toml")).unwrap();
-    let scene = Scene::from_toml_str(&text).unwrap();
-    let urdf = std::fs::read_to_string(common::path("scenes/robots/wmra7.urdf")).unwrap();
-    let chain = Chain::from_urdf_str(&urdf, "base_link", "tool").unwrap();
-    (scene, urdf, chain)
-}
-
-/// The default scene with its table and objects moved far out of the arm's way.
-fn open_space() -> (Scene, String, Chain) {
-    let text = std::fs::read_to_string(common::path("scenes/default.toml")).unwrap();
-    let (table, first) = ("centre = [0.648, 0.002]", "position = [0.734, -0.15]");
-    assert!(text.contains(table) && text.contains(first));
-    let text = text
-        .replace(table, "centre = [3.0, 3.0]")
-        .replace(first, "position = [3.0, 3.0]");
-    // Keep only the first object (now far away).
-    let keep: String = text
-        .split("[[objects]]")
-        .take(2)
-        .collect::<Vec<_>>()
-        .join("[[objects]]");
-    let scene = Scene::from_toml_str(&keep).unwrap();
-    let (_, urdf, chain) = default_scene();
-    (scene, urdf, chain)
-}
-
 #[test]
 fn link_poses_match_fk() {
-    let (scene, urdf, chain) = open_space();
+    let (scene, urdf, chain) = common::open_space();
     let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
     let mut rng = common::rng(51);
     let mut worst = (0.0_f64, 0.0_f64);
@@ -84,7 +57,7 @@ fn link_poses_match_fk() {
 
 #[test]
 fn motors_track_a_moving_target() {
-    let (scene, urdf, chain) = open_space();
+    let (scene, urdf, chain) = common::open_space();
     let cfg = SimConfig::default();
     let mut world = SimWorld::new(&scene, &urdf, &chain, cfg).unwrap();
     let home = scene.arm.home_q.clone();
@@ -145,36 +118,9 @@ fn motors_track_a_moving_target() {
 
 #[test]
 fn a_joint_aimed_past_its_limit_stops_at_it() {
-    let (scene, urdf, chain) = open_space();
+    let (scene, urdf, chain) = common::open_space();
     let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
-    let home = scene.arm.home_q.clone();
-    let zero = vec![0.0; 7];
-    // Joint 6 (5 to 90 degrees) aimed 0.5 rad past each end in turn: slowly, with a moving
-    // target, and at once, with a step.
-    let j = 5;
-    let (lower, upper) = (chain.joints[j].limits.lower, chain.joints[j].limits.upper);
-    let (mut worst_slow, mut worst_step) = (0.0_f64, 0.0_f64);
-    for (end, past) in [(upper, upper + 0.5), (lower, lower - 0.5)] {
-        let start = world.joint_positions()[j];
-        for k in 1..=3000 {
-            let mut q = home.clone();
-            q[j] = start + (past - start) * (k as f64 / 2000.0).min(1.0);
-            world.set_joint_targets(&q, &zero).unwrap();
-            world.step();
-            let over = (world.joint_positions()[j] - end) * (past - end).signum();
-            worst_slow = worst_slow.max(over);
-        }
-        let mut q = home.clone();
-        q[j] = (lower + upper) / 2.0;
-        world.set_joint_positions(&q).unwrap();
-        q[j] = past;
-        for _ in 0..1000 {
-            world.set_joint_targets(&q, &zero).unwrap();
-            world.step();
-            let over = (world.joint_positions()[j] - end) * (past - end).signum();
-            worst_step = worst_step.max(over);
-        }
-    }
+    let [worst_slow, worst_step] = common::aim_joint_6_past_its_limits(&mut world, &scene, &chain);
     eprintln!(
         "limits: joint 6 went at most {worst_slow:.5} rad past an end when aimed there slowly, \
          {worst_step:.5} rad when aimed there at once"
@@ -187,7 +133,7 @@ fn a_joint_aimed_past_its_limit_stops_at_it() {
 
 #[test]
 fn objects_settle_and_stay_put() {
-    let (scene, urdf, chain) = default_scene();
+    let (scene, urdf, chain) = common::default_scene();
     let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
     let home = scene.arm.home_q.clone();
     let zero = vec![0.0; 7];
@@ -204,36 +150,12 @@ fn objects_settle_and_stay_put() {
 
 #[test]
 fn a_gripper_driven_through_an_object_pushes_it() {
-    let (scene, urdf, chain) = default_scene();
+    let (scene, urdf, chain) = common::default_scene();
     let cfg = SimConfig::default();
     let mut world = SimWorld::new(&scene, &urdf, &chain, cfg).unwrap();
-    let c1 = scene.target("C1/side0").unwrap();
-    // Preshape first, in kinematics only, then push 20 cm along the approach: the jaws pass
-    // either side of C1 and the palm meets it.
-    let s = ReachSettings::default();
-    let (q_pre, pe, _) = approach(&chain, &scene.arm.home_q, &c1.pose_arm, &s);
-    assert!(pe < 1e-3);
-    world.set_joint_positions(&q_pre).unwrap();
-    let a = c1.pose_arm.rotation * Vector3::z();
-    let mut q = q_pre.clone();
-    let mut touched = false;
-    for i in 1..=200 {
-        let goal = Pose::new(
-            c1.pose_arm.rotation,
-            c1.pose_arm.translation + a * (0.001 * i as f64),
-        );
-        let (next, _, _) = approach(&chain, &q, &goal, &ReachSettings { max_ticks: 50, ..s });
-        let qd: Vec<f64> = next.iter().zip(&q).map(|(n, o)| (n - o) / 0.01).collect();
-        q = next;
-        for _ in 0..10 {
-            world.set_joint_targets(&q, &qd).unwrap();
-            world.step();
-            touched |= world.contacts().objects_touched.contains(&0);
-        }
-    }
-    let moved = world.object_displacements_m()[0];
-    eprintln!("push: C1 moved {moved:.4} m, contact reported {touched}");
-    assert!(touched, "no contact with C1 was reported");
+    let (moved, touched) = common::push_c1(&mut world, &scene, &chain);
+    eprintln!("push: C1 moved {moved:.4} m, contact reported on {touched} steps");
+    assert!(touched > 0, "no contact with C1 was reported");
     assert!(moved > 0.02, "C1 moved only {moved} m");
     // Another object far from the push stays where it was.
     assert!(world.object_displacements_m()[5] < 1e-3);
@@ -243,7 +165,7 @@ fn a_gripper_driven_through_an_object_pushes_it() {
 fn a_gripper_held_near_an_object_does_not_touch_it() {
     // At the C1/side0 preshape the jaws stand off C1 by the grasp standoff: close enough for
     // the physics to keep speculative contact points, but not touching.
-    let (scene, urdf, chain) = default_scene();
+    let (scene, urdf, chain) = common::default_scene();
     let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
     let c1 = scene.target("C1/side0").unwrap();
     let (q_pre, pe, _) = approach(
@@ -289,7 +211,7 @@ fn hand_in_the_table(scene: &Scene, chain: &Chain) -> Vec<f64> {
 
 #[test]
 fn collision_query_finds_a_hand_in_the_table() {
-    let (scene, urdf, chain) = default_scene();
+    let (scene, urdf, chain) = common::default_scene();
     let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
     assert!(
         !world.arm_intersections().arm_table,
@@ -310,7 +232,7 @@ fn clearance_is_the_gap_from_the_finger_tips_to_the_table() {
     // The table alone, far from the objects' scene: the tool pointing straight down, 0.1 m above
     // the table's top. The fingers reach 0.01 m past the tool point along the approach, so the
     // arm's nearest point to the table is 0.09 m above it.
-    let (scene, urdf, chain) = open_space();
+    let (scene, urdf, chain) = common::open_space();
     let text = std::fs::read_to_string(common::path("scenes/default.toml")).unwrap();
     let table = Scene::from_toml_str(&text).unwrap().table;
     let mut scene = scene;
@@ -344,7 +266,7 @@ fn clearance_counts_only_the_other_objects() {
     // At C1's top preshape the jaws stand over C1 by the grasp's standoff: C1 is the nearest
     // body, so leaving it out makes the clearance larger; at its side preshape the fingers come
     // nearer the table than C1, so leaving C1 out changes nothing.
-    let (scene, urdf, chain) = default_scene();
+    let (scene, urdf, chain) = common::default_scene();
     let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
     let mut at = |label: &str| {
         let t = scene.target(label).unwrap();
@@ -382,7 +304,7 @@ fn an_idle_arm_holds_its_commanded_pose() {
     // Clutch open for 2 s at home. The pipeline holds the command it last gave, so the tool
     // stays where it was; commanding the measured joints instead (`q + dq` with `dq = 0`) lets
     // gravity pull the arm down a little more every tick.
-    let (scene, urdf, chain) = default_scene();
+    let (scene, urdf, chain) = common::default_scene();
     let sag = |held: bool| {
         let mut world = SimWorld::new(&scene, &urdf, &chain, SimConfig::default()).unwrap();
         let mut pipeline = TeleopPipeline::new(chain.clone(), TeleopConfig::default()).unwrap();
@@ -414,7 +336,7 @@ fn an_idle_arm_holds_its_commanded_pose() {
 #[test]
 fn joint_margin_is_the_share_of_the_half_range_left() {
     use intent_teleop::sim::check::joint_margin;
-    let (_, _, chain) = default_scene();
+    let (_, _, chain) = common::default_scene();
     let mid: Vec<f64> = chain
         .joints
         .iter()

@@ -233,3 +233,110 @@ pub fn truncated_exponential_draw(rng: &mut impl rand::Rng, rate: f64, upper: f6
     let u: f64 = rng.random();
     (-(u * (-rate * upper).exp_m1()).ln_1p() / rate).clamp(0.0, upper)
 }
+
+/// The default scene, its arm's URDF and the arm's chain.
+pub fn default_scene() -> (
+    intent_teleop::scene::Scene,
+    String,
+    intent_teleop::kinematics::Chain,
+) {
+    let text = std::fs::read_to_string(path("scenes/default.toml")).unwrap();
+    let scene = intent_teleop::scene::Scene::from_toml_str(&text).unwrap();
+    let urdf = std::fs::read_to_string(path("scenes/robots/wmra7.urdf")).unwrap();
+    let chain =
+        intent_teleop::kinematics::Chain::from_urdf_str(&urdf, "base_link", "tool").unwrap();
+    (scene, urdf, chain)
+}
+
+/// The default scene with its table and objects moved far out of the arm's way.
+pub fn open_space() -> (
+    intent_teleop::scene::Scene,
+    String,
+    intent_teleop::kinematics::Chain,
+) {
+    let text = std::fs::read_to_string(path("scenes/default.toml")).unwrap();
+    let (table, first) = ("centre = [0.648, 0.002]", "position = [0.734, -0.15]");
+    assert!(text.contains(table) && text.contains(first));
+    let text = text
+        .replace(table, "centre = [3.0, 3.0]")
+        .replace(first, "position = [3.0, 3.0]");
+    // Keep only the first object (now far away).
+    let keep: String = text
+        .split("[[objects]]")
+        .take(2)
+        .collect::<Vec<_>>()
+        .join("[[objects]]");
+    let scene = intent_teleop::scene::Scene::from_toml_str(&keep).unwrap();
+    let (_, urdf, chain) = default_scene();
+    (scene, urdf, chain)
+}
+
+/// The gripper driven from C1's side preshape 20 cm along its approach, 1 mm each 10 ms (the
+/// jaws pass either side of C1 and the palm meets it): how far C1 moved, m, and on how many
+/// physics steps its contact was reported.
+pub fn push_c1(
+    world: &mut intent_teleop::sim::SimWorld,
+    scene: &intent_teleop::scene::Scene,
+    chain: &intent_teleop::kinematics::Chain,
+) -> (f64, usize) {
+    use intent_teleop::sim::check::{approach, ReachSettings};
+    let c1 = scene.target("C1/side0").unwrap();
+    // Preshape first, in kinematics only.
+    let s = ReachSettings::default();
+    let (q_pre, pe, _) = approach(chain, &scene.arm.home_q, &c1.pose_arm, &s);
+    assert!(pe < 1e-3);
+    world.set_joint_positions(&q_pre).unwrap();
+    let a = c1.pose_arm.rotation * nalgebra::Vector3::z();
+    let mut q = q_pre.clone();
+    let mut touched = 0;
+    for i in 1..=200 {
+        let goal = Pose::new(
+            c1.pose_arm.rotation,
+            c1.pose_arm.translation + a * (0.001 * i as f64),
+        );
+        let (next, _, _) = approach(chain, &q, &goal, &ReachSettings { max_ticks: 50, ..s });
+        let qd: Vec<f64> = next.iter().zip(&q).map(|(n, o)| (n - o) / 0.01).collect();
+        q = next;
+        for _ in 0..10 {
+            world.set_joint_targets(&q, &qd).unwrap();
+            world.step();
+            touched += world.contacts().objects_touched.contains(&0) as usize;
+        }
+    }
+    (world.object_displacements_m()[0], touched)
+}
+
+/// Joint 6 (5 to 90 degrees) aimed 0.5 rad past each end in turn, the other joints at home:
+/// slowly, with a moving target, and at once, with a step. The most it went past an end, rad,
+/// `[slowly, at once]`.
+pub fn aim_joint_6_past_its_limits(
+    world: &mut intent_teleop::sim::SimWorld,
+    scene: &intent_teleop::scene::Scene,
+    chain: &intent_teleop::kinematics::Chain,
+) -> [f64; 2] {
+    let home = scene.arm.home_q.clone();
+    let zero = vec![0.0; 7];
+    let j = 5;
+    let (lower, upper) = (chain.joints[j].limits.lower, chain.joints[j].limits.upper);
+    let mut worst = [0.0_f64; 2];
+    for (end, past) in [(upper, upper + 0.5), (lower, lower - 0.5)] {
+        let start = world.joint_positions()[j];
+        for k in 1..=3000 {
+            let mut q = home.clone();
+            q[j] = start + (past - start) * (k as f64 / 2000.0).min(1.0);
+            world.set_joint_targets(&q, &zero).unwrap();
+            world.step();
+            worst[0] = worst[0].max((world.joint_positions()[j] - end) * (past - end).signum());
+        }
+        let mut q = home.clone();
+        q[j] = (lower + upper) / 2.0;
+        world.set_joint_positions(&q).unwrap();
+        q[j] = past;
+        for _ in 0..1000 {
+            world.set_joint_targets(&q, &zero).unwrap();
+            world.step();
+            worst[1] = worst[1].max((world.joint_positions()[j] - end) * (past - end).signum());
+        }
+    }
+    worst
+}
