@@ -260,3 +260,85 @@ fn a_cylinders_closed_form_box_is_its_support_map_box() {
     // f32 rounding on coordinates of up to 2 m (a few units in the last place).
     assert!(worst < 1e-6, "the boxes differ by {worst} m");
 }
+
+/// The bits of a matrix's entries, for comparing two computations exactly (NaN included).
+fn bits<'a>(m: impl IntoIterator<Item = &'a f32>) -> Vec<u32> {
+    m.into_iter().map(|x| x.to_bits()).collect()
+}
+
+#[test]
+fn the_mass_matrix_factorization_gives_nalgebras_bits() {
+    use nalgebra::{DMatrix, LU};
+    use rand::RngExt;
+    use rapier3d::dynamics::DenseLu;
+    let mut rng = common::rng(31);
+    let mut lu = DenseLu::default();
+    let (mut cases, mut singular, mut pivoted) = (0, 0, 0);
+    // Every dimension with its own unrolled code (1 to 8) and two without; mass-matrix-like
+    // symmetric positive definite matrices, general ones that pivot, and singular ones with a
+    // zero column (a zero pivot is skipped) or a zero on U's diagonal (the solve stops).
+    for dim in 1..=10 {
+        for kind in 0..4 {
+            for _ in 0..25 {
+                let general = DMatrix::<f32>::from_fn(dim, dim, |_, _| rng.random_range(-2.0..2.0));
+                let mut m = match kind {
+                    0 => &general * general.transpose() + DMatrix::identity(dim, dim) * 0.01,
+                    _ => general,
+                };
+                if kind == 2 {
+                    m.column_mut(rng.random_range(0..dim)).fill(0.0);
+                }
+                if kind == 3 && dim > 1 {
+                    let r = rng.random_range(1..dim);
+                    let copy = m.row(0).clone_owned();
+                    m.row_mut(r).copy_from(&copy);
+                }
+                // The block factorized sits in a larger matrix, as the kinematic dofs do.
+                let mut padded = DMatrix::<f32>::from_element(dim + 2, dim + 2, 7.0);
+                padded.view_mut((0, 0), (dim, dim)).copy_from(&m);
+                let reference = LU::new(m.clone());
+                for source in [&m, &padded] {
+                    lu.factorize(source, dim);
+                    assert_eq!(lu.dim(), dim);
+                    assert_eq!(
+                        bits(lu.packed()),
+                        bits(reference.lu_internal()),
+                        "{dim}x{dim} kind {kind}: the factors"
+                    );
+                    let rhs = DMatrix::<f32>::from_fn(dim, 2, |_, _| rng.random_range(-3.0..3.0));
+                    let (mut ours, mut theirs) = (rhs.clone(), rhs.clone());
+                    let solved = lu.solve_mut(&mut ours);
+                    assert_eq!(solved, reference.solve_mut(&mut theirs));
+                    singular += usize::from(!solved);
+                    pivoted += usize::from(!lu.swaps().is_empty());
+                    assert_eq!(
+                        bits(&ours),
+                        bits(&theirs),
+                        "{dim}x{dim} kind {kind}: the solve"
+                    );
+                    // A strided right-hand side: every other entry of a longer vector.
+                    let mut spread = nalgebra::DVector::<f32>::from_element(2 * dim, -5.0);
+                    let mut theirs = rhs.column(0).clone_owned();
+                    spread.rows_with_step_mut(0, dim, 1).copy_from(&theirs);
+                    assert_eq!(
+                        lu.solve_mut(&mut spread.rows_with_step_mut(0, dim, 1)),
+                        reference.solve_mut(&mut theirs)
+                    );
+                    assert_eq!(
+                        bits(spread.rows_with_step(0, dim, 1).iter()),
+                        bits(&theirs),
+                        "{dim}x{dim} kind {kind}: the strided solve"
+                    );
+                    assert!(spread.rows_with_step(1, dim, 1).iter().all(|&x| x == -5.0));
+                    cases += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(cases, 10 * 4 * 25 * 2);
+    eprintln!("{cases} factorizations: {pivoted} pivoted, {singular} singular");
+    assert!(
+        pivoted > cases / 2 && singular > 100,
+        "the cases must pivot and stop"
+    );
+}
