@@ -129,3 +129,72 @@ fn not_confident_before_the_minimum_ticks_nor_on_missing_ticks() {
     assert_eq!(r.recognition().target, None);
     assert!(!r.recognition().confident);
 }
+
+/// Aimed at B1/top; the sphere's side grasp well off (a near object's grasps spread out), and
+/// all four of C1's grasps, beyond, nearly on the line (a far object's grasps lie in one
+/// direction). Rotations uninformative.
+fn aimed_at_the_near_sphere() -> Cosines {
+    cosines([0.03, 0.03, 0.03, 0.03, 0.0, 0.4], [0.3; 6])
+}
+
+/// `bank` with every approach state emitting only its own grasp's features.
+fn own_grasp_bank(bank: &intent_teleop::intent::ModelBank) -> intent_teleop::intent::ModelBank {
+    use intent_teleop::intent::{is_own_grasp_approach, own_grasp_approach, ModelBank};
+    use intent_teleop::scene::ShapeClass;
+    let shapes = [ShapeClass::Cylinder, ShapeClass::Sphere]
+        .into_iter()
+        .map(|class| {
+            let model = bank.shape(class).unwrap();
+            assert!(!is_own_grasp_approach(model));
+            let own = own_grasp_approach(class, model).unwrap();
+            assert!(is_own_grasp_approach(&own));
+            (class, own)
+        })
+        .collect();
+    ModelBank::new(
+        *bank.features(),
+        shapes,
+        serde_json::json!({"made_by": "tests"}),
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_far_objects_grasps_in_one_direction_do_not_outvote_the_near_object_aimed_at() {
+    let scene = common::cylinder_sphere_scene();
+    // Rates fitted to every feature: sharp on every translation cosine, as demonstrations of
+    // approaches from afar make them.
+    let fitted_to_all = common::sticky_bank(6.0, 1.0);
+    let own_only = own_grasp_bank(&fitted_to_all);
+    let answer = |bank| {
+        let mut r = HmmRecognizer::new(bank, &scene, HmmRecognizerConfig::default()).unwrap();
+        for _ in 0..40 {
+            r.observe(&Observation::from_cosines(aimed_at_the_near_sphere()));
+        }
+        r.recognition().target
+    };
+    assert_eq!(
+        answer(&fitted_to_all).map(|t| t.object),
+        Some(0),
+        "with every feature fitted, the cylinder's four nearly aimed-at grasps win"
+    );
+    assert_eq!(
+        answer(&own_only),
+        Some(TargetIndex {
+            object: 1,
+            grasp: 0
+        })
+    );
+    // The grasp within the object still follows the motion: aimed at C1/side0 it is C1/side0.
+    let mut r = HmmRecognizer::new(&own_only, &scene, HmmRecognizerConfig::default()).unwrap();
+    for _ in 0..40 {
+        r.observe(&Observation::from_cosines(aimed_at_cylinder()));
+    }
+    assert_eq!(
+        r.recognition().target,
+        Some(TargetIndex {
+            object: 0,
+            grasp: 2
+        })
+    );
+}

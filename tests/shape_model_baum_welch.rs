@@ -11,8 +11,9 @@
 mod common;
 
 use intent_teleop::intent::{
-    decoded_as_own, keeps_grasps, nearest_states, refine_shape_model, train_shape_model,
-    Demonstration, FeatureMap, RefineStop, SelfTransition, ShapeModel,
+    baum_welch, decoded_as_own, is_own_grasp_approach, keeps_grasps, nearest_states,
+    own_grasp_approach, refine_shape_model, train_shape_model, BaumWelchConfig, Demonstration,
+    FeatureMap, RefineStop, SelfTransition, ShapeModel,
 };
 use intent_teleop::scene::ShapeClass;
 use intent_teleop::study::training::{demonstrations, TrainingSettings};
@@ -94,6 +95,27 @@ fn synthetic_demonstrations_keep_their_grasps() {
     let bad = swapped(&refined, class);
     assert!(!keeps_grasps(&bad, &labelled));
     assert_eq!(decoded_as_own(&bad, &demos), 0);
+    // From a model whose approach states emit only their own grasp's features, the refinement
+    // keeps the others' rates at 0, where one plain EM update would move them.
+    let own = own_grasp_approach(class, &labelled).unwrap();
+    assert!(is_own_grasp_approach(&own) && !is_own_grasp_approach(&labelled));
+    let (refined_own, report) = refine_shape_model(class, &own, &demos, 200, 1e-6).unwrap();
+    assert!(report.iterations >= 1, "{report:?}");
+    assert!(is_own_grasp_approach(&refined_own));
+    assert_eq!(nearest_states(&refined_own, &own), vec![0, 1]);
+    let sequences: Vec<_> = demos.iter().map(|d| d.banded_sequence(2)).collect();
+    let sequences: Vec<&[_]> = sequences.iter().map(Vec::as_slice).collect();
+    let plain = baum_welch(
+        own.hmm(),
+        &sequences,
+        &BaumWelchConfig {
+            max_iter: 1,
+            ..BaumWelchConfig::default()
+        },
+    )
+    .unwrap();
+    let moved = plain.model.emission().rates();
+    assert!(moved[0][1] != 0.0 && moved[1][0] != 0.0, "{moved:?}");
 }
 
 #[test]

@@ -48,6 +48,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<ExitCode> {
             repetitions: 4,
             seed: 2013,
             fine_phase: Some(None),
+            own_grasp_approach: true,
             fit: intent_teleop::intent::ShapeFit::Labels,
             fit_goal: true,
         })?;

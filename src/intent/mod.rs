@@ -46,9 +46,9 @@ pub use recognizer::{
     TargetIndex, MIN_FORGETTING_FACTOR,
 };
 pub use train::{
-    decoded_as_own, exponential_rate_mle, keeps_grasps, nearest_states, refine_shape_model,
-    self_transition_mle, sticky_transmat, train_shape_model, truncated_exponential_mean,
-    truncated_exponential_rate_for_mean, truncated_exponential_rate_mle,
-    truncated_exponential_variance, Demonstration, RefineReport, RefineStop, SelfTransition,
-    SelfTransitionFit, ShapeFit, TrainError,
+    decoded_as_own, exponential_rate_mle, is_own_grasp_approach, keeps_grasps, nearest_states,
+    own_grasp_approach, refine_shape_model, self_transition_mle, sticky_transmat,
+    train_shape_model, truncated_exponential_mean, truncated_exponential_rate_for_mean,
+    truncated_exponential_rate_mle, truncated_exponential_variance, Demonstration, RefineReport,
+    RefineStop, SelfTransition, SelfTransitionFit, ShapeFit, TrainError,
 };

@@ -503,6 +503,57 @@ pub fn train_shape_model(
     )
 }
 
+/// The model with each grasp's approach state emitting only its own grasp's two features (its
+/// translation and rotation cosines by their rates as fitted) and the other grasps' features at
+/// rate 0, the uniform density of undirected motion **(assumed)**. From afar the grasps of one
+/// object lie in nearly one direction, so on an approach every one of them is nearly as well
+/// aimed at as the target: rates fitted to every feature of the demonstrations read that
+/// agreement as evidence, and an object whose grasps cluster in the direction of motion (a far
+/// one, or one with many grasps) outscores the nearer object the motion is aimed at. The fine
+/// phase's rows are kept as they are: there the directions to the other grasps are those of
+/// the corrections, which the fine rates were fitted to.
+pub fn own_grasp_approach(
+    class: ShapeClass,
+    model: &ShapeModel,
+) -> Result<ShapeModel, IntentError> {
+    let k = model.n_grasps();
+    let hmm = model.hmm();
+    let mut rates = hmm.emission().rates();
+    for (g, row) in rates.iter_mut().take(k).enumerate() {
+        for (d, rate) in row.iter_mut().enumerate() {
+            if d != g && d != k + g {
+                *rate = 0.0;
+            }
+        }
+    }
+    let invalid = |error| IntentError::Model {
+        class: class.name(),
+        error,
+    };
+    let emission = super::BandedTruncatedExponential::new(&rates, k, hmm.emission().upper())
+        .map_err(invalid)?;
+    let hmm = super::Hmm::new(hmm.startprob(), &hmm.transmat(), emission).map_err(invalid)?;
+    ShapeModel::from_hmm(class, model.grasps().to_vec(), model.fine_radius_mm(), hmm)
+}
+
+/// Whether every approach state of `model` emits only its own grasp's features
+/// ([`own_grasp_approach`]): rate 0 on every other grasp's.
+pub fn is_own_grasp_approach(model: &ShapeModel) -> bool {
+    let k = model.n_grasps();
+    model
+        .hmm()
+        .emission()
+        .rates()
+        .iter()
+        .take(k)
+        .enumerate()
+        .all(|(g, row)| {
+            row.iter()
+                .enumerate()
+                .all(|(d, &rate)| d == g || d == k + g || rate == 0.0)
+        })
+}
+
 /// How a shape model is fitted to the demonstrations.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
@@ -671,6 +722,7 @@ pub fn refine_shape_model(
         error,
     };
     let decoded = decoded_as_own(labelled, demonstrations);
+    let own_approach = is_own_grasp_approach(labelled);
     let mut model = labelled.clone();
     let mut history = Vec::new();
     let mut stopped_by = RefineStop::MaxIter;
@@ -684,6 +736,12 @@ pub fn refine_shape_model(
             labelled.fine_radius_mm(),
             fit.model,
         )?;
+        // The approach rates a model holds at 0 outside each state's own grasp stay there.
+        let next = if own_approach {
+            own_grasp_approach(class, &next)?
+        } else {
+            next
+        };
         if !keeps_grasps(&next, labelled) || decoded_as_own(&next, demonstrations) < decoded {
             stopped_by = RefineStop::Grasp;
             break;

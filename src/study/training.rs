@@ -13,9 +13,9 @@ use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use crate::intent::{
-    fit_goal_inference, refine_shape_model, train_shape_model, Demonstration, FeatureConfig,
-    FeatureExtractor, GoalInferenceConfig, GoalTrace, IntentError, ModelBank, Observation,
-    SelfTransition, ShapeFit,
+    fit_goal_inference, own_grasp_approach, refine_shape_model, train_shape_model, Demonstration,
+    FeatureConfig, FeatureExtractor, GoalInferenceConfig, GoalTrace, IntentError, ModelBank,
+    Observation, SelfTransition, ShapeFit,
 };
 use crate::kinematics::{orientation_error_rad, position_error_m, Chain};
 use crate::operator::{
@@ -45,6 +45,11 @@ pub struct TrainingSettings {
     /// object's other grasps, and to the objects beyond, are mostly those corrections, which one
     /// set of rates per grasp, learnt mostly on the approach, reads as heading there.
     pub fine_phase: bool,
+    /// Whether each grasp's approach state emits only its own grasp's features, the other
+    /// grasps' at the uniform density (default true; [`crate::intent::own_grasp_approach`]):
+    /// rates fitted to every feature read the agreement of an object's grasps in one direction,
+    /// which every far object shows, as evidence for it.
+    pub own_grasp_approach: bool,
     /// The fine phase's radius around a grasp's target, mm; none (the default): the
     /// demonstrator's own `planning.coarse_radius_mm`, inside which the simulated person stops
     /// the coarse approach and positions and orients in turn **(assumed the same for the
@@ -75,6 +80,7 @@ impl Default for TrainingSettings {
             hold_s: 0.5,
             min_informative_ticks: 100,
             fine_phase: true,
+            own_grasp_approach: true,
             fine_radius_mm: None,
             self_transition: SelfTransition::default(),
             fit: ShapeFit::Labels,
@@ -176,6 +182,11 @@ pub fn train_bank(
             features.map,
             settings.self_transition,
         )?;
+        let model = if settings.own_grasp_approach {
+            own_grasp_approach(*class, &model)?
+        } else {
+            model
+        };
         let model = match settings.fit {
             ShapeFit::Labels => model,
             ShapeFit::BaumWelch { max_iter, tol } => {

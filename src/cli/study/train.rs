@@ -18,7 +18,10 @@ grasp's state has two sets of rates: its approach, and its fine phase, used whil
 within --fine-radius-mm of the grasp's target (by default the demonstrator's coarse radius, 40 mm
 for the shipped subjects), where the operator corrects small errors and the directions to the
 object's other grasps and to the objects beyond are mostly those corrections; --one-phase keeps
-one set per grasp.
+one set per grasp. Each approach state emits only its own grasp's two features, the other
+grasps' at the uniform density of undirected motion: from afar an object's grasps lie in nearly
+one direction, and rates fitted to all of them read that agreement, which any far object shows,
+as evidence for the object; --approach-all-grasps fits them all.
 
 Fits: `labels` (the default) estimates each state's rates from the demonstrations of its grasp,
 in each phase (maximum likelihood), with the self-transition 0.999; `baum-welch` starts there and refines the
@@ -71,6 +74,10 @@ pub struct TrainArgs {
     /// One set of rates per grasp, without a fine phase.
     #[arg(long, conflicts_with = "fine_radius_mm")]
     one_phase: bool,
+    /// Each grasp's approach state also fits rates to the other grasps' features (by default
+    /// it emits only its own grasp's, the others' at the uniform density).
+    #[arg(long)]
+    approach_all_grasps: bool,
     /// The fine phase's radius around each grasp's target, mm [default: the demonstrator's
     /// planning.coarse_radius_mm].
     #[arg(long, allow_negative_numbers = true)]
@@ -100,6 +107,7 @@ pub fn train(args: TrainArgs) -> anyhow::Result<ExitCode> {
         repetitions: args.repetitions,
         seed: args.seed,
         fine_phase: (!args.one_phase).then_some(args.fine_radius_mm),
+        own_grasp_approach: !args.approach_all_grasps,
         fit,
         fit_goal: args.fit_goal_inference,
     })?;
@@ -139,6 +147,8 @@ pub struct TrainRequest<'a> {
     pub seed: u64,
     /// None: one phase; `Some(None)`: the demonstrator's fine radius; `Some(Some(mm))`.
     pub fine_phase: Option<Option<f64>>,
+    /// Whether each approach state emits only its own grasp's features.
+    pub own_grasp_approach: bool,
     /// How the shape models are fitted.
     pub fit: ShapeFit,
     /// Whether goal inference's `beta` and `rho` are fitted too.
@@ -154,6 +164,7 @@ pub fn train_model(request: &TrainRequest) -> anyhow::Result<String> {
         repetitions,
         seed,
         fine_phase,
+        own_grasp_approach,
         fit,
         fit_goal,
     } = request;
@@ -171,6 +182,7 @@ pub fn train_model(request: &TrainRequest) -> anyhow::Result<String> {
         fit,
         fine_phase: fine_phase.is_some(),
         fine_radius_mm: fine_phase.flatten(),
+        own_grasp_approach,
         fit_goal_inference: fit_goal,
         ..TrainingSettings::default()
     };
@@ -197,6 +209,11 @@ pub fn train_model(request: &TrainRequest) -> anyhow::Result<String> {
             Some(None) => String::new(),
             Some(Some(r)) => format!(" --fine-radius-mm {r}"),
         };
+        let approach_flag = if own_grasp_approach {
+            ""
+        } else {
+            " --approach-all-grasps"
+        };
         let fit_flags = match fit {
             ShapeFit::Labels => String::new(),
             ShapeFit::BaumWelch { max_iter, tol } => {
@@ -211,7 +228,7 @@ pub fn train_model(request: &TrainRequest) -> anyhow::Result<String> {
         map.insert(
             "command".into(),
             json!(format!(
-                "intent-teleop train --scene {} --subject {} --out {} --repetitions {repetitions} --seed {seed}{phase_flag}{fit_flags}{goal_flag}",
+                "intent-teleop train --scene {} --subject {} --out {} --repetitions {repetitions} --seed {seed}{phase_flag}{approach_flag}{fit_flags}{goal_flag}",
                 scene_path.display(),
                 subject_path.display(),
                 out.display()
