@@ -66,7 +66,7 @@ fn recogniser_settings_reach_the_manifest_and_the_report() {
     assert_eq!(hmm["memory"]["kind"], "forgetting");
     assert_eq!(hmm["memory"]["factor"], 0.9);
     // Unset fields keep their defaults, written out.
-    assert_eq!(hmm["fairness"], "per-grasp-ratio");
+    assert_eq!(hmm["fairness"], "null-ratio");
     ok(&run(&["report", out.to_str().unwrap(), "--no-figures"]));
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(

@@ -13,7 +13,7 @@
 //!
 //! The unsabotaged study passes the same baseline. Forgetting nothing is caught only on the
 //! guard's trials in which the simulated person changes their mind: on direct reaches a memory
-//! of the whole trial is mostly better (skilled HMM accuracy 0.865 against 0.859), and a guard
+//! of the whole trial is mostly better (skilled HMM accuracy 0.872 against 0.868), and a guard
 //! that lets improvements pass lets it pass there.
 
 mod common;
@@ -212,7 +212,7 @@ fn the_guard_passes_the_program_and_fails_each_sabotage() {
         ],
     );
     // Forgetting nothing is not worse on direct reaches, where everything the HMM has seen
-    // points the same way (skilled HMM accuracy 0.865 against 0.859 there): it shows on the
+    // points the same way (skilled HMM accuracy 0.872 against 0.868 there): it shows on the
     // trials whose people change their mind, where the HMM follows the change later and names
     // the old target longer.
     let g = guard_with(

@@ -8,7 +8,7 @@
 mod common;
 
 use intent_teleop::intent::{
-    FeatureConfig, FeatureExtractor, HmmRecognizer, HmmRecognizerConfig, Recognizer,
+    Fairness, FeatureConfig, FeatureExtractor, HmmRecognizer, HmmRecognizerConfig, Recognizer,
 };
 use intent_teleop::kinematics::{Pose, Twist};
 use nalgebra::{Rotation3, Vector3};
@@ -148,8 +148,10 @@ fn fine_positioning_keeps_the_answer_the_approach_gave() {
     let right = |a: &[Option<usize>]| a.iter().filter(|x| **x == Some(2)).count();
     // A short memory (0.98, half a second of brisk motion) shows the difference the most.
     let memory = intent_teleop::intent::Memory::Forgetting { factor: 0.98 };
+    // `sticky_bank`'s approach states score every grasp's features: the per-grasp rule.
     let fixed = HmmRecognizerConfig {
         memory,
+        fairness: Fairness::PerGraspRatio,
         ..HmmRecognizerConfig::default()
     };
     let held = approach_then_hold(fixed, FeatureConfig::default());
@@ -161,6 +163,7 @@ fn fine_positioning_keeps_the_answer_the_approach_gave() {
     // Every tick whole and every reference kept: the hand's noise moves the answer.
     let whole = HmmRecognizerConfig {
         memory,
+        fairness: Fairness::PerGraspRatio,
         full_evidence_mm: 0.0,
         full_evidence_deg: 0.0,
         ..HmmRecognizerConfig::default()

@@ -316,6 +316,21 @@ fn the_mass_matrix_factorization_gives_nalgebras_bits() {
                         bits(&theirs),
                         "{dim}x{dim} kind {kind}: the solve"
                     );
+                    // Two columns of a taller matrix: a column stride past `dim`.
+                    let mut block = DMatrix::<f32>::from_element(dim + 2, 3, 9.0);
+                    block.view_mut((0, 0), (dim, 2)).copy_from(&rhs);
+                    let mut theirs = rhs.clone();
+                    assert_eq!(
+                        lu.solve_mut(&mut block.view_mut((0, 0), (dim, 2))),
+                        reference.solve_mut(&mut theirs)
+                    );
+                    assert_eq!(
+                        bits(block.view((0, 0), (dim, 2)).iter()),
+                        bits(&theirs),
+                        "{dim}x{dim} kind {kind}: the solve in a block"
+                    );
+                    assert!(block.rows(dim, 2).iter().all(|&x| x == 9.0));
+                    assert!(block.column(2).iter().all(|&x| x == 9.0));
                     // A strided right-hand side: every other entry of a longer vector.
                     let mut spread = nalgebra::DVector::<f32>::from_element(2 * dim, -5.0);
                     let mut theirs = rhs.column(0).clone_owned();

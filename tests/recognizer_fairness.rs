@@ -1,8 +1,13 @@
-//! The HMM recogniser compares objects with different numbers of grasps fairly: motion aimed
-//! at a sphere's grasp (two grasps, four features) is recognised as the sphere although a
-//! cylinder just behind it (four grasps, eight features) has the larger raw log-likelihood,
-//! and motion aimed at the cylinder's grasp is recognised as the cylinder. The raw comparison
-//! ([`Fairness::Raw`]) gets the first case wrong, so the test has teeth.
+//! The HMM recogniser compares objects with different numbers of grasps fairly.
+//! - With approach states that score every grasp's features (`sticky_bank`, as `train
+//!   --approach-all-grasps` fits them), [`Fairness::PerGraspRatio`] is the fair rule: motion
+//!   aimed at a sphere's grasp (two grasps, four features) is recognised as the sphere although
+//!   a cylinder just behind it (four grasps, eight features) has the larger raw log-likelihood,
+//!   and motion aimed at the cylinder's grasp is recognised as the cylinder. The raw comparison
+//!   ([`Fairness::Raw`]) and the plain ratio get the first case wrong, so the test has teeth.
+//! - With own-grasp approach states (the trained models, `own_grasp_approach`), the default
+//!   plain ratio recognises the near object aimed at, where every-feature rates let a far
+//!   object whose grasps lie in one direction outvote it under either rule.
 
 mod common;
 
@@ -61,7 +66,7 @@ fn the_raw_comparison_prefers_the_longer_vector() {
 
 #[test]
 fn motion_aimed_at_the_sphere_is_the_sphere() {
-    let r = run(Fairness::default(), &aimed_at_sphere(), 40);
+    let r = run(Fairness::PerGraspRatio, &aimed_at_sphere(), 40);
     let rec = r.recognition();
     assert_eq!(
         rec.target,
@@ -78,7 +83,7 @@ fn motion_aimed_at_the_sphere_is_the_sphere() {
 
 #[test]
 fn motion_aimed_at_the_cylinder_is_the_cylinder() {
-    let r = run(Fairness::default(), &aimed_at_cylinder(), 40);
+    let r = run(Fairness::PerGraspRatio, &aimed_at_cylinder(), 40);
     let rec = r.recognition();
     assert_eq!(
         rec.target,
@@ -93,12 +98,11 @@ fn motion_aimed_at_the_cylinder_is_the_cylinder() {
 #[test]
 fn a_change_of_mind_is_followed() {
     let scene = common::cylinder_sphere_scene();
-    let mut r = HmmRecognizer::new(
-        &common::sticky_bank(6.0, 1.0),
-        &scene,
-        HmmRecognizerConfig::default(),
-    )
-    .unwrap();
+    let config = HmmRecognizerConfig {
+        fairness: Fairness::PerGraspRatio,
+        ..HmmRecognizerConfig::default()
+    };
+    let mut r = HmmRecognizer::new(&common::sticky_bank(6.0, 1.0), &scene, config).unwrap();
     for _ in 0..200 {
         r.observe(&Observation::from_cosines(aimed_at_cylinder()));
     }
@@ -117,9 +121,9 @@ fn a_change_of_mind_is_followed() {
 
 #[test]
 fn not_confident_before_the_minimum_ticks_nor_on_missing_ticks() {
-    let r = run(Fairness::default(), &aimed_at_sphere(), 3);
+    let r = run(Fairness::PerGraspRatio, &aimed_at_sphere(), 3);
     assert!(!r.recognition().confident);
-    let mut r = run(Fairness::default(), &aimed_at_sphere(), 40);
+    let mut r = run(Fairness::PerGraspRatio, &aimed_at_sphere(), 40);
     let before = r.recognition().clone();
     // A tick with both channels missing changes nothing.
     r.observe(&Observation::missing(6));
@@ -166,20 +170,29 @@ fn a_far_objects_grasps_in_one_direction_do_not_outvote_the_near_object_aimed_at
     // approaches from afar make them.
     let fitted_to_all = common::sticky_bank(6.0, 1.0);
     let own_only = own_grasp_bank(&fitted_to_all);
-    let answer = |bank| {
-        let mut r = HmmRecognizer::new(bank, &scene, HmmRecognizerConfig::default()).unwrap();
+    let answer = |bank, fairness| {
+        let config = HmmRecognizerConfig {
+            fairness,
+            ..HmmRecognizerConfig::default()
+        };
+        let mut r = HmmRecognizer::new(bank, &scene, config).unwrap();
         for _ in 0..40 {
             r.observe(&Observation::from_cosines(aimed_at_the_near_sphere()));
         }
         r.recognition().target
     };
     assert_eq!(
-        answer(&fitted_to_all).map(|t| t.object),
+        answer(&fitted_to_all, Fairness::NullRatio).map(|t| t.object),
         Some(0),
         "with every feature fitted, the cylinder's four nearly aimed-at grasps win"
     );
     assert_eq!(
-        answer(&own_only),
+        answer(&fitted_to_all, Fairness::PerGraspRatio).map(|t| t.object),
+        Some(0),
+        "dividing by the number of grasps does not undo it"
+    );
+    assert_eq!(
+        answer(&own_only, Fairness::default()),
         Some(TargetIndex {
             object: 1,
             grasp: 0

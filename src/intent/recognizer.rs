@@ -43,27 +43,28 @@
 //!
 //! **Fairness between objects.** Log-likelihoods of objects with different numbers of grasps
 //! are not comparable as they stand: a cylinder with four grasps scores eight feature
-//! dimensions, a sphere with two only four. The default, [`Fairness::PerGraspRatio`], scores each
-//! object by the log-likelihood **ratio against a null model of undirected motion**, divided
-//! by its number of grasps:
-//! - the ratio: under undirected motion the cosine between the increment and any fixed
-//!   reference is uniform on `[-1, 1]`, so every feature has the null density `1 / upper`
-//!   ([`super::FeatureMap::null_log_density`]: `-ln 2` per present `deviation` value). Each tick's
-//!   emission log-likelihoods are shifted by `-(present dims) * null_log_density`, which moves
-//!   no filtered probability and no Viterbi state, and makes the filter's score the log ratio.
-//!   An uninformative dimension (a model density near the null's) then contributes about 0
-//!   instead of `ln(density)` per dimension, which is what penalises (or rewards) long
-//!   vectors in a raw comparison. Equivalently, hypothesis "object `o`" explains every
-//!   object's features, `o`'s by its model and the others' by the null, so all hypotheses
-//!   explain the same numbers.
-//! - per grasp: the `K` translation cosines of one object are nearly one measurement (its
-//!   grasps lie close together, seen from the tool), and the product over dimensions counts
-//!   that measurement `K` times. Dividing the ratio by `K` counts each channel once per
-//!   object whatever its number of grasps, so a cylinder's extra grasps do not multiply its
-//!   evidence.
+//! dimensions, a sphere with two only four. The default, [`Fairness::NullRatio`], scores each
+//! object by the log-likelihood **ratio against a null model of undirected motion**: under
+//! undirected motion the cosine between the increment and any fixed reference is uniform on
+//! `[-1, 1]`, so every feature has the null density `1 / upper`
+//! ([`super::FeatureMap::null_log_density`]: `-ln 2` per present `deviation` value). Each tick's
+//! emission log-likelihoods are shifted by `-(present dims) * null_log_density`, which moves
+//! no filtered probability and no Viterbi state, and makes the filter's score the log ratio.
+//! An uninformative dimension (a model density near the null's, as every other grasp's
+//! feature is in a trained approach state: rate 0, [`super::own_grasp_approach`]) then
+//! contributes 0 instead of `ln(density)` per dimension, which is what penalises (or rewards)
+//! long vectors in a raw comparison. Equivalently, hypothesis "object `o`" explains every
+//! object's features, `o`'s by its model and the others' by the null, so all hypotheses
+//! explain the same numbers.
 //!
-//! [`Fairness::NullRatio`] keeps the plain ratio and [`Fairness::Raw`] the uncorrected
-//! log-likelihood (for comparison; the test `tests/recognizer_fairness.rs` shows it fail).
+//! [`Fairness::PerGraspRatio`] divides the ratio by the object's number of grasps `K`. It is
+//! for models whose approach states score every grasp's features (`train
+//! --approach-all-grasps`): there an object's `K` translation cosines are nearly one
+//! measurement (its grasps lie close together, seen from the tool) and the product over
+//! dimensions counts it `K` times. With own-grasp approach states each state scores its own
+//! grasp's two features, whatever `K`, and dividing by `K` would weigh a cylinder's evidence at
+//! half a sphere's. [`Fairness::Raw`] keeps the uncorrected log-likelihood (for comparison;
+//! `tests/recognizer_fairness.rs` shows it fail).
 //!
 //! `confident` holds once at least `min_informative_ticks` ticks carried a feature and the
 //! recognised target's posterior is at least `confidence`.
@@ -154,10 +155,10 @@ pub trait Recognizer {
 #[serde(rename_all = "kebab-case")]
 pub enum Fairness {
     /// The log-likelihood ratio against undirected motion, divided by the object's number of
-    /// grasps (the default).
-    #[default]
+    /// grasps: for models whose approach states score every grasp's features.
     PerGraspRatio,
-    /// The log-likelihood ratio against undirected motion.
+    /// The log-likelihood ratio against undirected motion (the default).
+    #[default]
     NullRatio,
     /// The raw log-likelihood (not comparable between shapes; for comparison only).
     Raw,
@@ -196,7 +197,7 @@ impl Default for HmmRecognizerConfig {
     fn default() -> Self {
         Self {
             memory: Memory::Forgetting { factor: 0.99 },
-            fairness: Fairness::PerGraspRatio,
+            fairness: Fairness::NullRatio,
             confidence: 0.6,
             min_informative_ticks: 10,
             full_evidence_mm: 0.5,

@@ -389,7 +389,8 @@ impl Default for SelfTransition {
 /// `[0, map.upper()]` by maximum likelihood ([`truncated_exponential_rate_mle`]) over the ticks
 /// of that grasp's demonstrations in that phase (missing values skipped); a dimension of a
 /// later phase that no tick observed gets rate 0, the uniform density (the fine phase's own
-/// translation feature, which is missing wherever the fine rates apply). The transition matrix
+/// rotation feature: on the demonstrations the tool is within `min_reference_deg` of the
+/// target's orientation by the time it is within the fine radius). The transition matrix
 /// from `self_transition` ([`sticky_transmat`]); a uniform initial distribution.
 pub fn train_shape_model(
     class: ShapeClass,
@@ -677,7 +678,9 @@ pub fn decoded_as_own(model: &ShapeModel, demonstrations: &[Demonstration]) -> u
 /// demonstrations' observations, their labels unused: each iteration re-estimates the initial
 /// distribution, the transition matrix and every state's truncated-exponential rates by plain
 /// maximum likelihood ([`baum_welch`]; a missing value adds nothing to the likelihood nor to its
-/// dimension's rate). EM stops after an iteration that gains less than `tol`, after `max_iter`,
+/// dimension's rate), except that a model whose approach states emit only their own grasp's
+/// features ([`is_own_grasp_approach`]) keeps the other grasps' approach rates at 0 (the
+/// constrained M-step: the likelihood factorises over rows and dimensions). EM stops after an iteration that gains less than `tol`, after `max_iter`,
 /// or, without keeping it, before an update after which some state would no longer be nearest
 /// its own grasp's label-based rates ([`keeps_grasps`]) or fewer demonstrations would decode as
 /// their own grasp than under the label-based model ([`decoded_as_own`]; the labels check the

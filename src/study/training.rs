@@ -45,10 +45,12 @@ pub struct TrainingSettings {
     /// object's other grasps, and to the objects beyond, are mostly those corrections, which one
     /// set of rates per grasp, learnt mostly on the approach, reads as heading there.
     pub fine_phase: bool,
-    /// Whether each grasp's approach state emits only its own grasp's features, the other
-    /// grasps' at the uniform density (default true; [`crate::intent::own_grasp_approach`]):
-    /// rates fitted to every feature read the agreement of an object's grasps in one direction,
-    /// which every far object shows, as evidence for it.
+    /// Whether, with a fine phase, each grasp's approach state emits only its own grasp's
+    /// features, the other grasps' at the uniform density (default true;
+    /// [`crate::intent::own_grasp_approach`]): rates fitted to every feature read the agreement
+    /// of an object's grasps in one direction, which every far object shows, as evidence for
+    /// it. A model without a fine phase keeps every rate: its one set also serves near the goal,
+    /// where the target's own features are missing and only the other grasps' are left.
     pub own_grasp_approach: bool,
     /// The fine phase's radius around a grasp's target, mm; none (the default): the
     /// demonstrator's own `planning.coarse_radius_mm`, inside which the simulated person stops
@@ -182,7 +184,7 @@ pub fn train_bank(
             features.map,
             settings.self_transition,
         )?;
-        let model = if settings.own_grasp_approach {
+        let model = if settings.own_grasp_approach && model.n_phases() > 1 {
             own_grasp_approach(*class, &model)?
         } else {
             model

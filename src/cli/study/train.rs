@@ -18,14 +18,16 @@ grasp's state has two sets of rates: its approach, and its fine phase, used whil
 within --fine-radius-mm of the grasp's target (by default the demonstrator's coarse radius, 40 mm
 for the shipped subjects), where the operator corrects small errors and the directions to the
 object's other grasps and to the objects beyond are mostly those corrections; --one-phase keeps
-one set per grasp. Each approach state emits only its own grasp's two features, the other
-grasps' at the uniform density of undirected motion: from afar an object's grasps lie in nearly
-one direction, and rates fitted to all of them read that agreement, which any far object shows,
-as evidence for the object; --approach-all-grasps fits them all.
+one set per grasp. With the fine phase, each approach state emits only its own grasp's two
+features, the other grasps' at the uniform density of undirected motion: from afar an object's
+grasps lie in nearly one direction, and rates fitted to all of them read that agreement, which
+any far object shows, as evidence for the object; --approach-all-grasps fits them all (study
+those models with `[recognizer.hmm] fairness = \"per-grasp-ratio\"`).
 
 Fits: `labels` (the default) estimates each state's rates from the demonstrations of its grasp,
-in each phase (maximum likelihood), with the self-transition 0.999; `baum-welch` starts there and refines the
-start probabilities, transitions and rates by Baum-Welch on the same demonstrations without
+in each phase (maximum likelihood; the approach rates on other grasps' features then 0), with the
+self-transition 0.999; `baum-welch` starts there and refines the start probabilities,
+transitions and rates (those held at 0 stay 0) by Baum-Welch on the same demonstrations without
 their labels, for at most --fit-iterations iterations, stopping after one that gains less than
 --fit-tol in total log-likelihood, or before an update that would cost a state its grasp (the
 state nearer another grasp's label-based rates than its own, or fewer demonstrations decoded as
@@ -74,8 +76,8 @@ pub struct TrainArgs {
     /// One set of rates per grasp, without a fine phase.
     #[arg(long, conflicts_with = "fine_radius_mm")]
     one_phase: bool,
-    /// Each grasp's approach state also fits rates to the other grasps' features (by default
-    /// it emits only its own grasp's, the others' at the uniform density).
+    /// Each grasp's approach state also fits rates to the other grasps' features (by default,
+    /// with the fine phase, it emits only its own grasp's, the others' at the uniform density).
     #[arg(long)]
     approach_all_grasps: bool,
     /// The fine phase's radius around each grasp's target, mm [default: the demonstrator's
