@@ -100,6 +100,27 @@ fn bad_demonstrations_are_named() {
             ..
         }
     ));
+    // Another grasp's feature never observed: the uniform density, rate 0; the state's own
+    // features are fitted.
+    let mut other_missing = vec![0.3, f64::NAN, 0.2, f64::NAN];
+    let mut demos = vec![Demonstration::new(0, vec![other_missing.clone(); 3])];
+    other_missing = vec![f64::NAN, 0.3, f64::NAN, 0.2];
+    demos.push(Demonstration::new(1, vec![other_missing; 3]));
+    let model = train(&demos).unwrap();
+    let rates = model.hmm().emission().rates();
+    assert_eq!(
+        (rates[0][1], rates[0][3], rates[1][0], rates[1][2]),
+        (0.0, 0.0, 0.0, 0.0)
+    );
+    assert!(rates[0][0] > 0.0 && rates[0][2] > 0.0 && rates[1][1] > 0.0 && rates[1][3] > 0.0);
+    // A state's own feature never observed is an error.
+    let own_missing = vec![f64::NAN, 0.3, 0.2, 0.2];
+    let e = train(&[
+        Demonstration::new(0, vec![own_missing; 3]),
+        Demonstration::new(1, vec![vec![0.1; 4]; 3]),
+    ])
+    .unwrap_err();
+    assert!(e.to_string().contains("state 0 (top)"), "{e}");
     // Only grasp 0 demonstrated: grasp 1 has nothing to estimate from.
     let e = train(&[Demonstration::new(0, vec![vec![0.1; 4]])]).unwrap_err();
     assert!(e.to_string().contains("state 1 (side)"), "{e}");

@@ -387,8 +387,9 @@ impl Default for SelfTransition {
 /// fine radius, the phase the tool was in for each grasp on each tick
 /// ([`crate::intent::FeatureExtractor::object_phases`] with the same radius). Per grasp, phase and dimension, the truncated-exponential rate on
 /// `[0, map.upper()]` by maximum likelihood ([`truncated_exponential_rate_mle`]) over the ticks
-/// of that grasp's demonstrations in that phase (missing values skipped); a dimension of a
-/// later phase that no tick observed gets rate 0, the uniform density (the fine phase's own
+/// of that grasp's demonstrations in that phase (missing values skipped); a dimension that no
+/// tick observed gets rate 0, the uniform density, if it is of a later phase or of another
+/// grasp (an approach state's own features must be observed; the fine phase's own
 /// rotation feature: on the demonstrations the tool is within `min_reference_deg` of the
 /// target's orientation by the time it is within the fine radius). The transition matrix
 /// from `self_transition` ([`sticky_transmat`]); a uniform initial distribution.
@@ -466,7 +467,13 @@ pub fn train_shape_model(
         for (dim, xs) in per_dim.iter().enumerate() {
             let rate = match truncated_exponential_rate_mle(xs, map.upper()) {
                 Ok(rate) => rate,
-                Err(TrainError::NoSamples { .. }) if row >= k => 0.0,
+                // Never observed: in a later phase, or another grasp's feature (which an
+                // approach state then holds at the uniform density anyway).
+                Err(TrainError::NoSamples { .. })
+                    if row >= k || (dim != row % k && dim != k + row % k) =>
+                {
+                    0.0
+                }
                 Err(error) => {
                     return Err(IntentError::Train {
                         class: class.name(),
