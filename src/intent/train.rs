@@ -470,7 +470,7 @@ pub fn train_shape_model(
                 // Never observed: in a later phase, or another grasp's feature (which an
                 // approach state then holds at the uniform density anyway).
                 Err(TrainError::NoSamples { .. })
-                    if row >= k || (dim != row % k && dim != k + row % k) =>
+                    if row >= k || !is_own_feature(k, row % k, dim) =>
                 {
                     0.0
                 }
@@ -511,6 +511,12 @@ pub fn train_shape_model(
     )
 }
 
+/// Whether feature `d` of a shape with `k` grasps is grasp `g`'s own: its translation cosine
+/// (`d = g`) or its rotation cosine (`d = k + g`).
+fn is_own_feature(k: usize, g: usize, d: usize) -> bool {
+    d == g || d == k + g
+}
+
 /// The model with each grasp's approach state emitting only its own grasp's two features (its
 /// translation and rotation cosines by their rates as fitted) and the other grasps' features at
 /// rate 0, the uniform density of undirected motion **(assumed)**. From afar the grasps of one
@@ -529,7 +535,7 @@ pub fn own_grasp_approach(
     let mut rates = hmm.emission().rates();
     for (g, row) in rates.iter_mut().take(k).enumerate() {
         for (d, rate) in row.iter_mut().enumerate() {
-            if d != g && d != k + g {
+            if !is_own_feature(k, g, d) {
                 *rate = 0.0;
             }
         }
@@ -558,7 +564,7 @@ pub fn is_own_grasp_approach(model: &ShapeModel) -> bool {
         .all(|(g, row)| {
             row.iter()
                 .enumerate()
-                .all(|(d, &rate)| d == g || d == k + g || rate == 0.0)
+                .all(|(d, &rate)| is_own_feature(k, g, d) || rate == 0.0)
         })
 }
 
