@@ -12,7 +12,8 @@
 mod common;
 
 use intent_teleop::intent::{
-    Cosines, Fairness, HmmRecognizer, HmmRecognizerConfig, Observation, Recognizer, TargetIndex,
+    Cosines, Fairness, HmmRecognizer, HmmRecognizerConfig, ModelBank, Observation, Recognizer,
+    TargetIndex,
 };
 
 /// Targets: C1/top, C1/side-60, C1/side0, C1/side+60, B1/top, B1/side. Deviations `1 - c`.
@@ -40,16 +41,24 @@ fn aimed_at_cylinder() -> Cosines {
 }
 
 fn run(fairness: Fairness, c: &Cosines, ticks: usize) -> HmmRecognizer {
-    let scene = common::cylinder_sphere_scene();
+    run_bank(&common::sticky_bank(6.0, 1.0), fairness, c, ticks)
+}
+
+/// `ticks` ticks of `c` through a recogniser of `bank` on the cylinder-and-sphere scene.
+fn run_bank(bank: &ModelBank, fairness: Fairness, c: &Cosines, ticks: usize) -> HmmRecognizer {
     let config = HmmRecognizerConfig {
         fairness,
         ..HmmRecognizerConfig::default()
     };
-    let mut r = HmmRecognizer::new(&common::sticky_bank(6.0, 1.0), &scene, config).unwrap();
+    let mut r = HmmRecognizer::new(bank, &common::cylinder_sphere_scene(), config).unwrap();
+    observe(&mut r, c, ticks);
+    r
+}
+
+fn observe(r: &mut HmmRecognizer, c: &Cosines, ticks: usize) {
     for _ in 0..ticks {
         r.observe(&Observation::from_cosines(c.clone()));
     }
-    r
 }
 
 #[test]
@@ -97,19 +106,9 @@ fn motion_aimed_at_the_cylinder_is_the_cylinder() {
 
 #[test]
 fn a_change_of_mind_is_followed() {
-    let scene = common::cylinder_sphere_scene();
-    let config = HmmRecognizerConfig {
-        fairness: Fairness::PerGraspRatio,
-        ..HmmRecognizerConfig::default()
-    };
-    let mut r = HmmRecognizer::new(&common::sticky_bank(6.0, 1.0), &scene, config).unwrap();
-    for _ in 0..200 {
-        r.observe(&Observation::from_cosines(aimed_at_cylinder()));
-    }
+    let mut r = run(Fairness::PerGraspRatio, &aimed_at_cylinder(), 200);
     assert_eq!(r.recognition().target.map(|t| t.object), Some(0));
-    for _ in 0..100 {
-        r.observe(&Observation::from_cosines(aimed_at_sphere()));
-    }
+    observe(&mut r, &aimed_at_sphere(), 100);
     assert_eq!(
         r.recognition().target,
         Some(TargetIndex {
@@ -142,8 +141,8 @@ fn aimed_at_the_near_sphere() -> Cosines {
 }
 
 /// `bank` with every approach state emitting only its own grasp's features.
-fn own_grasp_bank(bank: &intent_teleop::intent::ModelBank) -> intent_teleop::intent::ModelBank {
-    use intent_teleop::intent::{is_own_grasp_approach, own_grasp_approach, ModelBank};
+fn own_grasp_bank(bank: &ModelBank) -> ModelBank {
+    use intent_teleop::intent::{is_own_grasp_approach, own_grasp_approach};
     use intent_teleop::scene::ShapeClass;
     let shapes = [ShapeClass::Cylinder, ShapeClass::Sphere]
         .into_iter()
@@ -165,21 +164,14 @@ fn own_grasp_bank(bank: &intent_teleop::intent::ModelBank) -> intent_teleop::int
 
 #[test]
 fn a_far_objects_grasps_in_one_direction_do_not_outvote_the_near_object_aimed_at() {
-    let scene = common::cylinder_sphere_scene();
     // Rates fitted to every feature: sharp on every translation cosine, as demonstrations of
     // approaches from afar make them.
     let fitted_to_all = common::sticky_bank(6.0, 1.0);
     let own_only = own_grasp_bank(&fitted_to_all);
     let answer = |bank, fairness| {
-        let config = HmmRecognizerConfig {
-            fairness,
-            ..HmmRecognizerConfig::default()
-        };
-        let mut r = HmmRecognizer::new(bank, &scene, config).unwrap();
-        for _ in 0..40 {
-            r.observe(&Observation::from_cosines(aimed_at_the_near_sphere()));
-        }
-        r.recognition().target
+        run_bank(bank, fairness, &aimed_at_the_near_sphere(), 40)
+            .recognition()
+            .target
     };
     assert_eq!(
         answer(&fitted_to_all, Fairness::NullRatio).map(|t| t.object),
@@ -199,10 +191,7 @@ fn a_far_objects_grasps_in_one_direction_do_not_outvote_the_near_object_aimed_at
         })
     );
     // The grasp within the object still follows the motion: aimed at C1/side0 it is C1/side0.
-    let mut r = HmmRecognizer::new(&own_only, &scene, HmmRecognizerConfig::default()).unwrap();
-    for _ in 0..40 {
-        r.observe(&Observation::from_cosines(aimed_at_cylinder()));
-    }
+    let r = run_bank(&own_only, Fairness::default(), &aimed_at_cylinder(), 40);
     assert_eq!(
         r.recognition().target,
         Some(TargetIndex {
