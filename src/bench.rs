@@ -566,11 +566,7 @@ impl Trial30s {
         mode: crate::study::Mode,
         timeout_s: f64,
     ) -> Vec<u8> {
-        let mut sink = crate::study::CsvObserver {
-            ticks: Vec::new(),
-            trials: Vec::new(),
-            scores: None::<Vec<u8>>,
-        };
+        let mut sink = crate::study::CsvObserver::new(Vec::new(), Vec::new(), None::<Vec<u8>>);
         self.trial_into(seed, target, mode, timeout_s, 10.0, &mut sink);
         let mut out = sink.ticks;
         out.extend(sink.trials);
@@ -587,11 +583,8 @@ impl Trial30s {
         timeout_s: f64,
         tolerance: f64,
     ) -> f64 {
-        let mut sink = crate::study::CsvObserver {
-            ticks: std::io::sink(),
-            trials: std::io::sink(),
-            scores: None::<std::io::Sink>,
-        };
+        let mut sink =
+            crate::study::CsvObserver::new(std::io::sink(), std::io::sink(), None::<std::io::Sink>);
         self.trial_into(seed, target, mode, timeout_s, tolerance, &mut sink)
     }
 

@@ -5,6 +5,7 @@
 
 mod common;
 
+use intent_teleop::intent::RecognizerKind;
 use intent_teleop::kinematics::position_error_m;
 use intent_teleop::operator::{InputSource, MasterSample, OperatorView, SyntheticOperator};
 use intent_teleop::study::{LoadedStudy, Mode, Tick, TrialObserver, TrialRecord};
@@ -129,9 +130,12 @@ fn the_person_heads_for_the_first_target_then_reaches_the_trials_own() {
     assert_eq!(record.change_at_s, 2.0);
     // Every recogniser named C1 some time after the change.
     for (name, s) in [
-        ("hmm", record.hmm_switch_time_s),
-        ("max-projection", record.max_projection_switch_time_s),
-        ("goal", record.goal_switch_time_s),
+        ("hmm", record.stats(RecognizerKind::Hmm).switch_time_s),
+        (
+            "max-projection",
+            record.stats(RecognizerKind::MaxProjection).switch_time_s,
+        ),
+        ("goal", record.stats(RecognizerKind::Goal).switch_time_s),
     ] {
         assert!(
             s >= 0.0 && s < record.completion_time_s - 2.0,

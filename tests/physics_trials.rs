@@ -57,7 +57,7 @@ fn subjects_finish_the_task_with_the_arm_in_the_physics_world() {
     let of = |skill: &str, mode: Mode| -> Vec<&TrialRecord> {
         records
             .iter()
-            .filter(|r| r.skill == skill && r.mode == mode.name())
+            .filter(|r| r.skill.name() == skill && r.mode == mode)
             .collect()
     };
     let failed = |v: &[&TrialRecord]| v.iter().filter(|r| !r.success).count();
@@ -68,7 +68,7 @@ fn subjects_finish_the_task_with_the_arm_in_the_physics_world() {
     assert!(failed(&of("unskilled", Mode::Unassisted)) <= 1, "{table}");
     let knocked_skilled = records
         .iter()
-        .filter(|r| r.skill == "skilled" && r.objects_knocked > 0)
+        .filter(|r| r.skill.name() == "skilled" && r.objects_knocked > 0)
         .count();
     assert_eq!(knocked_skilled, 0, "{table}");
     let skilled = median(
@@ -83,10 +83,10 @@ fn subjects_finish_the_task_with_the_arm_in_the_physics_world() {
     );
     let faster = records
         .iter()
-        .filter(|r| r.mode == Mode::Oracle.name())
+        .filter(|r| r.mode == Mode::Oracle)
         .filter(|o| {
             records.iter().any(|u| {
-                u.mode == Mode::Unassisted.name()
+                u.mode == Mode::Unassisted
                     && u.subject == o.subject
                     && u.target == o.target
                     && u.success

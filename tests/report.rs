@@ -11,8 +11,9 @@ use intent_teleop::report::markdown::{
     assess_findings, pairs, phase_counts, render, ReportInputs, Verdict,
 };
 use intent_teleop::report::stats::wilcoxon_signed_rank;
-use intent_teleop::report::{ReportError, Results, TickRow};
-use intent_teleop::study::{tick_header, Mode, TickRecord, TrialRecord, TRIAL_HEADER};
+use intent_teleop::report::{ReportError, Results};
+use intent_teleop::study::schema::{tick_table, trial_table};
+use intent_teleop::study::{Mode, RecognizerStats, TickAnswer, TickRecord, TrialRecord};
 
 const TARGETS: [&str; 3] = ["C1/top", "B2/top", "P1/right"];
 const SUBJECTS: [(&str, &str); 2] = [("s1-skilled", "skilled"), ("s4-unskilled", "unskilled")];
@@ -27,13 +28,31 @@ fn trial(
     hmm_fl: u32,
     mp_fl: u32,
 ) -> TrialRecord {
+    let stats = |fluctuations, accuracy, object_accuracy, time_to_stable_s, coverage, late| {
+        RecognizerStats {
+            fluctuations,
+            accuracy,
+            object_accuracy,
+            time_to_stable_s,
+            coverage,
+            late_accuracy: late,
+            late_object_accuracy: late + 0.1,
+            assist_follows: 0.0,
+            switch_time_s: f64::NAN,
+        }
+    };
+    let mut hmm = stats(hmm_fl, 0.8, 0.9, 2.0, 1.0, 0.85);
+    hmm.assist_follows = 1.0;
+    let mut mp = stats(mp_fl, 0.4, 0.5, f64::NAN, 0.9, 0.45);
+    mp.assist_follows = 0.25;
+    let goal = stats(1, 0.7, 0.8, 0.07, 0.7, 0.9);
     TrialRecord {
         trial_id: id,
         scene: "default".into(),
         subject: SUBJECTS[subject].0.into(),
-        skill: SUBJECTS[subject].1.into(),
+        skill: SUBJECTS[subject].1.parse().expect("skill"),
         target: TARGETS[target].into(),
-        mode: mode.name().into(),
+        mode,
         repetition: 0,
         seed: 1000 + id,
         success: time_s < 30.0,
@@ -43,42 +62,17 @@ fn trial(
         slave_path_m: 0.6 + 0.01 * id as f64,
         slave_rotation_rad: 1.0,
         clutches: 3 + id as u32 % 4,
-        hmm_fluctuations: hmm_fl,
-        max_projection_fluctuations: mp_fl,
-        hmm_accuracy: 0.8,
-        hmm_object_accuracy: 0.9,
-        max_projection_accuracy: 0.4,
-        max_projection_object_accuracy: 0.5,
-        hmm_time_to_stable_s: 2.0,
-        max_projection_time_to_stable_s: f64::NAN,
         final_position_error_m: 0.005,
         final_orientation_error_rad: 0.02,
         contact_ticks: 0,
         max_object_displacement_m: 0.0,
         objects_knocked: 0,
         target_object_displacement_m: 0.0,
-        hmm_coverage: 1.0,
-        max_projection_coverage: 0.9,
-        hmm_late_accuracy: 0.85,
-        hmm_late_object_accuracy: 0.95,
-        max_projection_late_accuracy: 0.45,
-        max_projection_late_object_accuracy: 0.55,
         assisted_fraction: 0.5,
-        assist_follows_hmm: 1.0,
-        assist_follows_max_projection: 0.25,
-        goal_fluctuations: 1,
-        goal_accuracy: 0.7,
-        goal_object_accuracy: 0.8,
-        goal_time_to_stable_s: 0.07,
-        goal_coverage: 0.7,
-        goal_late_accuracy: 0.9,
-        goal_late_object_accuracy: 0.95,
-        assist_follows_goal: 0.0,
         first_target: String::new(),
         change_at_s: f64::NAN,
-        hmm_switch_time_s: f64::NAN,
-        max_projection_switch_time_s: f64::NAN,
-        goal_switch_time_s: f64::NAN,
+        recognizers: [hmm, mp, goal],
+        recorded: [true; 3],
     }
 }
 
@@ -98,25 +92,36 @@ fn ticks(t: &TrialRecord) -> Vec<TickRecord> {
             q_rad: vec![0.0; 7],
             position_error_m: if k >= 6 { 0.01 } else { 0.2 },
             orientation_error_rad: 0.1,
-            hmm_target: t.target.clone(),
-            hmm_probability: 0.9,
-            hmm_confident: true,
-            max_projection_target: if k % 2 == 0 {
-                t.target.clone()
-            } else {
-                "C2/top".into()
-            },
             assist_target: String::new(),
             contact: false,
-            hmm_posterior: vec![0.5, 0.5],
-            max_projection_score: 1.5,
-            goal_target: match k {
-                0..=2 => String::new(),
-                3..=5 => "C2/top".into(),
-                _ => t.target.clone(),
-            },
-            goal_probability: 0.7,
-            goal_confident: k >= 6,
+            answers: [
+                TickAnswer {
+                    target: t.target.clone(),
+                    probability: 0.9,
+                    confident: true,
+                    posterior: vec![0.5, 0.5],
+                },
+                TickAnswer {
+                    target: if k % 2 == 0 {
+                        t.target.clone()
+                    } else {
+                        "C2/top".into()
+                    },
+                    probability: 1.5,
+                    confident: false,
+                    posterior: Vec::new(),
+                },
+                TickAnswer {
+                    target: match k {
+                        0..=2 => String::new(),
+                        3..=5 => "C2/top".into(),
+                        _ => t.target.clone(),
+                    },
+                    probability: 0.7,
+                    confident: k >= 6,
+                    posterior: Vec::new(),
+                },
+            ],
         })
         .collect()
 }
@@ -178,12 +183,13 @@ fn write_rows(name: &str, rows: &[TrialRecord]) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("report-{name}"));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("folder");
-    let mut trials_csv = format!("{TRIAL_HEADER}\n").into_bytes();
-    let mut ticks_csv = format!("{}\n", tick_header(7)).into_bytes();
+    let tick_table = tick_table(7);
+    let mut trials_csv = format!("{}\n", trial_table().header()).into_bytes();
+    let mut ticks_csv = format!("{}\n", tick_table.header()).into_bytes();
     for r in rows {
-        r.write_csv(&mut trials_csv).expect("row");
+        trial_table().write_row(r, &mut trials_csv).expect("row");
         for k in ticks(r) {
-            k.write_csv(&mut ticks_csv).expect("row");
+            tick_table.write_row(&k, &mut ticks_csv).expect("row");
         }
     }
     std::fs::write(dir.join("trials.csv"), trials_csv).expect("trials");
@@ -208,18 +214,19 @@ fn agreeing_folder(name: &str) -> PathBuf {
 
 #[test]
 fn phases_and_changes_are_counted_as_the_spec_defines() {
-    let row = |k: u64, e: f64, h: &str| TickRow {
-        tick: k,
-        t_s: 0.01 * (k + 1) as f64,
-        clutch: false,
-        xyz_m: [0.0; 3],
-        position_error_m: e,
-        hmm_target: h.into(),
-        hmm_probability: 0.5,
-        max_projection_target: String::new(),
-        goal_target: if k >= 4 { h.into() } else { String::new() },
-        assist_target: String::new(),
-        contact: false,
+    let row = |k: u64, e: f64, h: &str| {
+        let answer = |target: &str| TickAnswer {
+            target: target.into(),
+            probability: 0.5,
+            ..TickAnswer::default()
+        };
+        TickRecord {
+            tick: k,
+            t_s: 0.01 * (k + 1) as f64,
+            position_error_m: e,
+            answers: [answer(h), answer(""), answer(if k >= 4 { h } else { "" })],
+            ..TickRecord::default()
+        }
     };
     // A, (none), A, B, B, A: the empty answer neither counts nor breaks the run, so the changes
     // are at ticks 3 (fine) and 5 (fine).
@@ -475,7 +482,11 @@ fn broken_results_folders_are_refused_with_the_file_line_and_column() {
 
     // No trials at all.
     let dir = agreeing_folder("empty");
-    std::fs::write(dir.join("trials.csv"), format!("{TRIAL_HEADER}\n")).expect("write");
+    std::fs::write(
+        dir.join("trials.csv"),
+        format!("{}\n", trial_table().header()),
+    )
+    .expect("write");
     let e = err_text(&dir);
     assert!(e.contains("trials.csv") && e.contains("no trials"), "{e}");
 
@@ -709,12 +720,16 @@ at_most = 1000.0
     let mut r: Vec<f64> = results
         .trials
         .iter()
-        .filter(|t| t.hmm_fluctuations != 0 || t.max_projection_fluctuations != 0)
+        .filter(|t| {
+            t.stats(RecognizerKind::Hmm).fluctuations != 0
+                || t.stats(RecognizerKind::MaxProjection).fluctuations != 0
+        })
         .map(|t| {
-            if t.hmm_fluctuations == 0 {
+            if t.stats(RecognizerKind::Hmm).fluctuations == 0 {
                 f64::INFINITY
             } else {
-                t.max_projection_fluctuations as f64 / t.hmm_fluctuations as f64
+                t.stats(RecognizerKind::MaxProjection).fluctuations as f64
+                    / t.stats(RecognizerKind::Hmm).fluctuations as f64
             }
         })
         .collect();
@@ -791,7 +806,7 @@ fn checks_that_could_not_fail_are_refused() {
     let want = results
         .trials
         .iter()
-        .filter(|t| !t.hmm_time_to_stable_s.is_nan())
+        .filter(|t| !t.stats(RecognizerKind::Hmm).time_to_stable_s.is_nan())
         .count() as f64
         / results.trials.len() as f64;
     assert_eq!(out[0].values, results.trials.len());
@@ -901,9 +916,9 @@ fn folder_with_changes(name: &str) -> (PathBuf, Vec<TrialRecord>) {
                 .expect("a target");
             r.first_target = TARGETS[(t + 1) % 3].into();
             r.change_at_s = 3.0;
-            r.hmm_switch_time_s = 1.0 + 0.1 * k as f64;
-            r.hmm_accuracy = 0.5;
-            r.completion_time_s = if r.mode == "hmm" { 15.0 } else { 20.0 };
+            r.recognizer_mut(RecognizerKind::Hmm).switch_time_s = 1.0 + 0.1 * k as f64;
+            r.recognizer_mut(RecognizerKind::Hmm).accuracy = 0.5;
+            r.completion_time_s = if r.mode == Mode::Hmm { 15.0 } else { 20.0 };
             r
         })
         .collect();
@@ -1003,8 +1018,8 @@ at_least = 4.0
     // HMM mode's six switch times are 1.1, 1.3, ..., 2.1: median 1.6, quartiles 1.35 and 1.85.
     let hmm_switch: Vec<f64> = changes
         .iter()
-        .filter(|t| t.mode == "hmm")
-        .map(|t| t.hmm_switch_time_s)
+        .filter(|t| t.mode == Mode::Hmm)
+        .map(|t| t.stats(RecognizerKind::Hmm).switch_time_s)
         .collect();
     assert_eq!(hmm_switch.len(), 6);
     let row = section
@@ -1014,5 +1029,57 @@ at_least = 4.0
     assert!(
         row.contains("| 6 | 6/6 | 15.00 | 1.60 [1.35, 1.85] | 6/6 | 0.500 |"),
         "{row}"
+    );
+}
+
+/// Keeps only the columns of a CSV file that `keep` accepts.
+fn drop_columns(path: &Path, keep: impl Fn(&str) -> bool) {
+    let text = std::fs::read_to_string(path).expect("read");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let kept: Vec<usize> = (0..header.len()).filter(|&i| keep(header[i])).collect();
+    let mut out = String::new();
+    for line in std::iter::once(header.join(",").as_str()).chain(lines) {
+        let fields: Vec<&str> = line.split(',').collect();
+        let row: Vec<&str> = kept.iter().map(|&i| fields[i]).collect();
+        out.push_str(&row.join(","));
+        out.push('\n');
+    }
+    std::fs::write(path, out).expect("write");
+}
+
+#[test]
+fn results_written_before_goal_inference_and_coverage_still_load_and_report() {
+    let dir = agreeing_folder("before-goal");
+    let later = |c: &str| {
+        c.starts_with("goal_")
+            || c == "assist_follows_goal"
+            || c.ends_with("_coverage")
+            || c.contains("_late_")
+            || c.starts_with("assist")
+            || c.ends_with("_switch_time_s")
+            || c == "first_target"
+            || c == "change_at_s"
+    };
+    drop_columns(&dir.join("trials.csv"), |c| {
+        !later(c) || c == "assist_target"
+    });
+    drop_columns(&dir.join("ticks.csv"), |c| !c.starts_with("goal_"));
+    let results = Results::load(&dir).expect("an older folder loads");
+    assert_eq!(results.trials.len(), 12);
+    for t in &results.trials {
+        assert!(t.recognizer(RecognizerKind::Goal).is_none());
+        let hmm = t.recognizer(RecognizerKind::Hmm).expect("the HMM ran");
+        assert!(hmm.coverage.is_nan() && hmm.assist_follows.is_nan());
+        assert_eq!(hmm.accuracy, 0.8);
+        assert!(!t.changes_mind());
+    }
+    let inputs = ReportInputs::new(&results, Vec::new()).expect("ticks");
+    let text = render(&inputs).expect("report");
+    assert!(text.contains("| hmm | 6 | 6/6 | 12.5 ["), "{text}");
+    // Goal inference's and the coverage cells are blank rather than zero.
+    assert!(
+        text.contains("| 66 [60, 72] | – | – | 0.800 | 0.900 | – |"),
+        "{text}"
     );
 }

@@ -5,6 +5,7 @@
 
 mod common;
 
+use intent_teleop::intent::RecognizerKind;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
@@ -13,8 +14,10 @@ use intent_teleop::intent::{
 };
 use intent_teleop::kinematics::Chain;
 use intent_teleop::operator::streams::{read_pose_csv, ReadOptions};
+use intent_teleop::operator::subject::Skill;
 use intent_teleop::scene::Scene;
 use intent_teleop::sim::SimConfig;
+use intent_teleop::study::schema::tick_table;
 use intent_teleop::study::trial::{run_trial, TrialLabels, TrialSetup};
 use intent_teleop::study::{Mode, TaskCriterion, Tick, TickRecord, TrialObserver, TrialRecord};
 use intent_teleop::teleop::TeleopConfig;
@@ -73,7 +76,7 @@ struct Collect {
 impl TrialObserver for Collect {
     fn observe_tick(&mut self, tick: &Tick) -> std::io::Result<()> {
         let tick = TickRecord::of(tick);
-        tick.write_csv(&mut self.bytes)?;
+        tick_table(tick.q_rad.len()).write_row(&tick, &mut self.bytes)?;
         self.ticks.push(tick);
         Ok(())
     }
@@ -117,7 +120,7 @@ fn run(mode: Mode) -> (Collect, usize, usize, usize) {
     let labels = TrialLabels {
         trial_id: 7,
         subject: "recording".into(),
-        skill: "unknown".into(),
+        skill: Skill::Recorded,
         target: "C1/top".into(),
         mode,
         repetition: 0,
@@ -159,13 +162,23 @@ fn a_recording_drives_every_mode_tick_by_tick() {
             "every recogniser, every tick, in {mode}"
         );
         let rec = &out.trials[0];
-        assert_eq!(rec.hmm_fluctuations, 0);
-        assert_eq!(rec.hmm_accuracy, 0.0);
-        assert_eq!((rec.goal_fluctuations, rec.goal_accuracy), (0, 0.0));
-        assert_eq!(rec.goal_coverage, 1.0);
+        assert_eq!(rec.stats(RecognizerKind::Hmm).fluctuations, 0);
+        assert_eq!(rec.stats(RecognizerKind::Hmm).accuracy, 0.0);
+        assert_eq!(
+            (
+                rec.stats(RecognizerKind::Goal).fluctuations,
+                rec.stats(RecognizerKind::Goal).accuracy
+            ),
+            (0, 0.0)
+        );
+        assert_eq!(rec.stats(RecognizerKind::Goal).coverage, 1.0);
         let follows_goal = if mode == Mode::Goal { 1.0 } else { 0.0 };
         if rec.assisted_fraction > 0.0 && mode != Mode::Oracle {
-            assert_eq!(rec.assist_follows_goal, follows_goal, "{mode}");
+            assert_eq!(
+                rec.stats(RecognizerKind::Goal).assist_follows,
+                follows_goal,
+                "{mode}"
+            );
         }
         assert!(
             rec.slave_path_m > 0.05,
@@ -184,11 +197,11 @@ fn a_recording_drives_every_mode_tick_by_tick() {
                 Mode::Oracle => "C1/top",
             };
             assert_eq!(t.assist_target, want, "{mode} at tick {}", t.tick);
-            assert_eq!(t.hmm_target, labels[3]);
-            assert_eq!(t.max_projection_target, labels[5]);
-            assert_eq!(t.goal_target, labels[8]);
-            assert!(t.goal_confident);
-            assert_eq!(t.hmm_posterior.len(), labels.len());
+            assert_eq!(t.answer(RecognizerKind::Hmm).target, labels[3]);
+            assert_eq!(t.answer(RecognizerKind::MaxProjection).target, labels[5]);
+            assert_eq!(t.answer(RecognizerKind::Goal).target, labels[8]);
+            assert!(t.answer(RecognizerKind::Goal).confident);
+            assert_eq!(t.answer(RecognizerKind::Hmm).posterior.len(), labels.len());
         }
     }
 }

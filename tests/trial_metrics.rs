@@ -4,6 +4,7 @@
 //! ticks beside coverage, the second half's accuracy, clutches, path lengths, contact ticks and
 //! knocked objects.
 
+use intent_teleop::intent::RecognizerKind;
 use intent_teleop::intent::{Recognition, TargetIndex};
 use intent_teleop::kinematics::{Pose, Twist};
 use intent_teleop::scene::Target;
@@ -113,7 +114,7 @@ fn run_script() -> Scripted {
     let labels = TrialLabels {
         trial_id: 3,
         subject: "s".into(),
-        skill: "skilled".into(),
+        skill: intent_teleop::operator::subject::Skill::Skilled,
         target: targets[0].label.clone(),
         mode: Mode::Hmm,
         repetition: 0,
@@ -193,7 +194,7 @@ fn gaps_in_the_answers_neither_count_nor_break_a_run() {
         &TrialLabels {
             trial_id: 3,
             subject: "s".into(),
-            skill: "skilled".into(),
+            skill: intent_teleop::operator::subject::Skill::Skilled,
             target: "O0/g0".into(),
             mode: Mode::Hmm,
             repetition: 0,
@@ -209,26 +210,41 @@ fn gaps_in_the_answers_neither_count_nor_break_a_run() {
     assert!(close(r.completion_time_s, 0.2));
     // HMM: 15 of 20 ticks answered; right on 10 of them, on the true object on 12 (T1 twice);
     // changes T2 -> T1 -> T0 -> T3 -> T0, the gaps not counting.
-    assert!(close(r.hmm_coverage, 0.75));
-    assert!(close(r.hmm_accuracy, 10.0 / 15.0));
-    assert!(close(r.hmm_object_accuracy, 0.8));
-    assert_eq!(r.hmm_fluctuations, 4);
+    assert!(close(r.stats(RecognizerKind::Hmm).coverage, 0.75));
+    assert!(close(r.stats(RecognizerKind::Hmm).accuracy, 10.0 / 15.0));
+    assert!(close(r.stats(RecognizerKind::Hmm).object_accuracy, 0.8));
+    assert_eq!(r.stats(RecognizerKind::Hmm).fluctuations, 4);
     // The last run on the truth began at tick 12 (0.12 s) and went on through the gaps at 14
     // and 15.
-    assert!(close(r.hmm_time_to_stable_s, 0.12));
+    assert!(close(r.stats(RecognizerKind::Hmm).time_to_stable_s, 0.12));
     // Second half (ticks 10-19): 8 answered, 7 right, T3 once.
-    assert!(close(r.hmm_late_accuracy, 0.875));
-    assert!(close(r.hmm_late_object_accuracy, 0.875));
+    assert!(close(r.stats(RecognizerKind::Hmm).late_accuracy, 0.875));
+    assert!(close(
+        r.stats(RecognizerKind::Hmm).late_object_accuracy,
+        0.875
+    ));
     // Maximum projection: 10 answered, 7 right, 8 on the object; 5 changes; its run on the truth
     // from tick 7 (0.07 s) lasts to the end although it stops answering at tick 10.
-    assert!(close(r.max_projection_coverage, 0.5));
-    assert!(close(r.max_projection_accuracy, 0.7));
-    assert!(close(r.max_projection_object_accuracy, 0.8));
-    assert_eq!(r.max_projection_fluctuations, 5);
-    assert!(close(r.max_projection_time_to_stable_s, 0.07));
+    assert!(close(r.stats(RecognizerKind::MaxProjection).coverage, 0.5));
+    assert!(close(r.stats(RecognizerKind::MaxProjection).accuracy, 0.7));
+    assert!(close(
+        r.stats(RecognizerKind::MaxProjection).object_accuracy,
+        0.8
+    ));
+    assert_eq!(r.stats(RecognizerKind::MaxProjection).fluctuations, 5);
+    assert!(close(
+        r.stats(RecognizerKind::MaxProjection).time_to_stable_s,
+        0.07
+    ));
     // No answer in the second half: no accuracy there, not zero.
-    assert!(r.max_projection_late_accuracy.is_nan());
-    assert!(r.max_projection_late_object_accuracy.is_nan());
+    assert!(r
+        .stats(RecognizerKind::MaxProjection)
+        .late_accuracy
+        .is_nan());
+    assert!(r
+        .stats(RecognizerKind::MaxProjection)
+        .late_object_accuracy
+        .is_nan());
     // Clutch opened twice (ticks 5 and 15); contact on ticks 3, 4, 5 and 17.
     assert_eq!(r.clutches, 2);
     assert_eq!(r.contact_ticks, 4);
@@ -249,7 +265,7 @@ fn a_wrong_last_answer_leaves_no_time_to_stable() {
     let labels = TrialLabels {
         trial_id: 0,
         subject: "s".into(),
-        skill: "skilled".into(),
+        skill: intent_teleop::operator::subject::Skill::Skilled,
         target: targets[0].label.clone(),
         mode: Mode::Unassisted,
         repetition: 0,
@@ -292,17 +308,20 @@ fn a_wrong_last_answer_leaves_no_time_to_stable() {
     }
     let r = m.record(&labels, "scripted", &tool, &tool, &[]);
     assert!(!r.success);
-    assert!(r.hmm_time_to_stable_s.is_nan());
-    assert_eq!(r.hmm_fluctuations, 1);
-    assert!(close(r.hmm_coverage, 0.5));
-    assert!(close(r.hmm_accuracy, 2.0 / 3.0));
+    assert!(r.stats(RecognizerKind::Hmm).time_to_stable_s.is_nan());
+    assert_eq!(r.stats(RecognizerKind::Hmm).fluctuations, 1);
+    assert!(close(r.stats(RecognizerKind::Hmm).coverage, 0.5));
+    assert!(close(r.stats(RecognizerKind::Hmm).accuracy, 2.0 / 3.0));
     // T1 is on the true object.
-    assert!(close(r.hmm_object_accuracy, 1.0));
+    assert!(close(r.stats(RecognizerKind::Hmm).object_accuracy, 1.0));
     // A recogniser that never answered has no accuracy and no coverage.
-    assert!(r.max_projection_accuracy.is_nan());
-    assert!(close(r.max_projection_coverage, 0.0));
-    assert!(r.max_projection_time_to_stable_s.is_nan());
-    assert_eq!(r.max_projection_fluctuations, 0);
+    assert!(r.stats(RecognizerKind::MaxProjection).accuracy.is_nan());
+    assert!(close(r.stats(RecognizerKind::MaxProjection).coverage, 0.0));
+    assert!(r
+        .stats(RecognizerKind::MaxProjection)
+        .time_to_stable_s
+        .is_nan());
+    assert_eq!(r.stats(RecognizerKind::MaxProjection).fluctuations, 0);
 }
 
 #[test]
@@ -312,7 +331,7 @@ fn after_a_change_of_mind_answers_are_judged_against_the_new_target_and_the_swit
     let labels = TrialLabels {
         trial_id: 0,
         subject: "s".into(),
-        skill: "skilled".into(),
+        skill: intent_teleop::operator::subject::Skill::Skilled,
         target: targets[0].label.clone(),
         mode: Mode::Unassisted,
         repetition: 0,
@@ -364,23 +383,35 @@ fn after_a_change_of_mind_answers_are_judged_against_the_new_target_and_the_swit
     assert_eq!(r.first_target, "O1/g0");
     assert!(close(r.change_at_s, 0.05));
     // The HMM's first answer on object 0 after the change is T1 at tick 8: 0.03 s.
-    assert!(close(r.hmm_switch_time_s, 0.03));
+    assert!(close(r.stats(RecognizerKind::Hmm).switch_time_s, 0.03));
     // Maximum projection is on T0 at the change itself.
-    assert!(close(r.max_projection_switch_time_s, 0.0));
+    assert!(close(
+        r.stats(RecognizerKind::MaxProjection).switch_time_s,
+        0.0
+    ));
     // Goal inference never switched.
-    assert!(r.goal_switch_time_s.is_nan());
+    assert!(r.stats(RecognizerKind::Goal).switch_time_s.is_nan());
     // HMM: 11 answered; right on ticks 0-4 (T2 while heading for T2) and 9-11 (T0): 8; on the
     // object also tick 8: 9.
-    assert!(close(r.hmm_accuracy, 8.0 / 11.0));
-    assert!(close(r.hmm_object_accuracy, 9.0 / 11.0));
+    assert!(close(r.stats(RecognizerKind::Hmm).accuracy, 8.0 / 11.0));
+    assert!(close(
+        r.stats(RecognizerKind::Hmm).object_accuracy,
+        9.0 / 11.0
+    ));
     // T3 is on the first target's object but not the first target; T0 from the change is right.
-    assert!(close(r.max_projection_accuracy, 7.0 / 12.0));
-    assert!(close(r.max_projection_object_accuracy, 1.0));
+    assert!(close(
+        r.stats(RecognizerKind::MaxProjection).accuracy,
+        7.0 / 12.0
+    ));
+    assert!(close(
+        r.stats(RecognizerKind::MaxProjection).object_accuracy,
+        1.0
+    ));
     // Goal inference's T2 was right before the change only; its last run is not on T0.
-    assert!(close(r.goal_accuracy, 5.0 / 12.0));
-    assert!(r.goal_time_to_stable_s.is_nan());
+    assert!(close(r.stats(RecognizerKind::Goal).accuracy, 5.0 / 12.0));
+    assert!(r.stats(RecognizerKind::Goal).time_to_stable_s.is_nan());
     // The HMM's last run on the truth began at tick 9 (0.09 s).
-    assert!(close(r.hmm_time_to_stable_s, 0.09));
+    assert!(close(r.stats(RecognizerKind::Hmm).time_to_stable_s, 0.09));
 }
 
 #[test]
@@ -390,7 +421,7 @@ fn a_trial_without_a_change_of_mind_has_no_switch() {
     let labels = TrialLabels {
         trial_id: 3,
         subject: "s".into(),
-        skill: "skilled".into(),
+        skill: intent_teleop::operator::subject::Skill::Skilled,
         target: "O0/g0".into(),
         mode: Mode::Hmm,
         repetition: 0,
@@ -400,7 +431,12 @@ fn a_trial_without_a_change_of_mind_has_no_switch() {
     let r = s.metrics.record(&labels, "scripted", &s.tool, &goal, &[]);
     assert_eq!(r.first_target, "");
     assert!(r.change_at_s.is_nan());
-    assert!(r.hmm_switch_time_s.is_nan() && r.max_projection_switch_time_s.is_nan());
+    assert!(
+        r.stats(RecognizerKind::Hmm).switch_time_s.is_nan()
+            && r.stats(RecognizerKind::MaxProjection)
+                .switch_time_s
+                .is_nan()
+    );
 }
 
 #[test]
@@ -412,7 +448,7 @@ fn a_run_on_the_first_target_does_not_carry_over_a_gap_to_the_new_one() {
     let labels = TrialLabels {
         trial_id: 0,
         subject: "s".into(),
-        skill: "skilled".into(),
+        skill: intent_teleop::operator::subject::Skill::Skilled,
         target: targets[0].label.clone(),
         mode: Mode::Unassisted,
         repetition: 0,
@@ -465,11 +501,11 @@ fn a_run_on_the_first_target_does_not_carry_over_a_gap_to_the_new_one() {
     }
     let r = m.record(&labels, "scripted", &tool, &tool, &[]);
     assert!(
-        close(r.hmm_time_to_stable_s, 0.05),
+        close(r.stats(RecognizerKind::Hmm).time_to_stable_s, 0.05),
         "{}",
-        r.hmm_time_to_stable_s
+        r.stats(RecognizerKind::Hmm).time_to_stable_s
     );
-    assert!(close(r.hmm_switch_time_s, 0.02));
-    assert!(close(r.hmm_accuracy, 1.0));
-    assert_eq!(r.hmm_fluctuations, 1);
+    assert!(close(r.stats(RecognizerKind::Hmm).switch_time_s, 0.02));
+    assert!(close(r.stats(RecognizerKind::Hmm).accuracy, 1.0));
+    assert_eq!(r.stats(RecognizerKind::Hmm).fluctuations, 1);
 }

@@ -4,6 +4,7 @@
 //! synthetic subjects, three targets, all five modes) in the physics world, draws the figures,
 //! writes the report, and prints a summary per mode and where everything is.
 
+use intent_teleop::intent::RecognizerKind;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -12,7 +13,7 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::Args;
 use intent_teleop::report::stats::mean;
-use intent_teleop::report::{Results, TrialRow};
+use intent_teleop::report::{Results, TrialRecord};
 use intent_teleop::study::Mode;
 
 use super::report::figures_and_report;
@@ -87,7 +88,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<ExitCode> {
             .filter(|t| t.success)
             .map(|t| t.completion_time_s)
             .collect();
-        let avg = |f: fn(&TrialRow) -> f64| mean(&sel.iter().map(|t| f(t)).collect::<Vec<_>>());
+        let avg = |f: fn(&TrialRecord) -> f64| mean(&sel.iter().map(|t| f(t)).collect::<Vec<_>>());
         let time = if ok.is_empty() {
             "-".into()
         } else {
@@ -98,12 +99,12 @@ pub fn run(args: DemoArgs) -> anyhow::Result<ExitCode> {
             "{:<16} {:>8} {time:>14} {:>11.1} {:>10.1} {:>10.1} {:>9.2} {:>8.2} {:>8.2}",
             mode.name(),
             format!("{}/{}", ok.len(), sel.len()),
-            avg(|t| t.hmm_fluctuations as f64),
-            avg(|t| t.max_projection_fluctuations as f64),
-            avg(|t| t.goal_fluctuations as f64),
-            avg(|t| t.hmm_accuracy),
-            avg(|t| t.max_projection_accuracy),
-            avg(|t| t.goal_accuracy),
+            avg(|t| t.stats(RecognizerKind::Hmm).fluctuations as f64),
+            avg(|t| t.stats(RecognizerKind::MaxProjection).fluctuations as f64),
+            avg(|t| t.stats(RecognizerKind::Goal).fluctuations as f64),
+            avg(|t| t.stats(RecognizerKind::Hmm).accuracy),
+            avg(|t| t.stats(RecognizerKind::MaxProjection).accuracy),
+            avg(|t| t.stats(RecognizerKind::Goal).accuracy),
         )?;
     }
     writeln!(out, "\n(mean time over successful trials; MP = maximum projection, GI = goal inference; fluctuations = changes of the recognised target per trial; accuracy = fraction of the answered ticks on the true target)")?;

@@ -259,7 +259,7 @@ fn check_rerun(results: &Results, id: u64, recorder: &FrameRecorder) -> anyhow::
                 for (k, (row, tick)) in rows.iter().zip(&recorder.ticks).enumerate() {
                     let p = tick.tool.translation;
                     let same = row
-                        .xyz_m
+                        .tool_xyz_m
                         .iter()
                         .zip([p.x, p.y, p.z])
                         .all(|(a, b)| a.to_bits() == b.to_bits());
@@ -269,7 +269,7 @@ fn check_rerun(results: &Results, id: u64, recorder: &FrameRecorder) -> anyhow::
                              has {:?}: the results were made by another build, or changed",
                             [p.x, p.y, p.z],
                             ticks_csv.display(),
-                            row.xyz_m
+                            row.tool_xyz_m
                         ));
                         break;
                     }
@@ -294,8 +294,8 @@ pub(super) fn trial_labels(record: &TrialRecord) -> BTreeMap<String, String> {
         ("trial_id", record.trial_id.to_string()),
         ("scene", record.scene.clone()),
         ("subject", record.subject.clone()),
-        ("skill", record.skill.clone()),
-        ("mode", record.mode.clone()),
+        ("skill", record.skill.name().to_string()),
+        ("mode", record.mode.name().to_string()),
         ("target", record.target.clone()),
         ("first_target", record.first_target.clone()),
         ("repetition", record.repetition.to_string()),

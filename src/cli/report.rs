@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Args;
-use intent_teleop::report::check::{check as run_checks, Baseline, METRICS};
+use intent_teleop::report::check::{check as run_checks, metrics, Baseline};
 use intent_teleop::report::markdown::{render, Figure, PhaseCollector, ReportInputs};
 use intent_teleop::report::plot::{draw_all_visiting, Figures, PlotOptions};
 use intent_teleop::report::Results;
@@ -117,7 +117,7 @@ pub struct CheckArgs {
 
 pub fn check(args: CheckArgs) -> anyhow::Result<ExitCode> {
     if args.list_metrics {
-        for m in METRICS {
+        for m in metrics() {
             println!("{:34} {}", m.name, m.meaning);
         }
         return Ok(ExitCode::SUCCESS);

@@ -62,6 +62,9 @@ impl RecognizerKind {
         RecognizerKind::Goal,
     ];
 
+    /// How many there are.
+    pub const COUNT: usize = RecognizerKind::ALL.len();
+
     /// Its position in [`RecognizerKind::ALL`].
     pub fn index(self) -> usize {
         self as usize
@@ -73,6 +76,24 @@ impl RecognizerKind {
             RecognizerKind::Hmm => "hmm",
             RecognizerKind::MaxProjection => "max-projection",
             RecognizerKind::Goal => "goal",
+        }
+    }
+
+    /// The prefix of its columns in results files (`hmm`, `max_projection`, `goal`).
+    pub fn column_prefix(self) -> &'static str {
+        match self {
+            RecognizerKind::Hmm => "hmm",
+            RecognizerKind::MaxProjection => "max_projection",
+            RecognizerKind::Goal => "goal",
+        }
+    }
+
+    /// Its name as an adjective in prose (`HMM`, `maximum-projection`, `goal-inference`).
+    pub fn adjective(self) -> &'static str {
+        match self {
+            RecognizerKind::Hmm => "HMM",
+            RecognizerKind::MaxProjection => "maximum-projection",
+            RecognizerKind::Goal => "goal-inference",
         }
     }
 
@@ -102,6 +123,16 @@ impl RecognizerKind {
                 settings.goal_for(bank),
             )?),
         })
+    }
+}
+
+impl std::str::FromStr for RecognizerKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        RecognizerKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| format!("unknown recogniser `{s}` (hmm, max-projection, goal)"))
     }
 }
 

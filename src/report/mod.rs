@@ -9,7 +9,8 @@ pub mod stats;
 
 use std::path::PathBuf;
 
-pub use results::{Manifest, Results, TickRow, TrialRow};
+pub use crate::study::schema::{RecognizerStats, TickRecord, TrialRecord};
+pub use results::{Manifest, Results};
 
 /// What can go wrong reading results, and what a table or check finds missing in them.
 #[derive(Debug, thiserror::Error)]

@@ -6,10 +6,12 @@ use std::path::{Path, PathBuf};
 
 use super::files::{read_text, relative_to, FileError};
 use super::plan::{fnv1a64, Study, TrialSpec};
-use super::record::{TrialObserver, TrialRecord};
+use super::record::TrialObserver;
+use super::schema::TrialRecord;
 use super::trial::{run_trial, MindChange, TrialError, TrialLabels, TrialSetup};
 use crate::intent::{build_recognizers, FeatureExtractor, ModelBank};
 use crate::kinematics::Chain;
+use crate::operator::subject::Skill;
 use crate::operator::{InputSource, SubjectProfile, SyntheticOperator};
 use crate::scene::{Scene, Target};
 use crate::teleop::FrameMapping;
@@ -206,7 +208,7 @@ impl LoadedStudy {
         TrialLabels {
             trial_id: spec.id,
             subject: subject.map_or(String::new(), |s| s.id.clone()),
-            skill: subject.map_or("", |s| s.skill.name()).to_string(),
+            skill: subject.map_or(Skill::Skilled, |s| s.skill),
             target: spec.target.clone(),
             mode: spec.mode,
             repetition: spec.repetition,

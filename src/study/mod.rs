@@ -7,6 +7,7 @@ mod manifest;
 pub mod merge;
 mod plan;
 mod record;
+pub mod schema;
 pub mod training;
 pub mod trial;
 
@@ -19,6 +20,6 @@ pub use plan::{
     TrialSpec, NEXT_OBJECT,
 };
 pub use record::{
-    tick_header, write_scores, CsvObserver, ObjectLayout, SceneLayout, TableLayout, TargetLayout,
-    Tee, Tick, TickRecord, TrialObserver, TrialRecord, SCORES_HEADER, TRIAL_HEADER,
+    CsvObserver, ObjectLayout, SceneLayout, TableLayout, TargetLayout, Tee, Tick, TrialObserver,
 };
+pub use schema::{RecognizerStats, TickAnswer, TickRecord, TrialRecord};

@@ -13,7 +13,9 @@ use crate::sim::{SimConfig, SimError, SimWorld};
 use crate::teleop::{TeleopConfig, TeleopError, TeleopPipeline};
 
 use super::plan::{AssistSettings, HoldTimer, Mode, TaskCriterion};
-use super::record::{Tick, TrialObserver, TrialRecord};
+use super::record::{Tick, TrialObserver};
+use super::schema::{RecognizerStats, TrialRecord};
+use crate::operator::subject::Skill;
 
 /// Errors of a trial.
 #[derive(Debug, thiserror::Error)]
@@ -98,7 +100,7 @@ pub struct TrialLabels {
     /// Subject id.
     pub subject: String,
     /// Subject skill.
-    pub skill: String,
+    pub skill: Skill,
     /// True target label.
     pub target: String,
     /// The mode.
@@ -332,16 +334,6 @@ impl TrialMetrics {
     ) -> TrialRecord {
         let none = AnswerStats::default();
         let of = |k: RecognizerKind| self.answers.get(k.index()).unwrap_or(&none);
-        let (hmm, mp) = (of(RecognizerKind::Hmm), of(RecognizerKind::MaxProjection));
-        let gi = of(RecognizerKind::Goal);
-        let stable = |s: &AnswerStats| s.stable_since.map_or(f64::NAN, |(_, t)| t);
-        let switch = |s: &AnswerStats| match (s.switched_at, self.change_at_s) {
-            (Some(t), Some(at)) => t - at,
-            _ => f64::NAN,
-        };
-        let (hmm_all, mp_all, goal_all) = (hmm.whole(), mp.whole(), gi.whole());
-        let (hmm_late, mp_late) = (hmm.second_half(), mp.second_half());
-        let goal_late = gi.second_half();
         let follows = |k: RecognizerKind| {
             let n = self.assist_follows.get(k.index()).copied().unwrap_or(0);
             if self.assisted_ticks == 0 {
@@ -350,13 +342,31 @@ impl TrialMetrics {
                 n as f64 / self.assisted_ticks as f64
             }
         };
+        let stats = |k: RecognizerKind| {
+            let s = of(k);
+            let (all, late) = (s.whole(), s.second_half());
+            RecognizerStats {
+                fluctuations: s.fluctuations,
+                accuracy: all.accuracy,
+                object_accuracy: all.object_accuracy,
+                time_to_stable_s: s.stable_since.map_or(f64::NAN, |(_, t)| t),
+                coverage: all.coverage,
+                late_accuracy: late.accuracy,
+                late_object_accuracy: late.object_accuracy,
+                assist_follows: follows(k),
+                switch_time_s: match (s.switched_at, self.change_at_s) {
+                    (Some(t), Some(at)) => t - at,
+                    _ => f64::NAN,
+                },
+            }
+        };
         TrialRecord {
             trial_id: labels.trial_id,
             scene: scene.to_string(),
             subject: labels.subject.clone(),
-            skill: labels.skill.clone(),
+            skill: labels.skill,
             target: labels.target.clone(),
-            mode: labels.mode.name().to_string(),
+            mode: labels.mode,
             repetition: labels.repetition,
             seed: labels.seed,
             success: self.success,
@@ -366,14 +376,6 @@ impl TrialMetrics {
             slave_path_m: self.slave_path_m,
             slave_rotation_rad: self.slave_rotation_rad,
             clutches: self.clutches,
-            hmm_fluctuations: hmm.fluctuations,
-            max_projection_fluctuations: mp.fluctuations,
-            hmm_accuracy: hmm_all.accuracy,
-            hmm_object_accuracy: hmm_all.object_accuracy,
-            max_projection_accuracy: mp_all.accuracy,
-            max_projection_object_accuracy: mp_all.object_accuracy,
-            hmm_time_to_stable_s: stable(hmm),
-            max_projection_time_to_stable_s: stable(mp),
             final_position_error_m: position_error_m(final_tool, goal),
             final_orientation_error_rad: orientation_error_rad(final_tool, goal),
             contact_ticks: self.contact_ticks,
@@ -383,35 +385,18 @@ impl TrialMetrics {
                 .filter(|d| **d > KNOCKED_M)
                 .count() as u32,
             target_object_displacement_m: 0.0,
-            hmm_coverage: hmm_all.coverage,
-            max_projection_coverage: mp_all.coverage,
-            hmm_late_accuracy: hmm_late.accuracy,
-            hmm_late_object_accuracy: hmm_late.object_accuracy,
-            max_projection_late_accuracy: mp_late.accuracy,
-            max_projection_late_object_accuracy: mp_late.object_accuracy,
             assisted_fraction: if self.ticks == 0 {
                 0.0
             } else {
                 self.assisted_ticks as f64 / self.ticks as f64
             },
-            assist_follows_hmm: follows(RecognizerKind::Hmm),
-            assist_follows_max_projection: follows(RecognizerKind::MaxProjection),
-            goal_fluctuations: gi.fluctuations,
-            goal_accuracy: goal_all.accuracy,
-            goal_object_accuracy: goal_all.object_accuracy,
-            goal_time_to_stable_s: stable(gi),
-            goal_coverage: goal_all.coverage,
-            goal_late_accuracy: goal_late.accuracy,
-            goal_late_object_accuracy: goal_late.object_accuracy,
-            assist_follows_goal: follows(RecognizerKind::Goal),
             first_target: labels
                 .change_of_mind
                 .as_ref()
                 .map_or(String::new(), |c| c.first_target.clone()),
             change_at_s: self.change_at_s.unwrap_or(f64::NAN),
-            hmm_switch_time_s: switch(hmm),
-            max_projection_switch_time_s: switch(mp),
-            goal_switch_time_s: switch(gi),
+            recognizers: RecognizerKind::ALL.map(stats),
+            recorded: [true; RecognizerKind::COUNT],
         }
     }
 }

@@ -188,7 +188,7 @@ impl TrialObserver for LiveView<'_> {
                 success: trial.success,
                 completion_time_s: trial.completion_time_s,
                 target: trial.target.clone(),
-                mode: trial.mode.clone(),
+                mode: trial.mode.to_string(),
             },
             log_time_ns(self.last_t_s),
         );

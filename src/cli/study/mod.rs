@@ -29,8 +29,7 @@ use anyhow::{bail, Context};
 use intent_teleop::intent::ModelBank;
 use intent_teleop::operator::SubjectProfile;
 use intent_teleop::study::{
-    self, tick_header, CsvObserver, LoadedScene, LoadedStudy, Mode, Shard, Study, TrialSpec,
-    TRIAL_HEADER,
+    self, schema, CsvObserver, LoadedScene, LoadedStudy, Mode, Shard, Study, TrialSpec,
 };
 
 use super::output::write_atomic;
@@ -60,11 +59,11 @@ struct TrialBytes {
 /// Runs one trial; returns its tick rows, its trial row and (if the study's `[output]` asks)
 /// its score rows as CSV bytes.
 fn run_one(loaded: &LoadedStudy, spec: &TrialSpec) -> anyhow::Result<TrialBytes> {
-    let mut obs = CsvObserver {
-        ticks: Vec::new(),
-        trials: Vec::new(),
-        scores: loaded.study.output.scores.then(Vec::new),
-    };
+    let mut obs = CsvObserver::new(
+        Vec::new(),
+        Vec::new(),
+        loaded.study.output.scores.then(Vec::new),
+    );
     loaded.run_trial(spec, &mut obs).with_context(|| {
         let subject = loaded
             .subjects
@@ -131,11 +130,11 @@ fn write_single(
     manifest: &study::Manifest,
 ) -> anyhow::Result<()> {
     write_atomic(&dir.join("ticks.csv"), |w| {
-        writeln!(w, "{}", tick_header(n_joints))?;
+        writeln!(w, "{}", schema::tick_table(n_joints).header())?;
         Ok(w.write_all(ticks)?)
     })?;
     write_atomic(&dir.join("trials.csv"), |w| {
-        writeln!(w, "{TRIAL_HEADER}")?;
+        writeln!(w, "{}", schema::trial_table().header())?;
         Ok(w.write_all(trial)?)
     })?;
     write_atomic(&dir.join("manifest.json"), |w| {
@@ -144,7 +143,8 @@ fn write_single(
     })?;
     let row = String::from_utf8_lossy(trial);
     let mut out = std::io::stdout().lock();
-    for (k, v) in TRIAL_HEADER.split(',').zip(row.trim_end().split(',')) {
+    let header = schema::trial_table().header();
+    for (k, v) in header.split(',').zip(row.trim_end().split(',')) {
         writeln!(out, "{k:>32}  {v}")?;
     }
     writeln!(out, "\nticks and trial: {}", dir.display())?;

@@ -82,7 +82,7 @@ pub fn prepare(args: &ReplayArgs) -> anyhow::Result<OneTrial> {
     let labels = TrialLabels {
         trial_id: 0,
         subject: args.input_name(),
-        skill: Skill::Recorded.name().into(),
+        skill: Skill::Recorded,
         target: args.target.clone(),
         mode,
         repetition: 0,

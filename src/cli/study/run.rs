@@ -8,9 +8,7 @@ use std::process::ExitCode;
 use anyhow::{bail, Context};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use intent_teleop::study::{
-    read_text, tick_header, Manifest, Shard, TrialSpec, SCORES_HEADER, TRIAL_HEADER,
-};
+use intent_teleop::study::{read_text, schema, Manifest, Shard, TrialSpec};
 use rayon::prelude::*;
 
 use super::super::output::write_atomic;
@@ -206,11 +204,11 @@ pub fn run_study(args: &RunArgs) -> anyhow::Result<RunOutcome> {
     // Join the chunks, in order, under the headers.
     let n_joints = loaded.scenes.first().map_or(0, |s| s.chain.dof());
     let mut outputs = vec![
-        ("ticks.csv", "ticks", tick_header(n_joints)),
-        ("trials.csv", "trials", TRIAL_HEADER.to_string()),
+        ("ticks.csv", "ticks", schema::tick_table(n_joints).header()),
+        ("trials.csv", "trials", schema::trial_table().header()),
     ];
     if with_scores {
-        outputs.push(("scores.csv", "scores", SCORES_HEADER.to_string()));
+        outputs.push(("scores.csv", "scores", schema::score_table().header()));
     } else {
         // A scores.csv left by an earlier run of the study with scores on belongs to it.
         let old = dir.join("scores.csv");

@@ -167,11 +167,7 @@ pub(super) fn run_and_write(
     }
     // Made before the run, so that a bad folder is said at once, not after a live session.
     fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    let mut csv = CsvObserver {
-        ticks: Vec::new(),
-        trials: Vec::new(),
-        scores: None::<Vec<u8>>,
-    };
+    let mut csv = CsvObserver::new(Vec::new(), Vec::new(), None::<Vec<u8>>);
     let mut recorder = FrameRecorder::default();
     {
         let mut observers: Vec<&mut dyn TrialObserver> = vec![&mut csv];

@@ -1,8 +1,8 @@
 //! The results held against the excerpt's findings (SPEC.md section 13), finding by finding.
 
 use crate::intent::RecognizerKind;
-use crate::report::results::TrialRow;
 use crate::report::stats::mean;
+use crate::report::TrialRecord;
 use crate::study::Mode;
 
 use super::format::{fmt_num, fmt_p};
@@ -54,10 +54,13 @@ pub fn assess_findings(inputs: &ReportInputs, targets: &[&str]) -> Vec<Finding> 
     let mut out = Vec::new();
 
     // 1. HMM fluctuates far less than maximum projection.
-    let h: Vec<f64> = trials.iter().map(|t| t.hmm_fluctuations as f64).collect();
+    let h: Vec<f64> = trials
+        .iter()
+        .map(|t| t.stats(RecognizerKind::Hmm).fluctuations as f64)
+        .collect();
     let p: Vec<f64> = trials
         .iter()
-        .map(|t| t.max_projection_fluctuations as f64)
+        .map(|t| t.stats(RecognizerKind::MaxProjection).fluctuations as f64)
         .collect();
     let c = Paired::of(&h, &p);
     let significant = c.wilcoxon.p_value < 0.05;
@@ -253,8 +256,8 @@ pub fn assess_findings(inputs: &ReportInputs, targets: &[&str]) -> Vec<Finding> 
     });
 
     // 3. An unskilled subject fluctuates more than a skilled one.
-    let by_skill = |skill: &str, f: fn(&TrialRow) -> u32| -> (f64, f64) {
-        let sel: Vec<&TrialRow> = trials.iter().filter(|t| t.skill.name() == skill).collect();
+    let by_skill = |skill: &str, f: fn(&TrialRecord) -> u32| -> (f64, f64) {
+        let sel: Vec<&TrialRecord> = trials.iter().filter(|t| t.skill.name() == skill).collect();
         let per_trial = mean(&column(&sel, |t| f(t) as f64));
         let per_s = mean(&column(&sel, |t| {
             f(t) as f64 / t.completion_time_s.max(0.01)
@@ -262,12 +265,16 @@ pub fn assess_findings(inputs: &ReportInputs, targets: &[&str]) -> Vec<Finding> 
         (per_trial, per_s)
     };
     let (hs, hu) = (
-        by_skill("skilled", |t| t.hmm_fluctuations),
-        by_skill("unskilled", |t| t.hmm_fluctuations),
+        by_skill("skilled", |t| t.stats(RecognizerKind::Hmm).fluctuations),
+        by_skill("unskilled", |t| t.stats(RecognizerKind::Hmm).fluctuations),
     );
     let (ms, mu) = (
-        by_skill("skilled", |t| t.max_projection_fluctuations),
-        by_skill("unskilled", |t| t.max_projection_fluctuations),
+        by_skill("skilled", |t| {
+            t.stats(RecognizerKind::MaxProjection).fluctuations
+        }),
+        by_skill("unskilled", |t| {
+            t.stats(RecognizerKind::MaxProjection).fluctuations
+        }),
     );
     let more = [hu.0 > hs.0, mu.0 > ms.0, hu.1 > hs.1, mu.1 > ms.1];
     let n_more = more.iter().filter(|b| **b).count();

@@ -1,13 +1,13 @@
 //! What the report is drawn from, and the orderings and columns of trials it reads.
 
-use crate::report::results::{Results, TrialRow};
 use crate::report::ReportError;
+use crate::report::{Results, TrialRecord};
 use crate::study::Mode;
 
 use super::{PhaseCollector, PhaseCounts};
 
 /// The modes present, in the results' standard order.
-pub fn modes_present(trials: &[TrialRow]) -> Vec<Mode> {
+pub fn modes_present(trials: &[TrialRecord]) -> Vec<Mode> {
     Mode::ALL
         .iter()
         .copied()
@@ -27,7 +27,7 @@ pub(super) fn ordered_unique<'a>(items: impl Iterator<Item = &'a str>) -> Vec<&'
 }
 
 /// `f` of every trial, in order.
-pub(super) fn column(trials: &[&TrialRow], f: impl Fn(&TrialRow) -> f64) -> Vec<f64> {
+pub(super) fn column(trials: &[&TrialRecord], f: impl Fn(&TrialRecord) -> f64) -> Vec<f64> {
     trials.iter().map(|t| f(t)).collect()
 }
 
@@ -52,7 +52,7 @@ pub struct ReportInputs<'a> {
     pub skipped: Vec<(String, String)>,
     /// Trials in which the simulated person changes their mind, kept out of `results` when it
     /// has others ([`Results::split_changes_of_mind`]): they have a section of their own.
-    pub changes_of_mind: Vec<TrialRow>,
+    pub changes_of_mind: Vec<TrialRecord>,
 }
 
 impl<'a> ReportInputs<'a> {

@@ -6,8 +6,8 @@
 use std::fmt::Write as _;
 
 use crate::intent::RecognizerKind;
-use crate::report::results::TrialRow;
 use crate::report::stats::median;
+use crate::report::TrialRecord;
 
 use super::format::fmt_num;
 use super::inputs::column;
@@ -40,7 +40,7 @@ fn median_iqr(x: &[f64]) -> String {
 }
 
 /// Writes the section for `changes` (trials with a change of mind); nothing if there are none.
-pub fn change_of_mind_section(w: &mut String, changes: &[TrialRow], kept_apart: bool) {
+pub fn change_of_mind_section(w: &mut String, changes: &[TrialRecord], kept_apart: bool) {
     if changes.is_empty() {
         return;
     }
@@ -76,8 +76,8 @@ pub fn change_of_mind_section(w: &mut String, changes: &[TrialRow], kept_apart: 
     let _ = writeln!(w);
     let _ = writeln!(w, "|{}", "---|".repeat(4 + 3 * kinds.len()));
     for mode in modes_present(changes) {
-        let sel: Vec<&TrialRow> = changes.iter().filter(|t| t.mode == mode).collect();
-        let ok: Vec<&TrialRow> = sel.iter().copied().filter(|t| t.success).collect();
+        let sel: Vec<&TrialRecord> = changes.iter().filter(|t| t.mode == mode).collect();
+        let ok: Vec<&TrialRecord> = sel.iter().copied().filter(|t| t.success).collect();
         let _ = write!(
             w,
             "| {} | {} | {}/{} | {} |",

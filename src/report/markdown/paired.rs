@@ -3,8 +3,8 @@
 
 use std::collections::BTreeMap;
 
-use crate::report::results::TrialRow;
 use crate::report::stats::{mean, wilcoxon_signed_rank, MeanInterval, Wilcoxon};
+use crate::report::TrialRecord;
 use crate::study::Mode;
 
 /// A paired comparison of one metric between two conditions.
@@ -34,10 +34,14 @@ impl Paired {
 }
 
 /// Trials of two modes matched on the simulated person (scene, subject, target, first target,
-/// repetition: [`TrialRow::same_person`]), in the order of the first mode's trials.
-pub fn pairs<'r>(trials: &'r [TrialRow], a: Mode, b: Mode) -> Vec<(&'r TrialRow, &'r TrialRow)> {
+/// repetition: [`TrialRecord::same_person`]), in the order of the first mode's trials.
+pub fn pairs<'r>(
+    trials: &'r [TrialRecord],
+    a: Mode,
+    b: Mode,
+) -> Vec<(&'r TrialRecord, &'r TrialRecord)> {
     type Key<'k> = (&'k str, &'k str, &'k str, &'k str, u32);
-    let key = |t: &'r TrialRow| -> Key<'r> {
+    let key = |t: &'r TrialRecord| -> Key<'r> {
         (
             t.scene.as_str(),
             t.subject.as_str(),
@@ -46,7 +50,7 @@ pub fn pairs<'r>(trials: &'r [TrialRow], a: Mode, b: Mode) -> Vec<(&'r TrialRow,
             t.repetition,
         )
     };
-    let of_b: BTreeMap<Key<'r>, &'r TrialRow> = trials
+    let of_b: BTreeMap<Key<'r>, &'r TrialRecord> = trials
         .iter()
         .filter(|t| t.mode == b)
         .map(|t| (key(t), t))

@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 
 use crate::intent::RecognizerKind;
-use crate::report::results::{Results, TickRow, TrialRow};
+use crate::report::{Results, TickRecord, TrialRecord};
 
 /// Distance to the true target below which a tick counts as fine positioning and orienting, m.
 /// The excerpt separates a coarse approach from fine positioning without a number; 5 cm is
@@ -69,7 +69,7 @@ fn is_change<'a>(last: &mut Option<&'a str>, answer: &'a str) -> bool {
 
 /// Splits a trial's ticks into phases and counts each recogniser's changes, answered ticks and
 /// ticks on the true target `truth` in each.
-pub fn phase_counts(ticks: &[TickRow], truth: &str) -> PhaseCounts {
+pub fn phase_counts(ticks: &[TickRecord], truth: &str) -> PhaseCounts {
     let mut c = PhaseCounts::default();
     let mut last: [Option<&str>; RecognizerKind::ALL.len()] = [None; RecognizerKind::ALL.len()];
     let mut t_prev = 0.0;
@@ -85,7 +85,7 @@ pub fn phase_counts(ticks: &[TickRow], truth: &str) -> PhaseCounts {
         *time += dt;
         for kind in RecognizerKind::ALL {
             let i = kind.index();
-            let a = t.answer(kind);
+            let a = t.answer(kind).target.as_str();
             counts[i] += is_change(&mut last[i], a) as u64;
             if !a.is_empty() {
                 answers[i].0 += 1;
@@ -118,7 +118,7 @@ impl PhaseCollector {
     }
 
     /// Takes one trial's ticks.
-    pub fn visit(&mut self, trial: &TrialRow, ticks: &[TickRow]) {
+    pub fn visit(&mut self, trial: &TrialRecord, ticks: &[TickRecord]) {
         if let Some(&i) = self.index.get(&trial.trial_id) {
             self.phases[i] = phase_counts(ticks, &trial.target);
         }

@@ -3,9 +3,9 @@
 use std::fmt::Write as _;
 
 use crate::intent::RecognizerKind;
-use crate::report::results::{RecognizerStats, TrialRow};
 use crate::report::stats::{mean, MeanInterval};
 use crate::report::ReportError;
+use crate::report::{RecognizerStats, TrialRecord};
 use crate::study::{Mode, TargetSelection};
 
 use super::format::{fmt_ci, fmt_num, fmt_p};
@@ -133,7 +133,9 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
         }
     }
     // Results written before goal inference ran have no goal settings to show.
-    let ran_goal = trials.iter().any(|t| t.has_goal);
+    let ran_goal = trials
+        .iter()
+        .any(|t| t.recognizer(RecognizerKind::Goal).is_some());
     for goal in shown.into_iter().filter(|_| ran_goal) {
         let source = if study.recognizer.goal.is_some() {
             "the study's table"
@@ -169,7 +171,7 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
     );
     table_header(w, "mode");
     for mode in &modes {
-        let sel: Vec<&TrialRow> = trials.iter().filter(|t| t.mode == *mode).collect();
+        let sel: Vec<&TrialRecord> = trials.iter().filter(|t| t.mode == *mode).collect();
         table_row(w, mode.name(), &sel);
     }
     let _ = writeln!(w);
@@ -177,7 +179,7 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
     table_header(w, "mode | subject");
     for mode in &modes {
         for s in &subjects {
-            let sel: Vec<&TrialRow> = trials
+            let sel: Vec<&TrialRecord> = trials
                 .iter()
                 .filter(|t| t.mode == *mode && t.subject == *s)
                 .collect();
@@ -215,7 +217,7 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
         (Mode::Goal, Mode::Oracle),
         (Mode::Unassisted, Mode::Oracle),
     ];
-    type Metric = (&'static str, fn(&TrialRow) -> f64, usize);
+    type Metric = (&'static str, fn(&TrialRecord) -> f64, usize);
     let metrics: [Metric; 4] = [
         ("time (s)", |t| t.completion_time_s, 2),
         ("success", |t| t.success as u8 as f64, 2),
@@ -292,7 +294,7 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
         for other in [RecognizerKind::MaxProjection, RecognizerKind::Goal] {
             let ph = |i: usize| &inputs.phases[i];
             let value = |i: usize, kind: RecognizerKind, f: Of| {
-                trials[i].recognizer(kind).and_then(|s| finite(f(&s)))
+                trials[i].recognizer(kind).and_then(|s| finite(f(s)))
             };
             // (metric, the (HMM, other) pairs, digits)
             type Row<'n> = (&'n str, Vec<(f64, f64)>, usize);
@@ -398,10 +400,10 @@ fn table_header(w: &mut String, first: &str) {
     let _ = writeln!(w, "|{}", "---|".repeat(cols));
 }
 
-fn table_row(w: &mut String, label: &str, sel: &[&TrialRow]) {
-    let ok: Vec<&TrialRow> = sel.iter().copied().filter(|t| t.success).collect();
+fn table_row(w: &mut String, label: &str, sel: &[&TrialRecord]) {
+    let ok: Vec<&TrialRecord> = sel.iter().copied().filter(|t| t.success).collect();
     let time = MeanInterval::of(&column(&ok, |t| t.completion_time_s));
-    let ci = |f: fn(&TrialRow) -> f64, d| fmt_ci(&MeanInterval::of(&column(sel, f)), d);
+    let ci = |f: fn(&TrialRecord) -> f64, d| fmt_ci(&MeanInterval::of(&column(sel, f)), d);
     let _ = writeln!(
         w,
         "| {label} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
@@ -409,29 +411,29 @@ fn table_row(w: &mut String, label: &str, sel: &[&TrialRow]) {
         ok.len(),
         sel.len(),
         fmt_ci(&time, 1),
-        ci(|t| t.hmm_fluctuations as f64, 0),
-        ci(|t| t.max_projection_fluctuations as f64, 0),
-        if sel.iter().all(|t| t.has_goal) {
-            ci(|t| t.goal_fluctuations as f64, 0)
+        ci(|t| t.stats(RecognizerKind::Hmm).fluctuations as f64, 0),
+        ci(|t| t.stats(RecognizerKind::MaxProjection).fluctuations as f64, 0),
+        if sel.iter().all(|t| t.recognizer(RecognizerKind::Goal).is_some()) {
+            ci(|t| t.stats(RecognizerKind::Goal).fluctuations as f64, 0)
         } else {
             "–".into()
         },
-        present_mean(sel, |t| t.hmm_coverage),
-        present_mean(sel, |t| t.hmm_accuracy),
-        present_mean(sel, |t| t.hmm_object_accuracy),
-        present_mean(sel, |t| t.max_projection_coverage),
-        present_mean(sel, |t| t.max_projection_accuracy),
-        present_mean(sel, |t| t.max_projection_object_accuracy),
-        present_mean(sel, |t| t.goal_coverage),
-        present_mean(sel, |t| t.goal_accuracy),
-        present_mean(sel, |t| t.goal_object_accuracy),
+        present_mean(sel, |t| t.stats(RecognizerKind::Hmm).coverage),
+        present_mean(sel, |t| t.stats(RecognizerKind::Hmm).accuracy),
+        present_mean(sel, |t| t.stats(RecognizerKind::Hmm).object_accuracy),
+        present_mean(sel, |t| t.stats(RecognizerKind::MaxProjection).coverage),
+        present_mean(sel, |t| t.stats(RecognizerKind::MaxProjection).accuracy),
+        present_mean(sel, |t| t.stats(RecognizerKind::MaxProjection).object_accuracy),
+        present_mean(sel, |t| t.stats(RecognizerKind::Goal).coverage),
+        present_mean(sel, |t| t.stats(RecognizerKind::Goal).accuracy),
+        present_mean(sel, |t| t.stats(RecognizerKind::Goal).object_accuracy),
         fmt_num(mean(&column(sel, |t| t.clutches as f64)), 1),
         sel.iter().map(|t| t.objects_knocked).sum::<u32>(),
     );
 }
 
 /// The mean over the trials that have a value (NaN: none has), to three places.
-fn present_mean(sel: &[&TrialRow], f: fn(&TrialRow) -> f64) -> String {
+fn present_mean(sel: &[&TrialRecord], f: fn(&TrialRecord) -> f64) -> String {
     let v: Vec<f64> = column(sel, f).into_iter().filter(|x| !x.is_nan()).collect();
     fmt_num(mean(&v), 3)
 }

@@ -7,7 +7,7 @@
 use std::collections::{BTreeSet, HashMap, HashSet};
 
 use crate::report::stats::MeanInterval;
-use crate::report::{Results, TickRow, TrialRow};
+use crate::report::{Results, TickRecord, TrialRecord};
 
 use super::PlotError;
 use crate::intent::RecognizerKind;
@@ -80,7 +80,7 @@ pub struct AnswerRun {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Timeline {
     /// The trial.
-    pub trial: TrialRow,
+    pub trial: TrialRecord,
     /// Its scene's targets in the manifest's order (the y axis).
     pub targets: Vec<String>,
     /// The true target's index in `targets`.
@@ -102,7 +102,7 @@ impl Timeline {
     }
 }
 
-fn target_index(targets: &[String], label: &str, trial: &TrialRow) -> Result<usize, PlotError> {
+fn target_index(targets: &[String], label: &str, trial: &TrialRecord) -> Result<usize, PlotError> {
     targets
         .iter()
         .position(|t| t == label)
@@ -142,15 +142,15 @@ fn runs(answers: impl Iterator<Item = (f64, Option<usize>)>) -> Vec<AnswerRun> {
 /// The timeline of `trial` from its ticks.
 pub fn timeline_of(
     results: &Results,
-    trial: &TrialRow,
-    ticks: &[TickRow],
+    trial: &TrialRecord,
+    ticks: &[TickRecord],
 ) -> Result<Timeline, PlotError> {
     let targets = results.scene_targets(&trial.scene)?.to_vec();
     let true_target = target_index(&targets, &trial.target, trial)?;
     let answers = |kind: RecognizerKind| -> Result<Vec<AnswerRun>, PlotError> {
         let mut list = Vec::with_capacity(ticks.len());
         for tick in ticks {
-            let label = tick.answer(kind);
+            let label = tick.answer(kind).target.as_str();
             let a = if label.is_empty() {
                 None
             } else {
@@ -238,8 +238,8 @@ impl TimelineAccumulator {
     pub(crate) fn visit(
         &mut self,
         results: &Results,
-        t: &TrialRow,
-        ticks: &[TickRow],
+        t: &TrialRecord,
+        ticks: &[TickRecord],
     ) -> Result<(), PlotError> {
         if let Some(i) = self.ids.iter().position(|id| *id == t.trial_id) {
             self.found[i] = Some(timeline_of(results, t, ticks)?);
@@ -383,7 +383,7 @@ pub fn fluctuation_summary(results: &Results) -> Vec<FluctuationGroup> {
     let mut out = Vec::new();
     for skill in skill_order(results) {
         for mode in Mode::ALL {
-            let rows: Vec<&TrialRow> = results
+            let rows: Vec<&TrialRecord> = results
                 .trials
                 .iter()
                 .filter(|t| t.skill.name() == skill && t.mode == mode)
@@ -448,8 +448,8 @@ pub fn time_bin(t_s: f64, duration_s: f64, bins: usize) -> usize {
 /// `trial`'s accuracy in `bins` bins of normalised time `t / completion_time_s`, for each of
 /// `kinds`.
 pub fn trial_accuracy_bins(
-    trial: &TrialRow,
-    ticks: &[TickRow],
+    trial: &TrialRecord,
+    ticks: &[TickRecord],
     bins: usize,
     kinds: &[RecognizerKind],
 ) -> TrialAccuracyBins {
@@ -466,7 +466,7 @@ pub fn trial_accuracy_bins(
             // without an answer is left out).
             let mut n = vec![[0u64; 3]; bins];
             for tick in ticks {
-                let answer = tick.answer(kind);
+                let answer = tick.answer(kind).target.as_str();
                 if answer.is_empty() {
                     continue;
                 }
@@ -553,8 +553,8 @@ impl AccuracyAccumulator {
     pub(crate) fn visit(
         &mut self,
         results: &Results,
-        t: &TrialRow,
-        ticks: &[TickRow],
+        t: &TrialRecord,
+        ticks: &[TickRecord],
     ) -> Result<(), PlotError> {
         if !self.known.contains_key(&t.scene) {
             let labels = results.scene_targets(&t.scene)?.iter().cloned().collect();
@@ -562,7 +562,7 @@ impl AccuracyAccumulator {
         }
         if let Some(known) = self.known.get(&t.scene) {
             for tick in ticks {
-                for label in self.kinds.iter().map(|k| tick.answer(*k)) {
+                for label in self.kinds.iter().map(|k| tick.answer(*k).target.as_str()) {
                     if !label.is_empty() && !known.contains(label) {
                         return Err(PlotError::UnknownAnswer {
                             ticks: results.ticks_path(),
@@ -665,7 +665,7 @@ impl PathSelection {
     }
 
     /// Whether `t` is one of the selected trials.
-    pub fn matches(&self, t: &TrialRow) -> bool {
+    pub fn matches(&self, t: &TrialRecord) -> bool {
         t.scene == self.scene && t.subject == self.subject && t.target == self.target
     }
 }
@@ -674,7 +674,7 @@ impl PathSelection {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ToolPath {
     /// The trial.
-    pub trial: TrialRow,
+    pub trial: TrialRecord,
     /// Tool positions in the arm's base frame, m, thinned to points at least
     /// [`PATH_STEP_M`] apart (the first and last tick always kept).
     pub points: Vec<[f64; 3]>,
@@ -695,10 +695,10 @@ pub struct PathSet {
 }
 
 /// `ticks`' tool positions thinned to points at least `step_m` apart.
-pub fn thin_path(ticks: &[TickRow], step_m: f64) -> Vec<[f64; 3]> {
+pub fn thin_path(ticks: &[TickRecord], step_m: f64) -> Vec<[f64; 3]> {
     let mut out: Vec<[f64; 3]> = Vec::new();
     for (i, tick) in ticks.iter().enumerate() {
-        let p = tick.xyz_m;
+        let p = tick.tool_xyz_m;
         if !p.iter().all(|v| v.is_finite()) {
             continue;
         }
@@ -749,10 +749,10 @@ impl PathAccumulator {
             },
         })
     }
-    pub(crate) fn wants(&self, t: &TrialRow) -> bool {
+    pub(crate) fn wants(&self, t: &TrialRecord) -> bool {
         self.set.selection.matches(t)
     }
-    pub(crate) fn visit(&mut self, t: &TrialRow, ticks: &[TickRow]) {
+    pub(crate) fn visit(&mut self, t: &TrialRecord, ticks: &[TickRecord]) {
         if self.wants(t) {
             self.set.paths.push(ToolPath {
                 trial: t.clone(),

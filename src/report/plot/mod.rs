@@ -38,7 +38,7 @@ mod style;
 mod timeline;
 mod tool_path;
 
-use super::{Results, TickRow, TrialRow};
+use super::{Results, TickRecord, TrialRecord};
 
 pub use error::PlotError;
 pub(crate) use render::Figure;
@@ -179,7 +179,7 @@ pub fn draw_all(results: &Results, options: &PlotOptions) -> Result<Figures, Plo
 pub fn draw_all_visiting(
     results: &Results,
     options: &PlotOptions,
-    also: &mut dyn FnMut(&TrialRow, &[TickRow]),
+    also: &mut dyn FnMut(&TrialRecord, &[TickRecord]),
 ) -> Result<Figures, PlotError> {
     register_font()?;
     let timeline_ids = match options.trial {

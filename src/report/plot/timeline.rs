@@ -224,57 +224,31 @@ mod tests {
     use super::super::render::testing::{inspect, rgb};
     use super::*;
     use crate::intent::RecognizerKind;
-    use crate::report::TrialRow;
+    use crate::report::{RecognizerStats, TrialRecord};
     use crate::study::Mode;
 
-    fn trial() -> TrialRow {
-        TrialRow {
+    fn trial() -> TrialRecord {
+        let stats = |fluctuations, accuracy, time_to_stable_s| RecognizerStats {
+            fluctuations,
+            accuracy,
+            object_accuracy: accuracy,
+            time_to_stable_s,
+            coverage: 1.0,
+            late_accuracy: accuracy,
+            late_object_accuracy: accuracy,
+            assist_follows: 0.5,
+            switch_time_s: f64::NAN,
+        };
+        TrialRecord {
             trial_id: 7,
             scene: "default".into(),
             subject: "s1".into(),
-            skill: crate::operator::subject::Skill::Skilled,
             target: "B1/top".into(),
             mode: Mode::Hmm,
-            repetition: 0,
             success: true,
             completion_time_s: 10.0,
-            master_path_m: 0.0,
-            slave_path_m: 0.0,
-            clutches: 0,
-            hmm_fluctuations: 1,
-            max_projection_fluctuations: 3,
-            hmm_accuracy: 0.5,
-            hmm_object_accuracy: 0.5,
-            max_projection_accuracy: 0.2,
-            max_projection_object_accuracy: 0.2,
-            hmm_coverage: 1.0,
-            max_projection_coverage: 0.9,
-            hmm_late_accuracy: 0.6,
-            hmm_late_object_accuracy: 0.7,
-            max_projection_late_accuracy: 0.3,
-            max_projection_late_object_accuracy: 0.3,
-            assisted_fraction: 0.5,
-            assist_follows_hmm: 1.0,
-            assist_follows_max_projection: 0.25,
-            hmm_time_to_stable_s: 5.0,
-            max_projection_time_to_stable_s: 8.0,
-            final_position_error_m: 0.0,
-            contact_ticks: 0,
-            objects_knocked: 0,
-            goal_fluctuations: 2,
-            goal_accuracy: 0.4,
-            goal_object_accuracy: 0.6,
-            goal_time_to_stable_s: 6.0,
-            goal_coverage: 0.95,
-            goal_late_accuracy: 0.5,
-            goal_late_object_accuracy: 0.7,
-            assist_follows_goal: 0.0,
-            has_goal: true,
-            first_target: String::new(),
-            change_at_s: f64::NAN,
-            hmm_switch_time_s: f64::NAN,
-            max_projection_switch_time_s: f64::NAN,
-            goal_switch_time_s: f64::NAN,
+            recognizers: [stats(1, 0.5, 5.0), stats(3, 0.2, 8.0), stats(2, 0.4, 6.0)],
+            ..TrialRecord::blank()
         }
     }
 
