@@ -5,7 +5,13 @@
 //! - the arm pushing an object, pressing on the table and stopped at a joint limit, simulated
 //!   with each, measure the same;
 //! - an object off the table falls to the floor (a slab whose top face is z = 0) and rests on it;
-//! - the project's parry bounds a cylinder in closed form: the same box as the support map's.
+//! - the project's parry bounds a cylinder in closed form: the same box as the support map's;
+//! - the mass matrices' LU factorisation in place gives nalgebra's bits.
+//!
+//! Built against the published crates (without the cargo feature `rapier-fork`), there is only
+//! upstream's code: the comparisons with the faster code and the tests of the fork's own API are
+//! left out, and the push, the press and the joint limit are held to the same bounds with
+//! upstream's dynamics alone.
 
 mod common;
 
@@ -15,12 +21,23 @@ use intent_teleop::sim::check::{approach, ReachSettings};
 use intent_teleop::sim::{SimConfig, SimWorld};
 use nalgebra::Vector3;
 
+/// The scene's world, its arm's dynamics computed by upstream's code (`upstream`) or by the
+/// project's Rapier's faster code; without the feature `rapier-fork` upstream's is the only one.
 fn world(scene: &Scene, urdf: &str, chain: &Chain, upstream: bool) -> SimWorld {
-    let mut w = SimWorld::new(scene, urdf, chain, SimConfig::default()).unwrap();
-    w.set_upstream_multibody_dynamics(upstream);
-    w
+    #[cfg(feature = "rapier-fork")]
+    {
+        let mut w = SimWorld::new(scene, urdf, chain, SimConfig::default()).unwrap();
+        w.set_upstream_multibody_dynamics(upstream);
+        w
+    }
+    #[cfg(not(feature = "rapier-fork"))]
+    {
+        assert!(upstream, "upstream Rapier has only upstream's dynamics");
+        SimWorld::new(scene, urdf, chain, SimConfig::default()).unwrap()
+    }
 }
 
+#[cfg(feature = "rapier-fork")]
 #[test]
 fn faster_dynamics_equal_upstream_on_a_moving_arm() {
     let (scene, urdf, chain) = common::default_scene();
@@ -84,13 +101,19 @@ fn push_distance_m(upstream: bool) -> f64 {
 
 #[test]
 fn the_arm_pushes_an_object_as_with_upstream_dynamics() {
-    let (fast, upstream) = (push_distance_m(false), push_distance_m(true));
-    eprintln!("push: C1 moved {fast:.5} m, with upstream dynamics {upstream:.5} m");
+    let upstream = push_distance_m(true);
+    #[cfg(not(feature = "rapier-fork"))]
+    eprintln!("push: with upstream dynamics C1 moved {upstream:.5} m");
     assert!(upstream > 0.02, "C1 moved only {upstream} m");
-    assert!(
-        (fast - upstream).abs() < 2e-3,
-        "C1 moved {fast} m, with upstream dynamics {upstream} m"
-    );
+    #[cfg(feature = "rapier-fork")]
+    {
+        let fast = push_distance_m(false);
+        eprintln!("push: C1 moved {fast:.5} m, with upstream dynamics {upstream:.5} m");
+        assert!(
+            (fast - upstream).abs() < 2e-3,
+            "C1 moved {fast} m, with upstream dynamics {upstream} m"
+        );
+    }
 }
 
 /// The hand pointing down at C1's top preshape with only the table in the scene, driven over
@@ -141,11 +164,12 @@ fn press_on_table(upstream: bool) -> (f64, f64, f64) {
 
 #[test]
 fn the_arm_presses_on_the_table_as_with_upstream_dynamics() {
-    let (fast, upstream) = (press_on_table(false), press_on_table(true));
+    let upstream = press_on_table(true);
+    #[cfg(not(feature = "rapier-fork"))]
     eprintln!(
-        "press: tool lowest {:.5} m, final {:.5} m above the table, in contact {:.3} of the \
-         steps; with upstream dynamics {:.5} m, {:.5} m, {:.3}",
-        fast.0, fast.1, fast.2, upstream.0, upstream.1, upstream.2
+        "press: with upstream dynamics tool lowest {:.5} m, final {:.5} m above the table, in \
+         contact {:.3} of the steps",
+        upstream.0, upstream.1, upstream.2
     );
     // The table stops the hand well above where it was sent (10 cm into the table).
     assert!(upstream.0 > -0.02, "the tool sank to {} m", upstream.0);
@@ -154,9 +178,18 @@ fn the_arm_presses_on_the_table_as_with_upstream_dynamics() {
         "in contact on {} of the steps",
         upstream.2
     );
-    assert!((fast.0 - upstream.0).abs() < 1e-3);
-    assert!((fast.1 - upstream.1).abs() < 1e-3);
-    assert!((fast.2 - upstream.2).abs() < 0.02);
+    #[cfg(feature = "rapier-fork")]
+    {
+        let fast = press_on_table(false);
+        eprintln!(
+            "press: tool lowest {:.5} m, final {:.5} m above the table, in contact {:.3} of the \
+             steps; with upstream dynamics {:.5} m, {:.5} m, {:.3}",
+            fast.0, fast.1, fast.2, upstream.0, upstream.1, upstream.2
+        );
+        assert!((fast.0 - upstream.0).abs() < 1e-3);
+        assert!((fast.1 - upstream.1).abs() < 1e-3);
+        assert!((fast.2 - upstream.2).abs() < 0.02);
+    }
 }
 
 /// Joint 6 aimed 0.5 rad past each end, slowly and then at once: how far it went past, rad.
@@ -168,15 +201,27 @@ fn limit_overshoot_rad(upstream: bool) -> [f64; 2] {
 
 #[test]
 fn a_joint_stops_at_its_limit_as_with_upstream_dynamics() {
-    let (fast, upstream) = (limit_overshoot_rad(false), limit_overshoot_rad(true));
+    let upstream = limit_overshoot_rad(true);
+    #[cfg(not(feature = "rapier-fork"))]
     eprintln!(
-        "limit: joint 6 went {:.5} rad (slowly) and {:.5} rad (at once) past an end; with \
-         upstream dynamics {:.5} and {:.5}",
-        fast[0], fast[1], upstream[0], upstream[1]
+        "limit: with upstream dynamics joint 6 went {:.5} rad (slowly) and {:.5} rad (at once) \
+         past an end",
+        upstream[0], upstream[1]
     );
-    for (f, u) in fast.iter().zip(&upstream) {
+    for u in &upstream {
         assert!(*u > 0.0 && *u < 0.1, "overshoot {u} rad");
-        assert!((f - u).abs() < 1e-3, "overshoot {f} rad, upstream {u} rad");
+    }
+    #[cfg(feature = "rapier-fork")]
+    {
+        let fast = limit_overshoot_rad(false);
+        eprintln!(
+            "limit: joint 6 went {:.5} rad (slowly) and {:.5} rad (at once) past an end; with \
+             upstream dynamics {:.5} and {:.5}",
+            fast[0], fast[1], upstream[0], upstream[1]
+        );
+        for (f, u) in fast.iter().zip(&upstream) {
+            assert!((f - u).abs() < 1e-3, "overshoot {f} rad, upstream {u} rad");
+        }
     }
 }
 
@@ -221,6 +266,7 @@ fn an_object_off_the_table_falls_to_the_floor_and_rests_on_it() {
     }
 }
 
+#[cfg(feature = "rapier-fork")]
 #[test]
 fn a_cylinders_closed_form_box_is_its_support_map_box() {
     use rand::RngExt;
@@ -262,10 +308,12 @@ fn a_cylinders_closed_form_box_is_its_support_map_box() {
 }
 
 /// The bits of a matrix's entries, for comparing two computations exactly (NaN included).
+#[cfg(feature = "rapier-fork")]
 fn bits<'a>(m: impl IntoIterator<Item = &'a f32>) -> Vec<u32> {
     m.into_iter().map(|x| x.to_bits()).collect()
 }
 
+#[cfg(feature = "rapier-fork")]
 #[test]
 fn the_mass_matrix_factorization_gives_nalgebras_bits() {
     use nalgebra::{DMatrix, LU};

@@ -299,7 +299,9 @@ impl SimWorld {
 
     /// Has the arm's body Jacobians and mass matrices computed as upstream Rapier computes them
     /// (`true`) or by the faster equivalents of the project's Rapier (`false`, the default;
-    /// `docs/RAPIER_PATCH.md`): for tests that compare the two.
+    /// `docs/RAPIER_PATCH.md`): for tests that compare the two. The project's Rapier only (cargo
+    /// feature `rapier-fork`).
+    #[cfg(feature = "rapier-fork")]
     #[doc(hidden)]
     pub fn set_upstream_multibody_dynamics(&mut self, upstream: bool) {
         if let Some(first) = self.joints.first() {
@@ -312,7 +314,8 @@ impl SimWorld {
     /// The largest differences between the faster and the upstream computation of the arm's
     /// dynamics on its present state, each relative to the largest entry of the upstream
     /// result: `[body Jacobians, mass matrix, mass matrix with the gyroscopic and Coriolis
-    /// terms]`.
+    /// terms]`. The project's Rapier only (cargo feature `rapier-fork`).
+    #[cfg(feature = "rapier-fork")]
     #[doc(hidden)]
     pub fn multibody_dynamics_differences(&mut self) -> [f64; 3] {
         let dt = self.world.integration_parameters.dt;
