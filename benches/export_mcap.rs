@@ -1,7 +1,12 @@
 //! Exporting a 30-simulated-second trial to MCAP (re-run and write); target 2 s.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use intent_teleop::bench::{ExportMcap30s, Workload};
+// The workloads are the program's own (`intent-teleop bench`), not the library's.
+#[allow(dead_code, unused_imports)]
+#[path = "../src/cli/bench/workloads/mod.rs"]
+mod workloads;
+
+use workloads::{ExportMcap30s, Workload};
 
 fn export_mcap_30s(c: &mut Criterion) {
     let mut w = ExportMcap30s::new(7);

@@ -1,7 +1,12 @@
 //! One IK tick of the 7-DOF arm (FK + Jacobian + WLN/SR solve); target median 1 us.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use intent_teleop::bench::{IkTick, Workload};
+// The workloads are the program's own (`intent-teleop bench`), not the library's.
+#[allow(dead_code, unused_imports)]
+#[path = "../src/cli/bench/workloads/mod.rs"]
+mod workloads;
+
+use workloads::{IkTick, Workload};
 
 fn ik_tick(c: &mut Criterion) {
     let mut w = IkTick::new(7);

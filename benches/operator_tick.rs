@@ -2,7 +2,12 @@
 //! median 2 us.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use intent_teleop::bench::{OperatorTick, Workload};
+// The workloads are the program's own (`intent-teleop bench`), not the library's.
+#[allow(dead_code, unused_imports)]
+#[path = "../src/cli/bench/workloads/mod.rs"]
+mod workloads;
+
+use workloads::{OperatorTick, Workload};
 
 fn operator_tick(c: &mut Criterion) {
     let mut w = OperatorTick::new(1);

@@ -1,7 +1,12 @@
 //! One physics step of the default scene (arm, gripper, table, six objects); target median 25 us.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use intent_teleop::bench::{PhysicsStep, Workload};
+// The workloads are the program's own (`intent-teleop bench`), not the library's.
+#[allow(dead_code, unused_imports)]
+#[path = "../src/cli/bench/workloads/mod.rs"]
+mod workloads;
+
+use workloads::{PhysicsStep, Workload};
 
 fn physics_step(c: &mut Criterion) {
     let mut w = PhysicsStep::new();

@@ -1,7 +1,12 @@
 //! One teleoperation tick (increment, mapping, scaling, IK); target median 1.5 us.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use intent_teleop::bench::{PipelineTick, Workload};
+// The workloads are the program's own (`intent-teleop bench`), not the library's.
+#[allow(dead_code, unused_imports)]
+#[path = "../src/cli/bench/workloads/mod.rs"]
+mod workloads;
+
+use workloads::{PipelineTick, Workload};
 
 fn pipeline_tick(c: &mut Criterion) {
     let mut w = PipelineTick::new(7);

@@ -2,7 +2,12 @@
 //! objects with four grasps each; target median 3 us.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use intent_teleop::bench::{RecognizerUpdate, Workload};
+// The workloads are the program's own (`intent-teleop bench`), not the library's.
+#[allow(dead_code, unused_imports)]
+#[path = "../src/cli/bench/workloads/mod.rs"]
+mod workloads;
+
+use workloads::{RecognizerUpdate, Workload};
 
 fn recognizer_update(c: &mut Criterion) {
     let mut w = RecognizerUpdate::new(7);

@@ -2,7 +2,12 @@
 //! times one thread's throughput.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use intent_teleop::bench::{StudyThroughput, Workload};
+// The workloads are the program's own (`intent-teleop bench`), not the library's.
+#[allow(dead_code, unused_imports)]
+#[path = "../src/cli/bench/workloads/mod.rs"]
+mod workloads;
+
+use workloads::{StudyThroughput, Workload};
 
 fn study(c: &mut Criterion) {
     for threads in [1, 2] {

@@ -7,7 +7,8 @@
 
 mod common;
 
-use intent_teleop::bench::{DEFAULT_SCENE_TOML, WMRA7_URDF};
+const DEFAULT_SCENE_TOML: &str = include_str!("../scenes/default.toml");
+const WMRA7_URDF: &str = include_str!("../scenes/robots/wmra7.urdf");
 use intent_teleop::intent::{
     FeatureConfig, FeatureExtractor, Recognition, RecognizerKind, TargetIndex,
 };

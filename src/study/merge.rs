@@ -4,7 +4,10 @@
 //! order; the merge is a streaming k-way merge on the first column, so memory stays flat however
 //! large the study.
 
-use std::io::{BufRead, Write};
+use std::io::{BufRead, BufReader, Write};
+use std::path::{Path, PathBuf};
+
+use super::{write_atomic, Manifest, RunError, Shard};
 
 /// A shard file that cannot be merged.
 #[derive(Debug, thiserror::Error)]
@@ -146,4 +149,160 @@ pub fn merge_csv<R: BufRead>(inputs: Vec<R>, out: &mut dyn Write) -> Result<u64,
         last = Some((id, i));
     }
     Ok(rows)
+}
+
+/// Shards' results folders that cannot be joined into one.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ShardMergeError {
+    /// No shard was given.
+    #[error("merge needs at least one shard")]
+    NoShards,
+    /// A shard's file could not be read.
+    #[error("reading {}", path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A shard's `manifest.json` is not a manifest.
+    #[error("{} is not a manifest", path.display())]
+    NotManifest {
+        /// The manifest.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: serde_json::Error,
+    },
+    /// A shard's run did not finish.
+    #[error("{} is not a finished shard", shard.display())]
+    Unfinished {
+        /// The shard's folder.
+        shard: PathBuf,
+    },
+    /// A shard of another study, another version of its files or another sharding.
+    #[error("{} comes from another study or another sharding than {}", shard.display(), first.display())]
+    OtherStudy {
+        /// The shard's folder.
+        shard: PathBuf,
+        /// The first shard's.
+        first: PathBuf,
+    },
+    /// A shard index given twice, or not below the shard count.
+    #[error("shard {index} of {count} is given twice or is out of range ({})", shard.display())]
+    Twice {
+        /// Its index.
+        index: u64,
+        /// The shard count.
+        count: u64,
+        /// The shard's folder.
+        shard: PathBuf,
+    },
+    /// A shard missing.
+    #[error("shard {index}/{count} is missing: merge needs every shard")]
+    Missing {
+        /// Its index.
+        index: u64,
+        /// The shard count.
+        count: u64,
+    },
+    /// The shards' rows of one results file could not be merged.
+    #[error("merging the shards' {name}")]
+    Rows {
+        /// The results file (`trials.csv`).
+        name: &'static str,
+        /// Why.
+        #[source]
+        source: MergeError,
+    },
+    /// The merged folder could not be written.
+    #[error(transparent)]
+    Write(#[from] RunError),
+}
+
+/// Joins the finished shards of one study, `shards` their results folders, into `out`: the
+/// results files merged by trial id, then a manifest of the whole (shard `0/1`, every trial,
+/// the shards it came from), each written to a temporary name and renamed when whole. Returns
+/// the merged manifest.
+pub fn merge_shards(out: &Path, shards: &[PathBuf]) -> Result<Manifest, ShardMergeError> {
+    let mut manifests = Vec::new();
+    for s in shards {
+        let path = s.join("manifest.json");
+        let text = std::fs::read_to_string(&path).map_err(|source| ShardMergeError::Read {
+            path: path.clone(),
+            source,
+        })?;
+        let m: Manifest = serde_json::from_str(&text)
+            .map_err(|source| ShardMergeError::NotManifest { path, source })?;
+        if !m.complete {
+            return Err(ShardMergeError::Unfinished { shard: s.clone() });
+        }
+        manifests.push(m);
+    }
+    let (Some(first), Some(first_dir)) = (manifests.first(), shards.first()) else {
+        return Err(ShardMergeError::NoShards);
+    };
+    let count = first.shard.count;
+    let mut seen = std::collections::BTreeSet::new();
+    for (m, s) in manifests.iter().zip(shards) {
+        if m.study_hash != first.study_hash || m.shard.count != count {
+            return Err(ShardMergeError::OtherStudy {
+                shard: s.clone(),
+                first: first_dir.clone(),
+            });
+        }
+        let index = m.shard.index;
+        if index >= count || !seen.insert(index) {
+            return Err(ShardMergeError::Twice {
+                index,
+                count,
+                shard: s.clone(),
+            });
+        }
+    }
+    if let Some(missing) = (0..count).find(|i| !seen.contains(i)) {
+        return Err(ShardMergeError::Missing {
+            index: missing,
+            count,
+        });
+    }
+    let mut names = vec!["ticks.csv", "trials.csv"];
+    if first.study.output.scores {
+        names.push("scores.csv");
+    }
+    for name in names {
+        let inputs = shards
+            .iter()
+            .map(|s| {
+                let path = s.join(name);
+                std::fs::File::open(&path)
+                    .map(BufReader::new)
+                    .map_err(|source| ShardMergeError::Read { path, source })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut merged = None;
+        let written = write_atomic(&out.join(name), |w| match merge_csv(inputs, w) {
+            Ok(_) => Ok(()),
+            Err(e) => {
+                merged = Some(e);
+                Err(std::io::Error::other("the shards' rows cannot be merged"))
+            }
+        });
+        if let Some(source) = merged {
+            return Err(ShardMergeError::Rows { name, source });
+        }
+        written?;
+    }
+    let mut merged = first.clone();
+    merged.shard = Shard::ALL;
+    merged.trials = manifests.iter().map(|m| m.trials).sum();
+    merged.first_trial_id = manifests.iter().filter_map(|m| m.first_trial_id).min();
+    merged.merged_from = shards.iter().map(|s| s.display().to_string()).collect();
+    write_atomic(&out.join("manifest.json"), |w| {
+        serde_json::to_writer_pretty(&mut *w, &merged)?;
+        writeln!(w)
+    })?;
+    Ok(merged)
 }

@@ -1,16 +1,19 @@
 //! Studies: a study file crosses scenes, subjects, targets, modes and repetitions under one
 //! seed; the plan lists every trial with its id and seed; shards split the plan for job arrays.
 
+mod builder;
 mod files;
 mod load;
 mod manifest;
 pub mod merge;
 mod plan;
 mod record;
+mod runner;
 pub mod schema;
 pub mod training;
 pub mod trial;
 
+pub use builder::{InvalidStudy, StudyBuilder};
 pub use files::{read_text, relative_to, FileError};
 pub use load::{load_model, load_subject, LoadedScene, LoadedStudy, SceneLoadError};
 pub use manifest::{Manifest, Rerun, SubjectEntry, MANIFEST_FORMAT};
@@ -20,6 +23,10 @@ pub use plan::{
     TrialSpec, NEXT_OBJECT,
 };
 pub use record::{
-    CsvObserver, ObjectLayout, SceneLayout, TableLayout, TargetLayout, Tee, Tick, TrialObserver,
+    CsvObserver, ObjectLayout, SceneLayout, TableLayout, TargetLayout, Tick, TrialObserver,
+};
+pub use runner::{
+    write_atomic, ChunkRows, FileSink, Headers, MemorySink, ResultSink, RunError, RunSummary,
+    Runner, CHUNK,
 };
 pub use schema::{RecognizerStats, TickAnswer, TickRecord, TrialRecord};

@@ -130,17 +130,22 @@ impl TrialObserver for () {
     }
 }
 
-/// Two observers as one: every tick and the trial's record go to the first, then the second.
-pub struct Tee<'a>(pub &'a mut dyn TrialObserver, pub &'a mut dyn TrialObserver);
-
-impl TrialObserver for Tee<'_> {
+/// Observers as one: every tick and the trial's record go to each in turn, in order (the
+/// first error stops the rest).
+///
+/// ```
+/// use intent_teleop::study::{CsvObserver, TrialObserver};
+/// let mut csv = CsvObserver::new(Vec::new(), Vec::new(), None::<Vec<u8>>);
+/// let mut nothing = ();
+/// let mut both: Vec<&mut dyn TrialObserver> = vec![&mut csv, &mut nothing];
+/// let _as_one: &mut dyn TrialObserver = &mut both;
+/// ```
+impl TrialObserver for Vec<&mut dyn TrialObserver> {
     fn observe_tick(&mut self, tick: &Tick) -> std::io::Result<()> {
-        self.0.observe_tick(tick)?;
-        self.1.observe_tick(tick)
+        self.iter_mut().try_for_each(|o| o.observe_tick(tick))
     }
     fn observe_trial(&mut self, trial: &TrialRecord) -> std::io::Result<()> {
-        self.0.observe_trial(trial)?;
-        self.1.observe_trial(trial)
+        self.iter_mut().try_for_each(|o| o.observe_trial(trial))
     }
 }
 

@@ -2,7 +2,8 @@
 //! kinematic arm (`q = q_target` each tick), on the default scene, from home.
 #![allow(dead_code)]
 
-use intent_teleop::bench::{DEFAULT_SCENE_TOML, WMRA7_URDF};
+const DEFAULT_SCENE_TOML: &str = include_str!("../../scenes/default.toml");
+const WMRA7_URDF: &str = include_str!("../../scenes/robots/wmra7.urdf");
 use intent_teleop::kinematics::{
     orientation_error_rad, position_error_m, Chain, ControlFrame, Pose,
 };

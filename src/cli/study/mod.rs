@@ -29,7 +29,7 @@ use anyhow::{bail, Context};
 use intent_teleop::intent::ModelBank;
 use intent_teleop::operator::SubjectProfile;
 use intent_teleop::study::{
-    self, schema, CsvObserver, LoadedScene, LoadedStudy, Mode, Shard, Study, TrialSpec,
+    self, schema, LoadedScene, LoadedStudy, Mode, Shard, Study, StudyBuilder, TrialSpec,
 };
 
 use super::output::write_atomic;
@@ -46,36 +46,6 @@ pub fn load_model(path: &Path, scene: &LoadedScene) -> anyhow::Result<ModelBank>
 
 pub fn load_study(path: &Path) -> anyhow::Result<LoadedStudy> {
     Ok(LoadedStudy::load(path)?)
-}
-
-/// One trial's CSV rows.
-struct TrialBytes {
-    ticks: Vec<u8>,
-    trial: Vec<u8>,
-    /// `scores.csv` rows, when the study asks for them.
-    scores: Option<Vec<u8>>,
-}
-
-/// Runs one trial; returns its tick rows, its trial row and (if the study's `[output]` asks)
-/// its score rows as CSV bytes.
-fn run_one(loaded: &LoadedStudy, spec: &TrialSpec) -> anyhow::Result<TrialBytes> {
-    let mut obs = CsvObserver::new(
-        Vec::new(),
-        Vec::new(),
-        loaded.study.output.scores.then(Vec::new),
-    );
-    loaded.run_trial(spec, &mut obs).with_context(|| {
-        let subject = loaded
-            .subjects
-            .get(spec.subject)
-            .map_or("?", |s| s.id.as_str());
-        which_trial(spec, subject)
-    })?;
-    Ok(TrialBytes {
-        ticks: obs.ticks,
-        trial: obs.trials,
-        scores: obs.scores,
-    })
 }
 
 /// A trial as an error names it: `trial 7 (s1-skilled / C1/top / hmm)`.
@@ -151,7 +121,7 @@ fn write_single(
     Ok(())
 }
 
-/// A one-trial study with default settings, for `trial` and `replay`.
+/// A one-trial study with default settings, for `trial`.
 fn single_study(
     scene: &Path,
     subject: &Path,
@@ -160,12 +130,11 @@ fn single_study(
     mode: Mode,
     seed: u64,
 ) -> anyhow::Result<Study> {
-    let text = format!(
-        "name = \"trial\"\nseed = {seed}\nscenes = [{:?}]\nsubjects = [{:?}]\ntargets = [{target:?}]\nmodes = [{:?}]\nmodel = {:?}\n",
-        scene.display().to_string(),
-        subject.display().to_string(),
-        mode.name(),
-        model.display().to_string()
-    );
-    Ok(Study::from_toml_str(&text)?)
+    Ok(StudyBuilder::new("trial", seed)
+        .scene(scene.display().to_string())
+        .subject(subject.display().to_string())
+        .target(target)
+        .mode(mode)
+        .model(model.display().to_string())
+        .build()?)
 }

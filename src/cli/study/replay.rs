@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use clap::Args;
 use intent_teleop::operator::subject::Skill;
 use intent_teleop::study::trial::TrialLabels;
-use intent_teleop::study::{LoadedStudy, Study, TrialSpec};
+use intent_teleop::study::{LoadedStudy, StudyBuilder, TargetSelection, TrialSpec};
 use serde::{Deserialize, Serialize};
 
 use super::super::output::absolute;
@@ -67,7 +67,13 @@ pub fn prepare(args: &ReplayArgs) -> anyhow::Result<OneTrial> {
     check_target(&scene, &args.scene, &args.target)?;
     let urdf = intent_teleop::study::relative_to(&args.scene, &scene.scene.arm.urdf);
     let stream = super::super::stream::load_stream(&args.input)?;
-    let study = Study::from_toml_str("name = \"replay\"\nseed = 0\nscenes = [\"-\"]\nsubjects = [\"-\"]\ntargets = \"all\"\nmodes = [\"hmm\"]\n")?;
+    // The recording is the person and the scene is given: the study names neither file.
+    let study = StudyBuilder::new("replay", 0)
+        .scene("-")
+        .subject("-")
+        .targets(TargetSelection::All("all".into()))
+        .mode(Mode::Hmm)
+        .build()?;
     let loaded = LoadedStudy::new(study, &args.scene, vec![scene], Vec::new(), vec![model], 0)?;
     let spec = TrialSpec {
         id: 0,

@@ -207,25 +207,7 @@ fn run_observed(
     if live.live {
         return run_live(one, observers, live);
     }
-    one.run(&mut Chain(&mut observers)).map(|_| ())
-}
-
-/// Observers one after the other.
-struct Chain<'a, 'b>(&'a mut [&'b mut dyn TrialObserver]);
-
-impl TrialObserver for Chain<'_, '_> {
-    fn observe_tick(&mut self, tick: &intent_teleop::study::Tick) -> std::io::Result<()> {
-        for o in self.0.iter_mut() {
-            o.observe_tick(tick)?;
-        }
-        Ok(())
-    }
-    fn observe_trial(&mut self, trial: &TrialRecord) -> std::io::Result<()> {
-        for o in self.0.iter_mut() {
-            o.observe_trial(trial)?;
-        }
-        Ok(())
-    }
+    one.run(&mut observers).map(|_| ())
 }
 
 #[cfg(feature = "live")]
@@ -264,13 +246,13 @@ fn run_live(
     println!(
         "running; the view stays up until the app disconnects, at most {LINGER_S} s after the end"
     );
-    let ran = run_in(
-        loaded,
-        spec,
-        replay,
-        &mut intent_teleop::study::Tee(&mut Chain(&mut observers), &mut view),
-    )
-    .map(|_| ());
+    let mut all: Vec<&mut dyn TrialObserver> = observers
+        .iter_mut()
+        .map(|o| &mut **o as &mut dyn TrialObserver)
+        .collect();
+    all.push(&mut view);
+    let ran = run_in(loaded, spec, replay, &mut all).map(|_| ());
+    drop(all);
     view.finish(std::time::Duration::from_secs(LINGER_S));
     ran
 }

@@ -5,10 +5,13 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::Args;
-use intent_teleop::bench::{all_workloads, measure};
 use serde_json::json;
 
+use workloads::{all_workloads, measure};
+
 use super::output::write_json;
+
+pub mod workloads;
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {
@@ -39,7 +42,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<ExitCode> {
     // Memory first (text only; the JSON lists times): the high-water mark is then the study's.
     let wants = |name: &str| args.only.as_deref().is_none_or(|o| name.contains(o));
     let memory = if !args.json && wants("study_1000_trials_peak_memory") {
-        intent_teleop::bench::study_peak_memory_bytes(1000, 2, args.seed)
+        workloads::study_peak_memory_bytes(1000, 2, args.seed)
     } else {
         None
     };
