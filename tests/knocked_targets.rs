@@ -1,13 +1,14 @@
 //! A knocked object takes its grasps with it: after an object moves, its targets are where a
 //! scene that placed the object there would put them, the other objects' targets do not change
-//! by a bit, and the recognisers' features are measured to the moved targets.
+//! by a bit, and every consumer of the tick's scene state (the features, the operator's view of
+//! the objects, the objects' poses the observers get) sees it where it now stands.
 
 mod common;
 
 use intent_teleop::intent::{FeatureConfig, FeatureExtractor};
 use intent_teleop::kinematics::{Pose, Twist};
 use intent_teleop::scene::Scene;
-use intent_teleop::study::trial::MovingTargets;
+use intent_teleop::study::SceneState;
 
 fn default_text() -> String {
     std::fs::read_to_string(common::path("scenes/default.toml")).unwrap()
@@ -30,16 +31,17 @@ fn a_moved_objects_targets_follow_it() {
     let moved = Scene::from_toml_str(&moved_text).unwrap();
 
     let targets = scene.targets();
-    let mut features = FeatureExtractor::new(FeatureConfig::default(), &targets).unwrap();
-    let mut m = MovingTargets::new(&scene, &targets);
+    let features = FeatureExtractor::new(FeatureConfig::default(), &targets).unwrap();
+    let mut state = SceneState::new(&scene, &targets, Some(c1));
     let mut now: Vec<Pose> = scene.objects.iter().map(|o| o.pose).collect();
     // Resting objects: nothing moves, to the bit.
-    m.update(&now, &targets, &mut features);
-    assert_eq!(m.targets(), &targets[..]);
+    state.update(now.clone());
+    assert_eq!(state.targets(), &targets[..]);
+    assert_eq!(state.original_targets(), &targets[..]);
     now[c1] = moved.objects[c1].pose;
-    m.update(&now, &targets, &mut features);
+    state.update(now.clone());
     let want = moved.targets();
-    for (i, (got, want)) in m.targets().iter().zip(&want).enumerate() {
+    for (i, (got, want)) in state.targets().iter().zip(&want).enumerate() {
         if got.object == c1 {
             let e = (got.pose_arm.translation - want.pose_arm.translation).norm();
             assert!(e < 1e-12, "{}: {e}", got.label);
@@ -56,10 +58,29 @@ fn a_moved_objects_targets_follow_it() {
             assert_eq!(got, &targets[i], "{} stays", got.label);
         }
     }
-    // The features point at the moved targets.
+    // The scene as placed is still there, for what must know where things began.
+    assert_eq!(state.original_targets(), &targets[..]);
+    // The observers get the objects where they stand.
+    assert_eq!(state.objects_world(), &now[..]);
+    // The operator sees the object where it stands: its centre in the arm's base frame is the
+    // one a scene that placed it there gives.
+    let seen = &state.surroundings().objects[c1].centre_m;
+    let placed = intent_teleop::operator::Surroundings::of_scene(&moved, Some(c1));
+    assert!((seen - placed.objects[c1].centre_m).norm() < 1e-12);
+    let before = intent_teleop::operator::Surroundings::of_scene(&scene, Some(c1));
+    assert!((seen - before.objects[c1].centre_m).norm() > 0.05);
+    // The features point at the moved targets, and not at the scene's.
     let tool = Pose::identity();
-    let i = m.targets().iter().position(|t| t.object == c1).unwrap();
-    let d = m.targets()[i].pose_arm.translation.normalize() * 1e-3;
-    let o = features.observation_of(&tool, &Twist::new(d.x, d.y, d.z, 0.0, 0.0, 0.0));
+    let i = state.targets().iter().position(|t| t.object == c1).unwrap();
+    let d = state.targets()[i].pose_arm.translation.normalize() * 1e-3;
+    let inc = Twist::new(d.x, d.y, d.z, 0.0, 0.0, 0.0);
+    let mut o = intent_teleop::intent::Observation::missing(targets.len());
+    features.observe_at(&tool, &inc, state.targets(), &mut o);
     assert!((o.cosines.translation[i] - 1.0).abs() < 1e-12);
+    let placed = features.observation_of(&tool, &inc);
+    assert!(placed.cosines.translation[i] < 0.9999);
+    assert_eq!(
+        o.distance_m[i],
+        state.targets()[i].pose_arm.translation.norm()
+    );
 }

@@ -6,7 +6,7 @@
 
 mod common;
 
-use intent_teleop::kinematics::{orientation_error_rad, position_error_m, Chain, Pose};
+use intent_teleop::kinematics::{orientation_error_rad, position_error_m, ArmState, Chain, Pose};
 use intent_teleop::scene::Scene;
 use intent_teleop::sim::check::approach;
 use intent_teleop::sim::check::ReachSettings;
@@ -311,9 +311,11 @@ fn an_idle_arm_holds_its_commanded_pose() {
         let mut q = world.joint_positions();
         let start = chain.fk(&scene.arm.home_q).unwrap();
         for _ in 0..200 {
-            let tool = chain.fk(&q).unwrap();
-            pipeline.increment(&Pose::identity(), false, &tool).unwrap();
-            let command = pipeline.command(&q, None).unwrap().q_target.clone();
+            let arm = ArmState::new(&chain, &q).unwrap();
+            let inc = pipeline
+                .increment(&Pose::identity(), false, arm.tool())
+                .unwrap();
+            let command = pipeline.command(&inc, &arm, None).unwrap().q_target.clone();
             let target = if held { command } else { q.clone() };
             world.advance(&target, 0.01).unwrap();
             q = world.joint_positions();

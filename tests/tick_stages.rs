@@ -12,7 +12,7 @@ const WMRA7_URDF: &str = include_str!("../scenes/robots/wmra7.urdf");
 use intent_teleop::intent::{
     FeatureConfig, FeatureExtractor, Recognition, RecognizerKind, TargetIndex,
 };
-use intent_teleop::kinematics::{desired_directions, ControlFrame, DhTable, Pose, Twist};
+use intent_teleop::kinematics::{desired_directions, ArmState, ControlFrame, DhTable, Pose, Twist};
 use intent_teleop::sim::{SimConfig, SimWorld};
 use intent_teleop::study::{AssistSettings, HoldTimer, LoadedScene, Mode};
 use intent_teleop::teleop::{TeleopConfig, TeleopPipeline};
@@ -46,9 +46,10 @@ fn the_two_stages_compute_one_tick() {
             let clutch = k % 50 < 45;
             let target = (k % 3 != 0).then_some(&goal);
             let a = whole.tick(&stylus, clutch, &q, target).unwrap().clone();
-            let tool = chain.fk(&q).unwrap();
-            let inc = staged.increment(&stylus, clutch, &tool).unwrap().clone();
-            let cmd = staged.command(&q, target).unwrap().clone();
+            let arm = ArmState::new(&chain, &q).unwrap();
+            assert_eq!(*arm.tool(), chain.fk(&q).unwrap());
+            let inc = staged.increment(&stylus, clutch, arm.tool()).unwrap();
+            let cmd = staged.command(&inc, &arm, target).unwrap().clone();
             assert_eq!(a.increment, inc, "{frame:?} tick {k}");
             assert_eq!(a.command, cmd, "{frame:?} tick {k}");
             q.clone_from(&cmd.q_target);

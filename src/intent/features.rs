@@ -317,14 +317,6 @@ impl FeatureExtractor {
         &self.config
     }
 
-    /// Moves target `index`'s preshape to `pose` (arm base frame): its object was knocked.
-    /// An index out of range changes nothing.
-    pub fn set_target_pose(&mut self, index: usize, pose: Pose) {
-        if let Some(t) = self.targets.get_mut(index) {
-            *t = pose;
-        }
-    }
-
     /// The number of objects.
     pub fn n_objects(&self) -> usize {
         self.objects.len()
@@ -345,7 +337,30 @@ impl FeatureExtractor {
     /// the arm's base frame. Every target's reference vectors, distance and angle are filled
     /// whatever the increment; its cosines only for the channels above their noise thresholds.
     pub fn observe(&self, tool: &Pose, increment: &Twist, out: &mut Observation) {
-        let n = self.targets.len();
+        self.observe_poses(tool, increment, self.targets.iter(), out);
+    }
+
+    /// [`FeatureExtractor::observe`] towards `targets` where they stand now (a knocked object's
+    /// grasps moved with it; the same targets, in the same order, as the extractor was made
+    /// for), rather than where the scene placed them.
+    pub fn observe_at(
+        &self,
+        tool: &Pose,
+        increment: &Twist,
+        targets: &[Target],
+        out: &mut Observation,
+    ) {
+        self.observe_poses(tool, increment, targets.iter().map(|t| &t.pose_arm), out);
+    }
+
+    fn observe_poses<'p>(
+        &self,
+        tool: &Pose,
+        increment: &Twist,
+        targets: impl ExactSizeIterator<Item = &'p Pose>,
+        out: &mut Observation,
+    ) {
+        let n = targets.len();
         out.resize(n);
         out.tool = *tool;
         out.increment = *increment;
@@ -356,7 +371,7 @@ impl FeatureExtractor {
         // `>=` and `> 0` so that a zero threshold still leaves a zero increment missing.
         let has_v = finite && vn >= self.config.min_translation_m && vn > 0.0;
         let has_w = finite && wn >= self.min_rotation_rad && wn > 0.0;
-        for (i, pose) in self.targets.iter().enumerate() {
+        for (i, pose) in targets.enumerate() {
             let d = pose.translation - tool.translation;
             let dist = d.norm();
             out.distance_m[i] = dist;

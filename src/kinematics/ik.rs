@@ -21,7 +21,7 @@ use super::chain::{
     manipulability, rotate_jacobian_in_place, sqrt_det_spd, Chain, ChainWorkspace, JointLimits,
 };
 use super::pose::{Pose, Twist};
-use super::KinematicsError;
+use super::{ArmState, KinematicsError};
 
 /// The frame in which the commanded increment `V_s` is expressed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -227,6 +227,41 @@ impl VelocityIk {
         dq: &mut [f64],
     ) -> Result<IkReport, KinematicsError> {
         chain.check_q(q)?;
+        let tool = chain.jacobian_into(q, &mut self.ws);
+        self.solve_from(chain, q, tool, v, frame, dq)
+    }
+
+    /// [`VelocityIk::solve`] from the arm as a tick made it ([`ArmState`]: the joints already
+    /// checked, the tool pose and Jacobian already computed), with no second pass of forward
+    /// kinematics.
+    pub fn solve_at(
+        &mut self,
+        chain: &Chain,
+        arm: &ArmState,
+        v: &Twist,
+        frame: ControlFrame,
+        dq: &mut [f64],
+    ) -> Result<IkReport, KinematicsError> {
+        if arm.q().len() != chain.dof() || self.ws.j0.ncols() != chain.dof() {
+            return Err(KinematicsError::JointCount {
+                expected: chain.dof(),
+                got: arm.q().len(),
+            });
+        }
+        self.ws.j0.copy_from(arm.jacobian());
+        self.solve_from(chain, arm.q(), *arm.tool(), v, frame, dq)
+    }
+
+    /// The step, the Jacobian at `q` (whose tool pose is `tool`) in the workspace.
+    fn solve_from(
+        &mut self,
+        chain: &Chain,
+        q: &[f64],
+        tool: Pose,
+        v: &Twist,
+        frame: ControlFrame,
+        dq: &mut [f64],
+    ) -> Result<IkReport, KinematicsError> {
         if dq.len() != chain.dof() {
             return Err(KinematicsError::JointCount {
                 expected: chain.dof(),
@@ -241,7 +276,6 @@ impl VelocityIk {
             });
         }
         let n = chain.dof();
-        let tool = chain.jacobian_into(q, &mut self.ws);
         if frame == ControlFrame::Tool {
             rotate_jacobian_in_place(&tool.rotation.inverse(), &mut self.ws.j0);
         }

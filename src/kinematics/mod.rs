@@ -2,6 +2,7 @@
 //! Jacobians in the base and tool frames, the pose increment of Eqs. 8-14, the desired directions towards a target (Eqs. 11-13), and the lab's
 //! weighted-least-norm, singularity-robust velocity IK.
 
+mod arm_state;
 mod chain;
 mod dh;
 mod directions;
@@ -9,6 +10,7 @@ mod ik;
 mod pose;
 pub mod urdf_gen;
 
+pub use arm_state::ArmState;
 pub use chain::{
     manipulability, rotate_jacobian_in_place, to_tool_frame, Chain, ChainJoint, ChainLink,
     ChainWorkspace, JointKind, JointLimits,

@@ -9,6 +9,7 @@ pub mod merge;
 mod plan;
 mod record;
 mod runner;
+mod scene_state;
 pub mod schema;
 pub mod training;
 pub mod trial;
@@ -29,4 +30,5 @@ pub use runner::{
     write_atomic, ChunkRows, FileSink, Headers, MemorySink, ResultSink, RunError, RunSummary,
     Runner, CHUNK,
 };
+pub use scene_state::{MovingTargets, SceneState};
 pub use schema::{RecognizerStats, TickAnswer, TickRecord, TrialRecord};

@@ -17,7 +17,7 @@ use crate::intent::{
     FeatureConfig, FeatureExtractor, GoalInferenceConfig, GoalTrace, IntentError, ModelBank,
     Observation, SelfTransition, ShapeFit,
 };
-use crate::kinematics::{orientation_error_rad, position_error_m, Chain};
+use crate::kinematics::{orientation_error_rad, position_error_m, ArmState, Chain};
 use crate::operator::{
     InputSource, OperatorView, SubjectError, SubjectProfile, Surroundings, SyntheticOperator,
 };
@@ -371,14 +371,13 @@ pub fn kinematic_reach(
     let max_ticks = (reach.timeout_s / dt).ceil() as usize;
     let mut op = SyntheticOperator::new(subject, &mapping, &teleop.omni, reach.seed)?;
     let mut pipeline = TeleopPipeline::new(chain.clone(), *teleop)?;
-    let mut q = reach.q0.clone();
-    let mut tool = chain.fk(&q).map_err(TeleopError::from)?;
+    let mut arm = ArmState::new(chain, &reach.q0).map_err(TeleopError::from)?;
     let mut observation = Observation::missing(targets.len());
     let mut hold = HoldTimer::new(reach.hold_s);
     for k in 0..max_ticks {
         let view = OperatorView {
             t_s: k as f64 * dt,
-            tool,
+            tool: *arm.tool(),
             target: Some(target.pose_arm),
             surroundings: Some(&surroundings),
             changes_of_mind: 0,
@@ -386,13 +385,14 @@ pub fn kinematic_reach(
         let Some(sample) = op.next_sample(&view) else {
             break;
         };
-        let increment = pipeline.increment(&sample.pose, sample.buttons.clutch(), &tool)?;
+        let increment = pipeline.increment(&sample.pose, sample.buttons.clutch(), arm.tool())?;
         if increment.clutch {
-            extractor.observe(&tool, &increment.v_s_base, &mut observation);
+            extractor.observe(arm.tool(), &increment.v_s_base, &mut observation);
             on_tick(&observation);
         }
-        q.clone_from(&pipeline.command(&q, None)?.q_target);
-        tool = chain.fk(&q).map_err(TeleopError::from)?;
+        let q = pipeline.command(&increment, &arm, None)?.q_target.clone();
+        arm.update(chain, &q).map_err(TeleopError::from)?;
+        let tool = *arm.tool();
         let within = position_error_m(&tool, &target.pose_arm)
             <= subject.task.position_tolerance_mm * 1e-3
             && orientation_error_rad(&tool, &target.pose_arm)

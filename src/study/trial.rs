@@ -6,14 +6,16 @@
 //! tick in every mode, on the same motion.
 
 use crate::intent::{FeatureExtractor, Observation, Recognition, Recognizer, RecognizerKind};
+use crate::kinematics::ArmState;
 use crate::kinematics::{orientation_error_rad, position_error_m, Chain, Pose};
-use crate::operator::{InputSource, OperatorView, Surroundings};
+use crate::operator::{InputSource, OperatorView};
 use crate::scene::{Scene, Target};
 use crate::sim::{SimConfig, SimError, SimWorld};
 use crate::teleop::{TeleopConfig, TeleopError, TeleopPipeline};
 
 use super::plan::{AssistSettings, HoldTimer, Mode, TaskCriterion};
 use super::record::{Tick, TrialObserver};
+use super::scene_state::SceneState;
 use super::schema::{RecognizerStats, TrialRecord};
 use crate::operator::subject::Skill;
 
@@ -411,65 +413,6 @@ impl TrialObserver for TrialMetrics {
     }
 }
 
-/// An object counts as moved once it is this far from where it started, m, ...
-const OBJECT_MOVED_M: f64 = 1e-4;
-/// ... or turned this far, rad; its grasps then follow it.
-const OBJECT_TURNED_RAD: f64 = 1e-3;
-
-/// The scene's targets where their objects now stand: a knocked object takes its grasps with it,
-/// so the goal, the operator and the recognisers follow the object. An object that has not moved
-/// (within [`OBJECT_MOVED_M`] and [`OBJECT_TURNED_RAD`]) keeps its targets' poses exactly.
-pub struct MovingTargets {
-    targets: Vec<Target>,
-    starts_world: Vec<Pose>,
-    mount: Pose,
-}
-
-impl MovingTargets {
-    /// The targets of `scene` (`targets`, in order) where the scene places them.
-    pub fn new(scene: &Scene, targets: &[Target]) -> Self {
-        Self {
-            targets: targets.to_vec(),
-            starts_world: scene.objects.iter().map(|o| o.pose).collect(),
-            mount: scene.arm.mount,
-        }
-    }
-
-    /// Moves the targets of every object that moved: `now_world` are the objects' poses in the
-    /// world frame; `original` the targets as the scene placed them.
-    pub fn update(
-        &mut self,
-        now_world: &[Pose],
-        original: &[Target],
-        features: &mut FeatureExtractor,
-    ) {
-        for (object, (start, now)) in self.starts_world.iter().zip(now_world).enumerate() {
-            if position_error_m(start, now) <= OBJECT_MOVED_M
-                && orientation_error_rad(start, now) <= OBJECT_TURNED_RAD
-            {
-                continue;
-            }
-            // The object's motion, expressed in the arm's base frame.
-            let motion = self
-                .mount
-                .inverse()
-                .compose(&now.compose(&start.inverse()))
-                .compose(&self.mount);
-            for (i, (t, o)) in self.targets.iter_mut().zip(original).enumerate() {
-                if t.object == object {
-                    t.pose_arm = motion.compose(&o.pose_arm);
-                    features.set_target_pose(i, t.pose_arm);
-                }
-            }
-        }
-    }
-
-    /// The targets where their objects now stand, in order.
-    pub fn targets(&self) -> &[Target] {
-        &self.targets
-    }
-}
-
 /// Runs one trial: `recognizers` are one of each [`RecognizerKind`], in
 /// [`RecognizerKind::ALL`] order; the observer receives every tick and the trial's record.
 pub fn run_trial(
@@ -503,10 +446,11 @@ pub fn run_trial(
         Some((i, at_s)) if t_s < at_s => i,
         _ => truth,
     };
-    let mut goal = setup.targets[truth].pose_arm;
-    let mut moving = MovingTargets::new(setup.scene, setup.targets);
-    let mut surroundings = Surroundings::of_scene(setup.scene, Some(setup.targets[truth].object));
-    let mut features = setup.features.clone();
+    let mut state = SceneState::new(
+        setup.scene,
+        setup.targets,
+        Some(setup.targets[truth].object),
+    );
     let mut world = SimWorld::new(setup.scene, setup.urdf, setup.chain, setup.physics)?;
     let mut pipeline = TeleopPipeline::new(setup.chain.clone(), setup.teleop)?;
     for r in recognizers.iter_mut() {
@@ -518,9 +462,8 @@ pub fn run_trial(
         .collect();
     let mut observation = Observation::missing(setup.targets.len());
     let dt = setup.teleop.omni.increment_period_s;
-    let mut q = setup.scene.arm.home_q.clone();
-    let mut tool = setup.chain.fk(&q).map_err(TeleopError::from)?;
-    let mut metrics = TrialMetrics::new(setup.task, tool);
+    let mut arm = ArmState::new(setup.chain, &setup.scene.arm.home_q).map_err(TeleopError::from)?;
+    let mut metrics = TrialMetrics::new(setup.task, *arm.tool());
     if let Some((_, at_s)) = first {
         metrics = metrics.with_change_of_mind(at_s);
     }
@@ -529,23 +472,24 @@ pub fn run_trial(
     for tick in 0..max_ticks {
         let start_s = tick as f64 * dt;
         let intent = intent_at(start_s);
-        surroundings.target_object = setup.targets.get(intent).map(|t| t.object);
+        state.set_target_object(setup.targets.get(intent).map(|t| t.object));
         let view = OperatorView {
             t_s: start_s,
-            tool,
-            target: Some(if intent == truth {
-                goal
-            } else {
-                moving.targets[intent].pose_arm
-            }),
-            surroundings: Some(&surroundings),
+            tool: *arm.tool(),
+            target: state.targets().get(intent).map(|t| t.pose_arm),
+            surroundings: Some(state.surroundings()),
             changes_of_mind: u32::from(first.is_some_and(|(_, at_s)| start_s >= at_s)),
         };
         let Some(sample) = operator.next_sample(&view) else {
             break;
         };
-        let increment = pipeline.increment(&sample.pose, sample.buttons.clutch(), &tool)?;
-        features.observe(&tool, &increment.v_s_base, &mut observation);
+        let increment = pipeline.increment(&sample.pose, sample.buttons.clutch(), arm.tool())?;
+        setup.features.observe_at(
+            arm.tool(),
+            &increment.v_s_base,
+            state.targets(),
+            &mut observation,
+        );
         for (answer, r) in answers.iter_mut().zip(recognizers.iter_mut()) {
             answer.clone_from(r.observe(&observation));
         }
@@ -553,38 +497,35 @@ pub fn run_trial(
             .mode
             .choose(setup.assist.follows(labels.mode), intent, &answers);
         let target = chosen
-            .and_then(|i| setup.targets.get(i))
+            .and_then(|i| state.original_targets().get(i))
             .map(|t| &t.pose_arm);
-        let command = pipeline.command(&q, target)?;
+        let command = pipeline.command(&increment, &arm, target)?;
         let assist_target = chosen.filter(|_| command.assisted);
         let contact = {
             let c = world.advance(&command.q_target, dt)?;
             c.arm_object || c.arm_table
         };
-        q = world.joint_positions();
-        tool = setup.chain.fk(&q).map_err(TeleopError::from)?;
-        let objects_now = world.object_poses();
-        moving.update(&objects_now, setup.targets, &mut features);
-        surroundings.update(&objects_now);
-        goal = moving.targets[truth].pose_arm;
-        let increment = pipeline.last_increment();
+        arm.update(setup.chain, &world.joint_positions())
+            .map_err(TeleopError::from)?;
+        state.update(world.object_poses());
+        let goal = &state.targets()[truth].pose_arm;
         let t = Tick {
             labels,
-            targets: &moving.targets,
+            targets: state.targets(),
             truth: intent,
             tick,
             start_s,
             end_s: (tick + 1) as f64 * dt,
-            increment,
-            tool: &tool,
-            q_rad: &q,
-            position_error_m: position_error_m(&tool, &goal),
-            orientation_error_rad: orientation_error_rad(&tool, &goal),
+            increment: &increment,
+            tool: arm.tool(),
+            q_rad: arm.q(),
+            position_error_m: position_error_m(arm.tool(), goal),
+            orientation_error_rad: orientation_error_rad(arm.tool(), goal),
             answers: &answers,
             assist_target,
             contact,
             stylus: &sample.pose,
-            objects_world: &objects_now,
+            objects_world: state.objects_world(),
         };
         metrics.add(&t);
         observer.observe_tick(&t)?;
@@ -594,7 +535,8 @@ pub fn run_trial(
     }
 
     let displacements = world.object_displacements_m();
-    let mut record = metrics.record(labels, &setup.scene.name, &tool, &goal, &displacements);
+    let goal = &state.targets()[truth].pose_arm;
+    let mut record = metrics.record(labels, &setup.scene.name, arm.tool(), goal, &displacements);
     record.target_object_displacement_m = displacements
         .get(setup.targets[truth].object)
         .copied()

@@ -7,7 +7,7 @@ use super::mapping::FrameMapping;
 use super::scaling::{desired_directions, scale_twist, DesiredDirections, ScalingGains};
 use super::TeleopError;
 use crate::kinematics::{
-    Chain, ChainWorkspace, ControlFrame, IkConfig, IkReport, Pose, Twist, VelocityIk,
+    ArmState, Chain, ControlFrame, IkConfig, IkReport, Pose, Twist, VelocityIk,
 };
 
 /// Settings of the teleoperation loop.
@@ -129,7 +129,7 @@ pub struct TickTrace {
 pub struct TeleopPipeline {
     config: TeleopConfig,
     chain: Chain,
-    ws: ChainWorkspace,
+    arm: ArmState,
     mapping: FrameMapping,
     tracker: IncrementTracker,
     ik: VelocityIk,
@@ -146,7 +146,7 @@ impl TeleopPipeline {
         Ok(Self {
             mapping: FrameMapping::new(config.frame)
                 .with_scale(config.translation_scale, config.rotation_scale),
-            ws: ChainWorkspace::new(&chain),
+            arm: ArmState::empty(),
             tracker: IncrementTracker::new(),
             ik,
             held: None,
@@ -212,22 +212,29 @@ impl TeleopPipeline {
         q: &[f64],
         target: Option<&Pose>,
     ) -> Result<&TickTrace, TeleopError> {
-        self.chain.check_q(q)?;
-        let tool = self.chain.forward(q, &mut self.ws);
-        self.increment(master_pose, clutch, &tool)?;
-        self.command(q, target)?;
+        let mut arm = std::mem::replace(&mut self.arm, ArmState::empty());
+        let ticked = arm
+            .update(&self.chain, q)
+            .map_err(TeleopError::from)
+            .and_then(|()| {
+                let increment = self.increment(master_pose, clutch, arm.tool())?;
+                self.command(&increment, &arm, target).map(|_| ())
+            });
+        self.arm = arm;
+        ticked?;
         Ok(&self.trace)
     }
 
     /// The increment stage: the master stylus pose (device base frame) and clutch, and the
     /// tool pose (arm base frame) at the measured joints, to `V_m`, `V_s` and `V_s` in the
-    /// base frame (whatever the control frame).
+    /// base frame (whatever the control frame). The increment is what
+    /// [`TeleopPipeline::command`] then scales.
     pub fn increment(
         &mut self,
         master_pose: &Pose,
         clutch: bool,
         tool: &Pose,
-    ) -> Result<&IncrementTrace, TeleopError> {
+    ) -> Result<IncrementTrace, TeleopError> {
         if !master_pose.is_finite() {
             return Err(TeleopError::NonFinite {
                 what: "the master pose",
@@ -247,29 +254,26 @@ impl TeleopPipeline {
                 Twist::new(v.x, v.y, v.z, w.x, w.y, w.z)
             }
         };
-        Ok(&self.trace.increment)
+        Ok(t.clone())
     }
 
-    /// The increment stage's output of the last tick.
-    pub fn last_increment(&self) -> &IncrementTrace {
-        &self.trace.increment
-    }
-
-    /// The command stage, after [`TeleopPipeline::increment`]: `V_s` scaled towards the target
-    /// grasp pose (arm base frame; `None`: not assisted), then the IK at the measured joints
-    /// `q`. Returns the joint targets for the next interval.
+    /// The command stage: the increment of [`TeleopPipeline::increment`] scaled towards the
+    /// target grasp pose (arm base frame; `None`: not assisted), then the IK at the arm's
+    /// measured joints (`arm`, the state the increment's tool pose came from). Returns the joint
+    /// targets for the next interval.
     pub fn command(
         &mut self,
-        q: &[f64],
+        increment: &IncrementTrace,
+        arm: &ArmState,
         target: Option<&Pose>,
     ) -> Result<&CommandTrace, TeleopError> {
-        self.chain.check_q(q)?;
         if target.is_some_and(|t| !t.is_finite()) {
             return Err(TeleopError::NonFinite {
                 what: "the target pose",
             });
         }
-        let inc = &self.trace.increment;
+        let inc = increment;
+        let q = arm.q();
         let t = &mut self.trace.command;
         match target {
             Some(goal) => {
@@ -287,9 +291,13 @@ impl TeleopPipeline {
                 t.assisted = false;
             }
         }
-        t.ik = self
-            .ik
-            .solve(&self.chain, q, &t.v_s_scaled, self.config.frame, &mut t.dq)?;
+        t.ik = self.ik.solve_at(
+            &self.chain,
+            arm,
+            &t.v_s_scaled,
+            self.config.frame,
+            &mut t.dq,
+        )?;
         // The command integrates: the last command (or the measured joints at the start), kept
         // within the lag of the measured joints, plus this step. With no motion the arm holds
         // its commanded pose rather than the pose gravity has pulled it to.

@@ -5,7 +5,7 @@
 const DEFAULT_SCENE_TOML: &str = include_str!("../../scenes/default.toml");
 const WMRA7_URDF: &str = include_str!("../../scenes/robots/wmra7.urdf");
 use intent_teleop::kinematics::{
-    orientation_error_rad, position_error_m, Chain, ControlFrame, Pose,
+    orientation_error_rad, position_error_m, ArmState, Chain, ControlFrame, Pose,
 };
 use intent_teleop::operator::{
     InputSource, MasterSample, OperatorStats, OperatorView, SubjectProfile, Surroundings,
@@ -160,11 +160,12 @@ impl<'a> Trial<'a> {
             let Some(sample) = op.next_sample(&view) else {
                 break;
             };
-            pipeline
-                .increment(&sample.pose, sample.buttons.clutch(), &tool)
+            let arm = ArmState::new(&s.chain, &q).unwrap();
+            let increment = pipeline
+                .increment(&sample.pose, sample.buttons.clutch(), arm.tool())
                 .unwrap();
             let command = pipeline
-                .command(&q, self.assisted.then_some(&target))
+                .command(&increment, &arm, self.assisted.then_some(&target))
                 .unwrap();
             q.clone_from(&command.q_target);
             run.samples.push(sample);
