@@ -496,8 +496,9 @@ pub fn run_trial(
         let chosen = labels
             .mode
             .choose(setup.assist.follows(labels.mode), intent, &answers);
+        // Towards the chosen grasp where its object now stands, as everything else sees it.
         let target = chosen
-            .and_then(|i| state.original_targets().get(i))
+            .and_then(|i| state.targets().get(i))
             .map(|t| &t.pose_arm);
         let command = pipeline.command(&increment, &arm, target)?;
         let assist_target = chosen.filter(|_| command.assisted);
