@@ -8,18 +8,11 @@
 
 pub mod check;
 mod config;
-mod contacts;
 pub mod convert;
-mod joints;
 mod world;
 
 pub use config::SimConfig;
-pub use contacts::{ContactReport, TOUCH_DISTANCE_M};
-
-use nalgebra::Vector3;
-use rapier3d::prelude::*;
-
-use joints::{ArmJoint, WatchedLimit};
+pub use world::{ContactReport, SimWorld, TOUCH_DISTANCE_M};
 
 /// Errors of the physics world.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
@@ -49,33 +42,4 @@ pub enum SimError {
         /// Given.
         got: usize,
     },
-}
-
-#[derive(Debug, Clone)]
-struct ObjectBody {
-    body: RigidBodyHandle,
-    start: Vector3<f64>,
-}
-
-/// The physics world of one trial.
-pub struct SimWorld {
-    world: PhysicsWorld,
-    config: SimConfig,
-    joints: Vec<ArmJoint>,
-    fingers: Vec<ArmJoint>,
-    links: Vec<(String, RigidBodyHandle)>,
-    arm_colliders: Vec<ColliderHandle>,
-    objects: Vec<ObjectBody>,
-    object_colliders: Vec<(ColliderHandle, usize)>,
-    table_collider: ColliderHandle,
-    contacts: ContactReport,
-    stiffness: f32,
-    damping: f32,
-    limits: Vec<WatchedLimit>,
-    limit_margin: f32,
-    /// The last joint command, where [`SimWorld::advance`] interpolates from.
-    command: Vec<f64>,
-    /// Scratch of [`SimWorld::advance`]: feed-forward velocities and one substep's targets.
-    command_velocity: Vec<f64>,
-    substep_target: Vec<f64>,
 }

@@ -1,14 +1,28 @@
-//! The world of one trial: built from the scene and the arm's URDF, stepped, and read back
-//! (link and object poses, how far objects moved, kinetic energy).
+//! The world of one trial, [`SimWorld`]: built from the scene and the arm's URDF, stepped, and
+//! read back (link and object poses, how far objects moved, kinetic energy).
+//!
+//! # Files
+//! - `mod.rs`: the world, its construction, the steps and the poses read back;
+//! - `joints.rs`: the arm's joints (motors, the command advanced over a control interval,
+//!   watched limits, measured positions and velocities, fingers held open);
+//! - `contacts.rs`: what the arm touches.
 
+mod contacts;
+mod joints;
+
+pub use contacts::{ContactReport, TOUCH_DISTANCE_M};
+
+use nalgebra::Vector3;
 use rapier3d::prelude::*;
 
-use super::contacts::ARM_GROUP;
 use super::convert::{pose_from_glam, pose_to_glam, vec_from_glam};
-use super::joints::{hold_fingers_open, robot_joint_index, LIMIT_WATCH_SPEED_PER_S};
 use super::*;
 use crate::kinematics::{Chain, JointKind, Pose};
 use crate::scene::{Scene, Shape};
+use contacts::ARM_GROUP;
+use joints::{
+    hold_fingers_open, robot_joint_index, ArmJoint, WatchedLimit, LIMIT_WATCH_SPEED_PER_S,
+};
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 use std::path::Path;
 
@@ -21,6 +35,35 @@ const OBJECT_ANGULAR_DAMPING_PER_S: f32 = 2.0;
 const FLOOR_HALF_SIZE_M: f32 = 100.0;
 /// Half the floor's thickness, m: its top face is z = 0.
 const FLOOR_HALF_THICKNESS_M: f32 = 0.5;
+
+#[derive(Debug, Clone)]
+struct ObjectBody {
+    body: RigidBodyHandle,
+    start: Vector3<f64>,
+}
+
+/// The physics world of one trial.
+pub struct SimWorld {
+    world: PhysicsWorld,
+    config: SimConfig,
+    joints: Vec<ArmJoint>,
+    fingers: Vec<ArmJoint>,
+    links: Vec<(String, RigidBodyHandle)>,
+    arm_colliders: Vec<ColliderHandle>,
+    objects: Vec<ObjectBody>,
+    object_colliders: Vec<(ColliderHandle, usize)>,
+    table_collider: ColliderHandle,
+    contacts: ContactReport,
+    stiffness: f32,
+    damping: f32,
+    limits: Vec<WatchedLimit>,
+    limit_margin: f32,
+    /// The last joint command, where [`SimWorld::advance`] interpolates from.
+    command: Vec<f64>,
+    /// Scratch of [`SimWorld::advance`]: feed-forward velocities and one substep's targets.
+    command_velocity: Vec<f64>,
+    substep_target: Vec<f64>,
+}
 
 impl SimWorld {
     /// Builds the world of `scene`, with the arm from `urdf_text` (whose chain is `chain`) at its
