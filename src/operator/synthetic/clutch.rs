@@ -1,9 +1,8 @@
 //! Clutching: the room the stylus has inside the workspace's clutch margin, and the release of
 //! the clutch to carry the stylus back towards the centre.
 
-use nalgebra::{Rotation3, Vector3};
+use nalgebra::Vector3;
 
-use super::motion::Motion;
 use super::{OperatorPhase, State, SyntheticOperator};
 
 impl SyntheticOperator {
@@ -30,11 +29,7 @@ impl SyntheticOperator {
 
     pub(super) fn begin_clutch(&mut self, t: f64, dm_p: &Vector3<f64>) {
         // Stop the hand where it is (the current motion is cut short).
-        let (p, r) = self.hand(t);
-        self.motion = Motion::hold(p, r, t);
-        self.off_p = Vector3::zeros();
-        self.off_r = Rotation3::identity();
-        self.expect = None;
+        self.hold_here(t);
         self.clutch = false;
         self.state = State::Release {
             until: t + 2.0 * self.period_s,

@@ -94,6 +94,16 @@ impl SyntheticOperator {
         (p + self.off_p, self.off_r * r)
     }
 
+    /// Stops the hand where it is at `t` and holds it there (the noise offset taken into the
+    /// held pose, no submovement expected).
+    pub(super) fn hold_here(&mut self, t: f64) {
+        let (p, r) = self.hand(t);
+        self.motion = Motion::hold(p, r, t);
+        self.off_p = Vector3::zeros();
+        self.off_r = Rotation3::identity();
+        self.expect = None;
+    }
+
     /// Starts a new motion from the current hand state (position, velocity, acceleration
     /// kept) by the stylus displacement `d` (six coordinates) over `duration_s`.
     pub(super) fn start_motion(&mut self, t: f64, d: Vector6<f64>, duration_s: f64) {

@@ -1,9 +1,8 @@
 //! One sample period of the operator: what it sees, the state machine of planning, moving,
 //! clutching and holding, and the stylus sample it answers with.
 
-use nalgebra::{Rotation3, Vector3, Vector6};
+use nalgebra::{Rotation3, Vector6};
 
-use super::motion::Motion;
 use super::{OperatorPhase, State, SyntheticOperator};
 use crate::kinematics::Pose;
 use crate::operator::{Buttons, MasterSample, OperatorView};
@@ -140,11 +139,7 @@ impl SyntheticOperator {
 
     /// Stops the hand where it is and holds (the task criterion is seen met).
     fn stop_here(&mut self, t: f64) {
-        let (p, r) = self.hand(t);
-        self.motion = Motion::hold(p, r, t);
-        self.off_p = Vector3::zeros();
-        self.off_r = Rotation3::identity();
-        self.expect = None;
+        self.hold_here(t);
         self.done_since_s = t;
         self.state = State::Done;
         self.phase = OperatorPhase::Done;
