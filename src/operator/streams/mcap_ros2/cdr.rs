@@ -48,31 +48,31 @@ impl<'a> Cdr<'a> {
         Ok(*bytes)
     }
 
-    pub(super) fn u32(&mut self, what: &str) -> Result<u32, String> {
-        let b = self.take::<4>(what)?;
+    /// A number of `N` bytes in the message's byte order.
+    fn number<const N: usize, T>(
+        &mut self,
+        what: &str,
+        from_be: fn([u8; N]) -> T,
+        from_le: fn([u8; N]) -> T,
+    ) -> Result<T, String> {
+        let b = self.take::<N>(what)?;
         Ok(if self.big_endian {
-            u32::from_be_bytes(b)
+            from_be(b)
         } else {
-            u32::from_le_bytes(b)
+            from_le(b)
         })
+    }
+
+    pub(super) fn u32(&mut self, what: &str) -> Result<u32, String> {
+        self.number(what, u32::from_be_bytes, u32::from_le_bytes)
     }
 
     pub(super) fn i32(&mut self, what: &str) -> Result<i32, String> {
-        let b = self.take::<4>(what)?;
-        Ok(if self.big_endian {
-            i32::from_be_bytes(b)
-        } else {
-            i32::from_le_bytes(b)
-        })
+        self.number(what, i32::from_be_bytes, i32::from_le_bytes)
     }
 
     pub(super) fn f64(&mut self, what: &str) -> Result<f64, String> {
-        let b = self.take::<8>(what)?;
-        Ok(if self.big_endian {
-            f64::from_be_bytes(b)
-        } else {
-            f64::from_le_bytes(b)
-        })
+        self.number(what, f64::from_be_bytes, f64::from_le_bytes)
     }
 
     /// A string: `u32` length counting the terminating NUL, then the bytes.
