@@ -246,31 +246,28 @@ impl SimWorld {
 
     /// The arm's measured joint positions (rad or m), in chain order.
     pub fn joint_positions(&self) -> Vec<f64> {
-        self.joints
-            .iter()
-            .map(|j| {
-                self.world
-                    .multibody_joints
-                    .get(j.handle)
-                    .and_then(|(mb, id)| mb.link(id))
-                    .map_or(f64::NAN, |link| {
-                        link.joint.coords()[axis_of(j.kind) as usize] as f64
-                    })
-            })
-            .collect()
+        self.per_joint(|_, link, j| Some(link.joint.coords()[axis_of(j.kind) as usize]))
     }
 
     /// The arm's measured joint velocities, in chain order.
     pub fn joint_velocities(&self) -> Vec<f64> {
+        self.per_joint(|mb, link, _| mb.joint_velocity(link).get(0).copied())
+    }
+
+    /// One value per joint of the arm, in chain order, read off its link of the multibody; NaN
+    /// where the joint or its value is missing.
+    fn per_joint(
+        &self,
+        read: impl Fn(&Multibody, &MultibodyLink, &ArmJoint) -> Option<f32>,
+    ) -> Vec<f64> {
         self.joints
             .iter()
             .map(|j| {
                 self.world
                     .multibody_joints
                     .get(j.handle)
-                    .and_then(|(mb, id)| mb.link(id).map(|l| mb.joint_velocity(l)))
-                    .and_then(|v| v.get(0).copied())
-                    .map_or(f64::NAN, |v| v as f64)
+                    .and_then(|(mb, id)| mb.link(id).and_then(|link| read(mb, link, j)))
+                    .map_or(f64::NAN, f64::from)
             })
             .collect()
     }
