@@ -1,0 +1,121 @@
+//! The study file's schema: the parsed study (also what a manifest records), its target
+//! selection and output settings, and its errors. The parser is in `parse.rs`.
+
+use serde::{Deserialize, Serialize};
+
+use super::{AssistSettings, ChangeOfMind, Mode, TaskCriterion};
+
+/// The target rule that takes one grasp of each object: object `j` (in the scene file's order)
+/// its grasp `j mod K_j`, taking the objects' grasps in turn rather than always the first (on
+/// the default scene `C1/top`, `B1/side`, `P1/right`, `P2/top`, `C2/top`, `B2/side`).
+pub const ONE_GRASP_PER_OBJECT: &str = "one-grasp-per-object";
+
+/// Which targets a study runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum TargetSelection {
+    /// A rule: `"all"`, every grasp of every object of each scene, or
+    /// `"one-grasp-per-object"` ([`ONE_GRASP_PER_OBJECT`]).
+    All(String),
+    /// Labels such as `C2/top`, which every scene must have.
+    List(Vec<String>),
+}
+
+/// What a study writes beyond `trials.csv`, `ticks.csv` and the manifest (`[output]`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSettings {
+    /// Write `scores.csv`: every recogniser's score over every target on every tick, long form
+    /// (18 targets and three recognisers make 54 rows a tick: off by default).
+    pub scores: bool,
+}
+
+/// A parsed study file (also the study as a manifest records it).
+///
+/// Read from a manifest, every field but the name and seed may be missing (a hand-written or
+/// older manifest) and takes its default.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Study {
+    /// The study's name: results go to `results/<name>/`.
+    pub name: String,
+    /// The study seed; each trial's seed derives from it and the simulated person the trial
+    /// is for ([`person_seed`]).
+    pub seed: u64,
+    /// Scene files, as written (relative to the study file).
+    #[serde(default)]
+    pub scenes: Vec<String>,
+    /// Subject files, as written (relative to the study file).
+    #[serde(default)]
+    pub subjects: Vec<String>,
+    /// The targets.
+    #[serde(default = "all_targets")]
+    pub targets: TargetSelection,
+    /// The modes.
+    #[serde(default)]
+    pub modes: Vec<Mode>,
+    /// Repetitions of each (scene, subject, target, mode).
+    #[serde(default = "one_repetition")]
+    pub repetitions: u32,
+    /// The trained model file, as written (relative to the study file), if given.
+    #[serde(default)]
+    pub model: Option<String>,
+    /// When a trial is done.
+    #[serde(default)]
+    pub task: TaskCriterion,
+    /// Teleoperation settings (frame, gains, device, IK).
+    #[serde(default)]
+    pub teleop: crate::teleop::TeleopConfig,
+    /// Physics settings.
+    #[serde(default)]
+    pub physics: crate::sim::SimConfig,
+    /// The recognisers' settings (`[recognizer.hmm]`).
+    #[serde(default)]
+    pub recognizer: crate::intent::RecognizerSettings,
+    /// What the study writes besides trials and ticks (`[output]`).
+    #[serde(default)]
+    pub output: OutputSettings,
+    /// Which recogniser each assisted mode follows (`[assist]`); written only when not the
+    /// default.
+    #[serde(default, skip_serializing_if = "AssistSettings::is_default")]
+    pub assist: AssistSettings,
+    /// Trials in which the person changes their mind (`[change_of_mind]`), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub change_of_mind: Option<ChangeOfMind>,
+}
+
+fn all_targets() -> TargetSelection {
+    TargetSelection::All("all".into())
+}
+
+fn one_repetition() -> u32 {
+    1
+}
+
+/// A study file that cannot be used.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum StudyError {
+    /// Not TOML, or not a study's keys and types.
+    #[error("line {line}, column {column}: {message}")]
+    Parse {
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What the parser said.
+        message: String,
+    },
+    /// A value is out of range.
+    #[error("line {line}, field `{field}`: {message}")]
+    Invalid {
+        /// 1-based line.
+        line: usize,
+        /// The field.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A shard that does not exist.
+    #[error("shard `{0}`: expected i/n with 0 <= i < n, such as 0/4")]
+    Shard(String),
+}

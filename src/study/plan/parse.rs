@@ -1,0 +1,242 @@
+//! The study file's parser: its raw keys as TOML gives them, then every value checked, each
+//! error naming the line and field.
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use super::{
+    AssistSettings, ChangeOfMind, Mode, OutputSettings, Study, StudyError, TargetSelection,
+    TaskCriterion, NEXT_OBJECT, ONE_GRASP_PER_OBJECT,
+};
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawStudy {
+    name: Spanned<String>,
+    seed: u64,
+    scenes: Spanned<Vec<String>>,
+    subjects: Spanned<Vec<String>>,
+    targets: Spanned<TargetSelection>,
+    modes: Spanned<Vec<String>>,
+    #[serde(default = "one")]
+    repetitions: Spanned<u32>,
+    #[serde(default)]
+    model: Option<String>,
+    #[serde(default)]
+    task: TaskCriterion,
+    #[serde(default)]
+    teleop: crate::teleop::TeleopConfig,
+    #[serde(default)]
+    physics: crate::sim::SimConfig,
+    #[serde(default = "default_recognizer")]
+    recognizer: Spanned<crate::intent::RecognizerSettings>,
+    #[serde(default)]
+    output: OutputSettings,
+    #[serde(default)]
+    assist: AssistSettings,
+    #[serde(default)]
+    change_of_mind: Option<Spanned<ChangeOfMind>>,
+}
+
+fn default_recognizer() -> Spanned<crate::intent::RecognizerSettings> {
+    Spanned::new(0..0, Default::default())
+}
+
+fn one() -> Spanned<u32> {
+    Spanned::new(0..0, 1)
+}
+
+fn line_of(text: &str, offset: usize) -> usize {
+    text.as_bytes()[..offset.min(text.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
+
+impl Study {
+    /// Reads a study file; errors name the line and field.
+    pub fn from_toml_str(text: &str) -> Result<Self, StudyError> {
+        let raw: RawStudy = toml::from_str(text).map_err(|e| {
+            let offset = e.span().map_or(0, |s| s.start);
+            let line = line_of(text, offset);
+            let col_start = text[..offset.min(text.len())]
+                .rfind('\n')
+                .map_or(0, |p| p + 1);
+            StudyError::Parse {
+                line,
+                column: offset.saturating_sub(col_start) + 1,
+                message: e.message().trim().to_string(),
+            }
+        })?;
+        let invalid =
+            |s: std::ops::Range<usize>, field: &str, message: String| StudyError::Invalid {
+                line: line_of(text, s.start),
+                field: field.to_string(),
+                message,
+            };
+        let name = raw.name.get_ref().trim().to_string();
+        if name.is_empty()
+            || !name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+            || name.starts_with('.')
+        {
+            return Err(invalid(raw.name.span(), "name", format!("`{name}` must be letters, digits, `-`, `_` or `.` (it names the results folder)")));
+        }
+        for (field, list) in [("scenes", &raw.scenes), ("subjects", &raw.subjects)] {
+            if list.get_ref().is_empty() {
+                return Err(invalid(
+                    list.span(),
+                    field,
+                    "needs at least one file".into(),
+                ));
+            }
+        }
+        let mut modes = Vec::new();
+        for m in raw.modes.get_ref() {
+            let mode = m
+                .parse::<Mode>()
+                .map_err(|e| invalid(raw.modes.span(), "modes", e))?;
+            if modes.contains(&mode) {
+                return Err(invalid(
+                    raw.modes.span(),
+                    "modes",
+                    format!("`{m}` is listed twice"),
+                ));
+            }
+            modes.push(mode);
+        }
+        if modes.is_empty() {
+            return Err(invalid(
+                raw.modes.span(),
+                "modes",
+                "needs at least one mode".into(),
+            ));
+        }
+        match raw.targets.get_ref() {
+            TargetSelection::All(s) if s != "all" && s != ONE_GRASP_PER_OBJECT => {
+                return Err(invalid(
+                    raw.targets.span(),
+                    "targets",
+                    format!(
+                        "`{s}`: give \"all\", \"{ONE_GRASP_PER_OBJECT}\" or a list of labels such as [\"C2/top\"]"
+                    ),
+                ));
+            }
+            TargetSelection::List(l) if l.is_empty() => {
+                return Err(invalid(
+                    raw.targets.span(),
+                    "targets",
+                    "the list is empty".into(),
+                ));
+            }
+            _ => {}
+        }
+        if *raw.repetitions.get_ref() == 0 {
+            return Err(invalid(
+                raw.repetitions.span(),
+                "repetitions",
+                "must be at least 1".into(),
+            ));
+        }
+        let t = raw.task;
+        for (field, v) in [
+            ("task.position_tolerance_mm", t.position_tolerance_mm),
+            (
+                "task.orientation_tolerance_deg",
+                t.orientation_tolerance_deg,
+            ),
+            ("task.timeout_s", t.timeout_s),
+        ] {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(invalid(
+                    0..0,
+                    field,
+                    format!("must be a finite number above zero, got {v}"),
+                ));
+            }
+        }
+        if !(t.hold_s >= 0.0 && t.hold_s < t.timeout_s) {
+            return Err(invalid(
+                0..0,
+                "task.hold_s",
+                format!(
+                    "must be zero or more and below the timeout, got {}",
+                    t.hold_s
+                ),
+            ));
+        }
+        raw.teleop
+            .validate()
+            .map_err(|e| invalid(0..0, "teleop", e.to_string()))?;
+        if let Some(c) = &raw.change_of_mind {
+            let span = c.span();
+            let c = c.get_ref();
+            if !(c.after_s > 0.0 && c.after_s < t.timeout_s) {
+                return Err(invalid(
+                    span,
+                    "change_of_mind.after_s",
+                    format!(
+                        "must be above zero and below the timeout ({} s), got {}",
+                        t.timeout_s, c.after_s
+                    ),
+                ));
+            }
+            if let Some(m) = c.modes.iter().flatten().find(|m| !modes.contains(m)) {
+                return Err(invalid(
+                    span,
+                    "change_of_mind.modes",
+                    format!("`{m}` is not one of the study's modes"),
+                ));
+            }
+            if let Some(m) = c.modes.as_ref().and_then(|m| {
+                m.iter()
+                    .enumerate()
+                    .find(|(i, x)| m[..*i].contains(x))
+                    .map(|(_, x)| *x)
+            }) {
+                return Err(invalid(
+                    span,
+                    "change_of_mind.modes",
+                    format!("`{m}` is listed twice"),
+                ));
+            }
+            if c.modes.as_ref().is_some_and(|m| m.is_empty()) {
+                return Err(invalid(
+                    span,
+                    "change_of_mind.modes",
+                    "the list is empty".into(),
+                ));
+            }
+            if c.first != NEXT_OBJECT {
+                return Err(invalid(
+                    span,
+                    "change_of_mind.first",
+                    format!("`{}`: the only rule is \"{NEXT_OBJECT}\"", c.first),
+                ));
+            }
+        }
+        raw.recognizer
+            .get_ref()
+            .validate()
+            .map_err(|e| invalid(raw.recognizer.span(), "recognizer.hmm", e.to_string()))?;
+        Ok(Self {
+            name,
+            seed: raw.seed,
+            scenes: raw.scenes.into_inner(),
+            subjects: raw.subjects.into_inner(),
+            targets: raw.targets.into_inner(),
+            modes,
+            repetitions: raw.repetitions.into_inner(),
+            model: raw.model,
+            task: t,
+            teleop: raw.teleop,
+            physics: raw.physics,
+            recognizer: raw.recognizer.into_inner(),
+            output: raw.output,
+            assist: raw.assist,
+            change_of_mind: raw.change_of_mind.map(Spanned::into_inner),
+        })
+    }
+}
