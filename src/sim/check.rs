@@ -43,8 +43,8 @@ pub struct GraspCheck {
     pub label: String,
     /// Whether the IK reached the preshape within the tolerances.
     pub reachable: bool,
-    /// How the approach went: `direct`, `translate-then-rotate`, `rotate-then-translate`.
-    pub approach: &'static str,
+    /// How the approach went.
+    pub approach: Approach,
     /// Remaining position error, m.
     pub position_error_m: f64,
     /// Remaining orientation error, rad.
@@ -60,6 +60,63 @@ pub struct GraspCheck {
     /// other than the target's as the tool goes in along the grasp's approach direction from
     /// [`APPROACH_STANDOFF_M`] short of the preshape to the preshape, m (0: they touch).
     pub approach_clearance_m: f64,
+}
+
+/// How a reach goes from home to the goal: straight there, or one channel first, as an
+/// operator may.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Approach {
+    /// Translation and rotation together (`direct`).
+    Direct,
+    /// To the goal's position at the start's orientation, then turning (`translate-then-rotate`).
+    TranslateThenRotate,
+    /// To the goal's orientation at the start's position, then moving (`rotate-then-translate`).
+    RotateThenTranslate,
+}
+
+impl Approach {
+    /// Its name in `scene check`'s table.
+    pub fn name(self) -> &'static str {
+        match self {
+            Approach::Direct => "direct",
+            Approach::TranslateThenRotate => "translate-then-rotate",
+            Approach::RotateThenTranslate => "rotate-then-translate",
+        }
+    }
+}
+
+impl std::fmt::Display for Approach {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.name())
+    }
+}
+
+/// Where a reach ended ([`reach`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reach {
+    /// Whether it got to the goal within the tolerances.
+    pub reached: bool,
+    /// The approach that got there, or else the one that ended nearest (position error plus
+    /// orientation error).
+    pub approach: Approach,
+    /// The joint positions it ended at.
+    pub q: Vec<f64>,
+    /// Remaining position error, m.
+    pub position_error_m: f64,
+    /// Remaining orientation error, rad.
+    pub orientation_error_rad: f64,
+}
+
+impl Reach {
+    fn of(reached: bool, approach: Approach, (q, pe, oe): (Vec<f64>, f64, f64)) -> Self {
+        Self {
+            reached,
+            approach,
+            q,
+            position_error_m: pe,
+            orientation_error_rad: oe,
+        }
+    }
 }
 
 /// The standoff from which the in-leg of the approach is checked for clearance, m (the
@@ -144,12 +201,7 @@ pub fn approach_watched(
 
 /// Reaches `goal` from `home` directly, or by translating then rotating, or rotating then
 /// translating (as an operator may); the first that gets there.
-pub fn reach(
-    chain: &Chain,
-    home: &[f64],
-    goal: &Pose,
-    s: &ReachSettings,
-) -> (bool, &'static str, Vec<f64>, f64, f64) {
+pub fn reach(chain: &Chain, home: &[f64], goal: &Pose, s: &ReachSettings) -> Reach {
     reach_watched(chain, home, goal, s, &mut |_, _| {})
 }
 
@@ -160,34 +212,35 @@ pub fn reach_watched(
     home: &[f64],
     goal: &Pose,
     s: &ReachSettings,
-    watch: &mut dyn FnMut(&[f64], &'static str),
-) -> (bool, &'static str, Vec<f64>, f64, f64) {
+    watch: &mut dyn FnMut(&[f64], Approach),
+) -> Reach {
     let ok = |pe: f64, oe: f64| pe < s.tolerance_m && oe < s.tolerance_rad;
-    let (q, pe, oe) = approach_watched(chain, home, goal, s, &mut |q| watch(q, "direct"));
-    if ok(pe, oe) {
-        return (true, "direct", q, pe, oe);
+    let direct = approach_watched(chain, home, goal, s, &mut |q| watch(q, Approach::Direct));
+    if ok(direct.1, direct.2) {
+        return Reach::of(true, Approach::Direct, direct);
     }
-    let mut best = (false, "direct", q, pe, oe);
+    let mut best = Reach::of(false, Approach::Direct, direct);
     let Ok(start) = chain.fk(home) else {
         return best;
     };
-    for (name, via) in [
+    for (how, via) in [
         (
-            "translate-then-rotate",
+            Approach::TranslateThenRotate,
             Pose::new(start.rotation, goal.translation),
         ),
         (
-            "rotate-then-translate",
+            Approach::RotateThenTranslate,
             Pose::new(goal.rotation, start.translation),
         ),
     ] {
-        let (q1, _, _) = approach_watched(chain, home, &via, s, &mut |q| watch(q, name));
-        let (q2, pe, oe) = approach_watched(chain, &q1, goal, s, &mut |q| watch(q, name));
+        let (q1, _, _) = approach_watched(chain, home, &via, s, &mut |q| watch(q, how));
+        let end = approach_watched(chain, &q1, goal, s, &mut |q| watch(q, how));
+        let (pe, oe) = (end.1, end.2);
         if ok(pe, oe) {
-            return (true, name, q2, pe, oe);
+            return Reach::of(true, how, end);
         }
-        if pe + oe < best.3 + best.4 {
-            best = (false, name, q2, pe, oe);
+        if pe + oe < best.position_error_m + best.orientation_error_rad {
+            best = Reach::of(false, how, end);
         }
     }
     best
@@ -205,18 +258,24 @@ pub fn check_scene(
     for t in scene.targets() {
         // The joint margin along the approach that is reported (the ones tried first are
         // forgotten when another is tried).
-        let mut margins: Vec<(&'static str, (f64, usize))> = Vec::new();
-        let (reachable, how, q, pe, oe) = reach_watched(
+        let mut margins: Vec<(Approach, (f64, usize))> = Vec::new();
+        let Reach {
+            reached,
+            approach: how,
+            q,
+            position_error_m,
+            orientation_error_rad,
+        } = reach_watched(
             chain,
             &scene.arm.home_q,
             &t.pose_arm,
             settings,
-            &mut |q, name| {
+            &mut |q, way| {
                 let m = joint_margin(chain, q);
-                match margins.iter_mut().find(|(n, _)| *n == name) {
+                match margins.iter_mut().find(|(n, _)| *n == way) {
                     Some((_, worst)) if m.0 < worst.0 => *worst = m,
                     Some(_) => {}
-                    None => margins.push((name, m)),
+                    None => margins.push((way, m)),
                 }
             },
         );
@@ -253,10 +312,10 @@ pub fn check_scene(
         );
         out.push(GraspCheck {
             label: t.label,
-            reachable,
+            reachable: reached,
             approach: how,
-            position_error_m: pe,
-            orientation_error_rad: oe,
+            position_error_m,
+            orientation_error_rad,
             q,
             collisions,
             joint_margin,
