@@ -9,4 +9,5 @@ pub mod scene;
 pub mod sim;
 pub mod study;
 pub mod teleop;
+pub mod toml_error;
 pub mod viz;

@@ -9,7 +9,8 @@ mod common;
 use std::collections::BTreeMap;
 
 use intent_teleop::kinematics::Chain;
-use intent_teleop::scene::{Scene, SceneError, Shape, ShapeClass};
+use intent_teleop::scene::{Scene, Shape, ShapeClass};
+use intent_teleop::toml_error::TomlError;
 use nalgebra::Vector3;
 
 fn default_text() -> String {
@@ -169,14 +170,13 @@ fn grasps_are_tool_frames_straddling_the_object() {
 
 fn error(text: &str) -> (usize, String, String) {
     match Scene::from_toml_str(text) {
-        Err(SceneError::Invalid {
+        Err(TomlError {
             line,
             field,
             message,
-        }) => (line, field, message),
-        Err(SceneError::Parse { line, message, .. }) => (line, String::new(), message),
+            ..
+        }) => (line, field.unwrap_or_default(), message),
         Ok(_) => panic!("accepted:\n{text}"),
-        Err(e) => panic!("{e}"),
     }
 }
 
@@ -257,10 +257,11 @@ fn home_pose_must_fit_the_arm() {
     );
     let scene = Scene::from_toml_str(&t).unwrap();
     match scene.check_arm(&chain) {
-        Err(SceneError::Invalid {
+        Err(TomlError {
             line,
-            field,
+            field: Some(field),
             message,
+            ..
         }) => {
             assert_eq!(line, line_of(&t, "home_deg", 0));
             assert_eq!(field, "arm.home_deg");

@@ -6,6 +6,7 @@
 use std::collections::BTreeSet;
 
 use intent_teleop::study::{person_seed, Mode, Person, Shard, Study, StudyError};
+use intent_teleop::toml_error::TomlError;
 
 const STUDY: &str = r#"
 name = "pilot"
@@ -178,8 +179,17 @@ fn shards_partition_the_plan() {
 
 fn invalid(text: &str) -> (usize, String) {
     match Study::from_toml_str(text) {
-        Err(StudyError::Invalid { line, field, .. }) => (line, field),
-        Err(StudyError::Parse { line, message, .. }) => (line, message),
+        Err(StudyError::Toml(TomlError {
+            line,
+            field: Some(field),
+            ..
+        })) => (line, field),
+        Err(StudyError::Toml(TomlError {
+            line,
+            message,
+            column: Some(_),
+            ..
+        })) => (line, message),
         other => panic!("{other:?}"),
     }
 }
@@ -318,7 +328,9 @@ fn a_change_of_mind_adds_trials_after_the_others_and_leaves_them_as_they_were() 
 #[test]
 fn a_change_of_mind_that_cannot_be_is_refused_naming_its_field() {
     let field_of = |section: &str| match with_change(section) {
-        Err(StudyError::Invalid { field, .. }) => field,
+        Err(StudyError::Toml(TomlError {
+            field: Some(field), ..
+        })) => field,
         other => panic!("{section}: expected an invalid field, got {other:?}"),
     };
     // At or after the timeout (120 s by default), or not after the start.
@@ -342,7 +354,10 @@ fn a_change_of_mind_that_cannot_be_is_refused_naming_its_field() {
     );
     assert!(matches!(
         with_change("after = 2.0\n"),
-        Err(StudyError::Parse { .. })
+        Err(StudyError::Toml(TomlError {
+            column: Some(_),
+            ..
+        }))
     ));
     // Targets on one object leave nobody to change their mind for.
     let one_object = Study::from_toml_str(&format!(
@@ -354,7 +369,11 @@ fn a_change_of_mind_that_cannot_be_is_refused_naming_its_field() {
     ))
     .unwrap();
     match one_object.plan(&targets(), &scene_names(), &subject_ids()) {
-        Err(StudyError::Invalid { field, message, .. }) => {
+        Err(StudyError::Toml(TomlError {
+            field: Some(field),
+            message,
+            ..
+        })) => {
             assert_eq!(field, "change_of_mind.first");
             assert!(message.contains("two objects"), "{message}");
         }

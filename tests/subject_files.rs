@@ -10,6 +10,7 @@ use intent_teleop::operator::{
     SubjectError, SubjectProfile, SyntheticOperator, DEFAULT_SUBJECT_TOML,
 };
 use intent_teleop::teleop::{FrameMapping, OmniConfig};
+use intent_teleop::toml_error::TomlError;
 
 #[test]
 fn shipped_subjects_parse_and_build() {
@@ -89,7 +90,12 @@ fn line_of(text: &str, needle: &str) -> usize {
 fn unknown_key_names_its_line() {
     let text = with("motor", "tremor_amplitude = 0.2");
     match SubjectProfile::from_toml_str(&text) {
-        Err(SubjectError::Parse { line, message, .. }) => {
+        Err(SubjectError::Toml(TomlError {
+            line,
+            message,
+            column: Some(_),
+            ..
+        })) => {
             assert_eq!(line, line_of(&text, "tremor_amplitude ="));
             assert!(message.contains("tremor_amplitude"), "{message}");
         }
@@ -97,7 +103,12 @@ fn unknown_key_names_its_line() {
     }
     let text = format!("{DEFAULT_SUBJECT_TOML}\n[strategy]\nx = 1\n");
     match SubjectProfile::from_toml_str(&text) {
-        Err(SubjectError::Parse { line, message, .. }) => {
+        Err(SubjectError::Toml(TomlError {
+            line,
+            message,
+            column: Some(_),
+            ..
+        })) => {
             assert_eq!(line, line_of(&text, "[strategy]"), "{message}");
             assert!(message.contains("strategy"), "{message}");
         }
@@ -127,20 +138,17 @@ fn out_of_range_names_line_and_field() {
             .collect::<Vec<_>>()
             .join("\n");
         match SubjectProfile::from_toml_str(&text) {
-            Err(SubjectError::InvalidAt {
+            Err(SubjectError::Toml(TomlError {
                 line,
-                field,
+                field: Some(field),
                 message,
-            }) => {
+                ..
+            })) => {
                 assert_eq!(field, format!("{section}.{key}"));
                 assert_eq!(line, line_of(&text, &format!("{key} = ")), "{field}");
                 assert!(message.contains("out of range"), "{message}");
-                let shown = SubjectError::InvalidAt {
-                    line,
-                    field,
-                    message,
-                }
-                .to_string();
+                let shown =
+                    SubjectError::from(TomlError::invalid(line, field, message)).to_string();
                 assert!(shown.starts_with(&format!("line {line}, field `{section}.{key}`")));
             }
             other => panic!("{key} = {bad}: {other:?}"),
@@ -149,7 +157,11 @@ fn out_of_range_names_line_and_field() {
     // A band given the wrong way round.
     let text = "[motor]\ntremor_frequency_hz = [12.0, 8.0]\n";
     match SubjectProfile::from_toml_str(text) {
-        Err(SubjectError::InvalidAt { line, field, .. }) => {
+        Err(SubjectError::Toml(TomlError {
+            line,
+            field: Some(field),
+            ..
+        })) => {
             assert_eq!((line, field.as_str()), (2, "motor.tremor_frequency_hz"));
         }
         other => panic!("{other:?}"),
@@ -160,7 +172,11 @@ fn out_of_range_names_line_and_field() {
 fn wrong_type_names_its_line() {
     let text = with("planning", "dwell_s = \"long\"").replacen("dwell_s = 0.05", "", 1);
     match SubjectProfile::from_toml_str(&text) {
-        Err(SubjectError::Parse { line, .. }) => assert_eq!(line, line_of(&text, "dwell_s = \"")),
+        Err(SubjectError::Toml(TomlError {
+            line,
+            column: Some(_),
+            ..
+        })) => assert_eq!(line, line_of(&text, "dwell_s = \"")),
         other => panic!("{other:?}"),
     }
 }

@@ -127,12 +127,16 @@ impl RecognizerKind {
 }
 
 impl std::str::FromStr for RecognizerKind {
-    type Err = String;
+    type Err = crate::toml_error::UnknownName;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         RecognizerKind::ALL
             .into_iter()
             .find(|k| k.name() == s)
-            .ok_or_else(|| format!("unknown recogniser `{s}` (hmm, max-projection, goal)"))
+            .ok_or_else(|| crate::toml_error::UnknownName {
+                what: "recogniser",
+                given: s.to_string(),
+                known: "hmm, max-projection, goal",
+            })
     }
 }
 

@@ -7,6 +7,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::toml_error::{field_line, TomlError};
+
 /// Whether the subject is practised with the master (a label; the numbers decide the behaviour).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -28,15 +30,17 @@ impl std::fmt::Display for Skill {
 }
 
 impl std::str::FromStr for Skill {
-    type Err = String;
+    type Err = crate::toml_error::UnknownName;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s {
             "skilled" => Ok(Skill::Skilled),
             "unskilled" => Ok(Skill::Unskilled),
             "recorded" => Ok(Skill::Recorded),
-            _ => Err(format!(
-                "unknown skill `{s}` (skilled, unskilled, recorded)"
-            )),
+            _ => Err(crate::toml_error::UnknownName {
+                what: "skill",
+                given: s.to_string(),
+                known: "skilled, unskilled, recorded",
+            }),
         }
     }
 }
@@ -293,27 +297,10 @@ impl Default for SubjectProfile {
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum SubjectError {
-    /// The text is not TOML, or has an unknown key or a value of the wrong type.
-    #[error("line {line}, column {column}: {message}")]
-    Parse {
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// What the parser said.
-        message: String,
-    },
-    /// A value is out of range (from a file: the line of the value, or of its section when the
-    /// value is a default).
-    #[error("line {line}, field `{field}`: {message}")]
-    InvalidAt {
-        /// 1-based line.
-        line: usize,
-        /// The field's path (`motor.tremor_amplitude_mm`).
-        field: String,
-        /// What is wrong.
-        message: String,
-    },
+    /// The text is not TOML, has an unknown key or a value of the wrong type, or a value out of
+    /// range (the line of the value, or of its section when the value is a default).
+    #[error(transparent)]
+    Toml(#[from] TomlError),
     /// A value is out of range (a profile built in code).
     #[error("field `{field}`: {message}")]
     Invalid {
@@ -393,21 +380,10 @@ struct Check {
 impl SubjectProfile {
     /// Reads a profile from TOML text; errors name the line and the field.
     pub fn from_toml_str(text: &str) -> Result<Self, SubjectError> {
-        let profile: SubjectProfile = toml::from_str(text).map_err(|e| {
-            let offset = e.span().map_or(0, |s| s.start);
-            let (line, column) = line_column(text, offset);
-            SubjectError::Parse {
-                line,
-                column,
-                message: e.message().trim().to_string(),
-            }
-        })?;
+        let profile: SubjectProfile =
+            toml::from_str(text).map_err(|e| TomlError::parse(text, &e))?;
         if let Err(SubjectError::Invalid { field, message }) = profile.validate() {
-            return Err(SubjectError::InvalidAt {
-                line: field_line(text, &field),
-                field,
-                message,
-            });
+            return Err(TomlError::invalid(field_line(text, &field), field, message).into());
         }
         Ok(profile)
     }
@@ -540,46 +516,6 @@ impl SubjectProfile {
         }
         Ok(())
     }
-}
-
-/// 1-based line and column of a byte offset.
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text.as_bytes()[..offset.min(text.len())];
-    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-    let column = before.len()
-        - before
-            .iter()
-            .rposition(|&b| b == b'\n')
-            .map_or(0, |p| p + 1)
-        + 1;
-    (line, column)
-}
-
-/// The line of a dotted field in the TOML text: of its value if the file sets it, else of the
-/// innermost section the file has on the path, else 1.
-fn field_line(text: &str, field: &str) -> usize {
-    use toml::de::{DeTable, DeValue};
-    let Ok(root) = DeTable::parse(text) else {
-        return 1;
-    };
-    let mut table: &DeTable = root.get_ref();
-    let mut offset = None;
-    for part in field.split('.') {
-        let Some((key, value)) = table.iter().find(|(k, _)| k.get_ref().as_ref() == part) else {
-            break;
-        };
-        match value.get_ref() {
-            DeValue::Table(inner) => {
-                offset = Some(key.span().start);
-                table = inner;
-            }
-            _ => {
-                offset = Some(value.span().start);
-                break;
-            }
-        }
-    }
-    offset.map_or(1, |o| line_column(text, o).0)
 }
 
 #[cfg(test)]

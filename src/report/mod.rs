@@ -61,13 +61,6 @@ pub enum ReportError {
     #[error("{0}")]
     Insufficient(String),
     /// A baseline file is malformed.
-    #[error("{}:{line}: {message}", path.display())]
-    Baseline {
-        /// The baseline file.
-        path: PathBuf,
-        /// The 1-based line.
-        line: usize,
-        /// What is wrong.
-        message: String,
-    },
+    #[error(transparent)]
+    Baseline(crate::toml_error::TomlError),
 }

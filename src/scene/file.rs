@@ -10,32 +10,7 @@ use super::footprint::Footprint;
 use super::grasp::{default_grasps, Grasp, GraspSettings};
 use super::{ArmSpec, Scene, SceneObject, Shape, Table};
 use crate::kinematics::Pose;
-
-/// A scene file that cannot be used; every variant says where.
-#[derive(Debug, thiserror::Error, Clone, PartialEq)]
-#[non_exhaustive]
-pub enum SceneError {
-    /// The text is not TOML, or does not have the scene's keys and types.
-    #[error("line {line}, column {column}: {message}")]
-    Parse {
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// What the parser said.
-        message: String,
-    },
-    /// A value is out of range or inconsistent with the rest of the scene.
-    #[error("line {line}, field `{field}`: {message}")]
-    Invalid {
-        /// 1-based line of the offending value.
-        line: usize,
-        /// The field, as a path (`objects[2].radius`).
-        field: String,
-        /// What is wrong.
-        message: String,
-    },
-}
+use crate::toml_error::{line_of, TomlError};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -118,35 +93,18 @@ struct Lines<'a>(&'a str);
 
 impl Lines<'_> {
     fn line(&self, offset: usize) -> usize {
-        self.0.as_bytes()[..offset.min(self.0.len())]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count()
-            + 1
-    }
-    fn column(&self, offset: usize) -> usize {
-        let before = &self.0.as_bytes()[..offset.min(self.0.len())];
-        before.len()
-            - before
-                .iter()
-                .rposition(|&b| b == b'\n')
-                .map_or(0, |p| p + 1)
-            + 1
+        line_of(self.0, offset)
     }
     fn of<T>(&self, s: &Spanned<T>) -> usize {
         self.line(s.span().start)
     }
 }
 
-fn invalid(line: usize, field: impl Into<String>, message: impl Into<String>) -> SceneError {
-    SceneError::Invalid {
-        line,
-        field: field.into(),
-        message: message.into(),
-    }
+fn invalid(line: usize, field: impl Into<String>, message: impl Into<String>) -> TomlError {
+    TomlError::invalid(line, field, message)
 }
 
-fn positive(lines: &Lines, v: &Spanned<f64>, field: String) -> Result<f64, SceneError> {
+fn positive(lines: &Lines, v: &Spanned<f64>, field: String) -> Result<f64, TomlError> {
     let x = *v.get_ref();
     if x > 0.0 && x.is_finite() {
         Ok(x)
@@ -159,23 +117,16 @@ fn positive(lines: &Lines, v: &Spanned<f64>, field: String) -> Result<f64, Scene
     }
 }
 
-fn finite_all(line: usize, field: &str, v: &[f64]) -> Result<(), SceneError> {
+fn finite_all(line: usize, field: &str, v: &[f64]) -> Result<(), TomlError> {
     match v.iter().find(|x| !x.is_finite()) {
         Some(x) => Err(invalid(line, field, format!("{x} is not a finite number"))),
         None => Ok(()),
     }
 }
 
-pub(super) fn parse(text: &str) -> Result<Scene, SceneError> {
+pub(super) fn parse(text: &str) -> Result<Scene, TomlError> {
     let lines = Lines(text);
-    let raw: RawScene = toml::from_str(text).map_err(|e| {
-        let offset = e.span().map_or(0, |s| s.start);
-        SceneError::Parse {
-            line: lines.line(offset),
-            column: lines.column(offset),
-            message: e.message().trim().to_string(),
-        }
-    })?;
+    let raw: RawScene = toml::from_str(text).map_err(|e| TomlError::parse(text, &e))?;
 
     // The arm.
     let home_line = lines.of(&raw.arm.home_deg);
@@ -272,7 +223,7 @@ pub(super) fn parse(text: &str) -> Result<Scene, SceneError> {
         }
         let kind = *o.shape.get_ref();
         // A field given (on `line`) that the shape has no use for.
-        let needs = |name: &str, given_on: Option<usize>| -> Result<(), SceneError> {
+        let needs = |name: &str, given_on: Option<usize>| -> Result<(), TomlError> {
             match given_on {
                 Some(line) => Err(invalid(
                     line,
@@ -283,7 +234,7 @@ pub(super) fn parse(text: &str) -> Result<Scene, SceneError> {
             }
         };
         let shape_line = lines.of(&o.shape);
-        let require = |v: &Option<Spanned<f64>>, name: &str| -> Result<f64, SceneError> {
+        let require = |v: &Option<Spanned<f64>>, name: &str| -> Result<f64, TomlError> {
             match v {
                 Some(v) => positive(&lines, v, field(name)),
                 None => Err(invalid(

@@ -7,7 +7,6 @@ mod footprint;
 mod grasp;
 mod outline;
 
-pub use file::SceneError;
 pub use grasp::{default_grasps, BoxFace, Grasp, GraspSettings};
 pub(crate) use outline::silhouette;
 
@@ -15,6 +14,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::kinematics::Pose;
+use crate::toml_error::TomlError;
 
 /// The shape classes the recogniser has one model for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
@@ -159,37 +159,37 @@ pub struct Scene {
 
 impl Scene {
     /// Reads a scene from TOML text; errors name the line and field.
-    pub fn from_toml_str(text: &str) -> Result<Self, SceneError> {
+    pub fn from_toml_str(text: &str) -> Result<Self, TomlError> {
         file::parse(text)
     }
 
     /// Checks the home pose against the arm's chain (joint count, limits).
-    pub fn check_arm(&self, chain: &crate::kinematics::Chain) -> Result<(), SceneError> {
+    pub fn check_arm(&self, chain: &crate::kinematics::Chain) -> Result<(), TomlError> {
         if self.arm.home_q.len() != chain.dof() {
-            return Err(SceneError::Invalid {
-                line: self.arm.home_line,
-                field: "arm.home_deg".into(),
-                message: format!(
+            return Err(TomlError::invalid(
+                self.arm.home_line,
+                "arm.home_deg",
+                format!(
                     "the arm has {} joints ({}), the home pose gives {}",
                     chain.dof(),
                     chain.joint_names().join(", "),
                     self.arm.home_q.len()
                 ),
-            });
+            ));
         }
         for (i, (q, j)) in self.arm.home_q.iter().zip(&chain.joints).enumerate() {
             if !j.limits.contains(*q) {
-                return Err(SceneError::Invalid {
-                    line: self.arm.home_line,
-                    field: format!("arm.home_deg[{i}]"),
-                    message: format!(
+                return Err(TomlError::invalid(
+                    self.arm.home_line,
+                    format!("arm.home_deg[{i}]"),
+                    format!(
                         "{:.3} deg is outside joint {}'s limits [{:.3}, {:.3}] deg",
                         q.to_degrees(),
                         j.name,
                         j.limits.lower.to_degrees(),
                         j.limits.upper.to_degrees()
                     ),
-                });
+                ));
             }
         }
         Ok(())

@@ -3,52 +3,48 @@
 
 use std::path::{Path, PathBuf};
 
-/// A file could not be read, or what it holds is not valid.
+/// A file could not be read.
 #[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum FileError {
-    /// The file could not be read.
-    #[error("reading the {what} {}", path.display())]
-    Read {
-        /// What the file is (`scene`, `subject`, ...).
-        what: &'static str,
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        #[source]
-        source: std::io::Error,
-    },
-    /// The file was read but what it holds is not valid.
-    #[error("in the {what} {}", path.display())]
-    Invalid {
-        /// What the file is.
-        what: &'static str,
-        /// The file.
-        path: PathBuf,
-        /// Why.
-        #[source]
-        source: Box<dyn std::error::Error + Send + Sync>,
-    },
+#[error("reading the {what} {}", path.display())]
+pub struct FileError {
+    /// What the file is (`shard manifest`, ...).
+    pub what: &'static str,
+    /// The file.
+    pub path: PathBuf,
+    /// Why.
+    #[source]
+    pub source: std::io::Error,
 }
 
-impl FileError {
-    /// An error in what `path` holds.
-    pub fn invalid(
-        what: &'static str,
-        path: &Path,
-        source: impl Into<Box<dyn std::error::Error + Send + Sync>>,
-    ) -> Self {
-        FileError::Invalid {
-            what,
-            path: path.to_path_buf(),
-            source: source.into(),
+/// What went wrong with one file a study names: reading it, or what it holds.
+#[derive(Debug, thiserror::Error)]
+pub enum FileProblem<E: std::error::Error + 'static> {
+    /// It could not be read.
+    #[error(transparent)]
+    Read(std::io::Error),
+    /// What it holds is not valid.
+    #[error(transparent)]
+    Invalid(E),
+}
+
+impl<E: std::error::Error + 'static> FileProblem<E> {
+    /// How an error about the file begins: `reading` it, or `in` it.
+    pub(crate) fn verb(&self) -> &'static str {
+        match self {
+            FileProblem::Read(_) => "reading",
+            FileProblem::Invalid(_) => "in",
         }
     }
 }
 
+/// The text of `path`, or why it could not be read.
+pub(crate) fn read<E: std::error::Error + 'static>(path: &Path) -> Result<String, FileProblem<E>> {
+    std::fs::read_to_string(path).map_err(FileProblem::Read)
+}
+
 /// The text of `path`, a `what` file.
 pub fn read_text(path: &Path, what: &'static str) -> Result<String, FileError> {
-    std::fs::read_to_string(path).map_err(|source| FileError::Read {
+    std::fs::read_to_string(path).map_err(|source| FileError {
         what,
         path: path.to_path_buf(),
         source,

@@ -4,17 +4,19 @@
 
 use std::path::{Path, PathBuf};
 
-use super::files::{read_text, relative_to, FileError};
-use super::plan::{fnv1a64, Study, TrialSpec};
+use super::files::{read, relative_to, FileProblem};
+use super::plan::{fnv1a64, Study, StudyError, TrialSpec};
 use super::record::TrialObserver;
 use super::schema::TrialRecord;
 use super::trial::{run_trial, MindChange, TrialError, TrialLabels, TrialSetup};
 use crate::intent::{build_recognizers, FeatureExtractor, ModelBank};
 use crate::kinematics::Chain;
 use crate::operator::subject::Skill;
+use crate::operator::subject::SubjectError;
 use crate::operator::{InputSource, SubjectProfile, SyntheticOperator};
 use crate::scene::{Scene, Target};
 use crate::teleop::FrameMapping;
+use crate::toml_error::TomlError;
 
 /// A scene with its arm: the parsed file, the URDF text, the chain from base to tip and the
 /// scene's targets in order.
@@ -32,18 +34,31 @@ pub struct LoadedScene {
 
 impl LoadedScene {
     /// Reads a scene file and its arm's URDF (relative to the scene file).
-    pub fn load(path: &Path) -> Result<Self, FileError> {
-        Self::from_file_text(&read_text(path, "scene")?, path)
+    pub fn load(path: &Path) -> Result<Self, LoadError> {
+        Self::from_file_text(read(path), path)
     }
 
-    /// A scene file's text, read from `path`, and its arm's URDF (relative to `path`).
-    fn from_file_text(text: &str, path: &Path) -> Result<Self, FileError> {
-        let scene = Scene::from_toml_str(text).map_err(|e| FileError::invalid("scene", path, e))?;
+    /// A scene file's text (or why it could not be read) from `path`, and its arm's URDF
+    /// (relative to `path`).
+    fn from_file_text(
+        text: Result<String, FileProblem<SceneLoadError>>,
+        path: &Path,
+    ) -> Result<Self, LoadError> {
+        let in_scene = |source| LoadError::Scene {
+            path: path.to_path_buf(),
+            source,
+        };
+        let scene = Scene::from_toml_str(&text.map_err(in_scene)?)
+            .map_err(|e| in_scene(FileProblem::Invalid(e.into())))?;
         let urdf_path = relative_to(path, &scene.arm.urdf);
         // The error names both files: the URDF, and the scene that names it.
-        let urdf_text = read_text(&urdf_path, "arm's URDF named by arm.urdf")
-            .map_err(|e| FileError::invalid("scene", path, e))?;
-        Self::from_parts(scene, urdf_text).map_err(|e| FileError::invalid("scene", path, e))
+        let urdf_text = std::fs::read_to_string(&urdf_path).map_err(|source| {
+            in_scene(FileProblem::Invalid(SceneLoadError::Urdf {
+                path: urdf_path.clone(),
+                source,
+            }))
+        })?;
+        Self::from_parts(scene, urdf_text).map_err(|e| in_scene(FileProblem::Invalid(e)))
     }
 
     /// A scene file's text and its arm's URDF text (the benchmarks' bundled files).
@@ -70,10 +85,106 @@ impl LoadedScene {
 pub enum SceneLoadError {
     /// The scene file is not valid, or does not fit the arm.
     #[error(transparent)]
-    Scene(#[from] crate::scene::SceneError),
+    Scene(#[from] TomlError),
+    /// The arm's URDF, named by the scene's `arm.urdf`, could not be read.
+    #[error("reading the arm's URDF named by arm.urdf {}", path.display())]
+    Urdf {
+        /// The URDF file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
     /// The arm's chain could not be built from the URDF.
     #[error("building the arm from its URDF")]
     Arm(#[from] crate::kinematics::KinematicsError),
+}
+
+/// Why a study file's study cannot be run.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum StudyFileError {
+    /// The study file is not valid.
+    #[error(transparent)]
+    Invalid(#[from] StudyError),
+    /// It names no model: every recogniser runs in every mode, so every study needs the HMM's.
+    #[error("it names no model: give `model = \"...\"` (train one with `intent-teleop train`)")]
+    NoModel,
+    /// What it names does not go together (a model that does not fit a scene's targets, a plan
+    /// that names a target a scene does not have).
+    #[error(transparent)]
+    Trials(Box<TrialError>),
+}
+
+impl From<TrialError> for StudyFileError {
+    fn from(e: TrialError) -> Self {
+        StudyFileError::Trials(Box::new(e))
+    }
+}
+
+/// A model that does not fit a scene.
+#[derive(Debug, thiserror::Error)]
+#[error("it does not fit the scene `{scene}`")]
+pub struct ModelMismatch {
+    /// The scene's name.
+    pub scene: String,
+    /// Why.
+    #[source]
+    pub source: Box<crate::intent::IntentError>,
+}
+
+/// A study, or one of the files it names, that could not be loaded: which file, and why.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LoadError {
+    /// The study file could not be read, is not valid, or names what does not go together.
+    #[error("{} the study {}", .source.verb(), .path.display())]
+    Study {
+        /// The study file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: FileProblem<StudyFileError>,
+    },
+    /// A scene file (or its arm's URDF) could not be read, or is not valid.
+    #[error("{} the scene {}", .source.verb(), .path.display())]
+    Scene {
+        /// The scene file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: FileProblem<SceneLoadError>,
+    },
+    /// A subject file could not be read, or is not valid.
+    #[error("{} the subject {}", .source.verb(), .path.display())]
+    Subject {
+        /// The subject file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: FileProblem<SubjectError>,
+    },
+    /// A model file could not be read, or does not fit a scene.
+    #[error("{} the model {}", .source.verb(), .path.display())]
+    Model {
+        /// The model file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: FileProblem<ModelMismatch>,
+    },
+}
+
+impl LoadError {
+    /// The file the error is about.
+    pub fn path(&self) -> &Path {
+        match self {
+            LoadError::Study { path, .. }
+            | LoadError::Scene { path, .. }
+            | LoadError::Subject { path, .. }
+            | LoadError::Model { path, .. } => path,
+        }
+    }
 }
 
 /// A study with everything it names, checked.
@@ -97,42 +208,49 @@ pub struct LoadedStudy {
 
 impl LoadedStudy {
     /// Reads a study file and every file it names (relative to it), and checks its plan.
-    pub fn load(path: &Path) -> Result<Self, FileError> {
-        let text = read_text(path, "study")?;
-        let study =
-            Study::from_toml_str(&text).map_err(|e| FileError::invalid("study", path, e))?;
+    pub fn load(path: &Path) -> Result<Self, LoadError> {
+        let in_study = |source| LoadError::Study {
+            path: path.to_path_buf(),
+            source,
+        };
+        let invalid = |e: StudyFileError| in_study(FileProblem::Invalid(e));
+        let text = read(path).map_err(in_study)?;
+        let study = Study::from_toml_str(&text).map_err(|e| invalid(e.into()))?;
         let mut fingerprint = text.into_bytes();
         let mut scenes = Vec::new();
         for s in &study.scenes {
             let p = relative_to(path, s);
-            let text = read_text(&p, "scene")?;
-            fingerprint.extend(text.bytes());
-            scenes.push(LoadedScene::from_file_text(&text, &p)?);
+            let text = read(&p);
+            if let Ok(text) = &text {
+                fingerprint.extend(text.bytes());
+            }
+            scenes.push(LoadedScene::from_file_text(text, &p)?);
         }
         let mut subjects = Vec::new();
         for s in &study.subjects {
             let p = relative_to(path, s);
-            let text = read_text(&p, "subject")?;
+            let text = read(&p).map_err(|source| LoadError::Subject {
+                path: p.clone(),
+                source,
+            })?;
             fingerprint.extend(text.bytes());
             subjects.push(subject_from_text(&text, &p)?);
         }
-        // Every recogniser runs in every mode, so every study needs the HMM's model.
         let Some(m) = &study.model else {
-            return Err(FileError::invalid(
-                "study",
-                path,
-                "it names no model: give `model = \"...\"` (train one with `intent-teleop train`)",
-            ));
+            return Err(invalid(StudyFileError::NoModel));
         };
         let p = relative_to(path, m);
-        let text = read_text(&p, "model")?;
+        let text = read(&p).map_err(|source| LoadError::Model {
+            path: p.clone(),
+            source,
+        })?;
         fingerprint.extend(text.bytes());
         let models = scenes
             .iter()
             .map(|s| model_from_text(&text, &p, s))
             .collect::<Result<Vec<_>, _>>()?;
         Self::new(study, path, scenes, subjects, models, fnv1a64(&fingerprint))
-            .map_err(|e| FileError::invalid("study", path, e))
+            .map_err(|e| invalid(e.into()))
     }
 
     /// A study from parts already loaded: `models` holds one bank per scene.
@@ -303,25 +421,36 @@ impl LoadedStudy {
 }
 
 /// Reads a subject file.
-pub fn load_subject(path: &Path) -> Result<SubjectProfile, FileError> {
-    subject_from_text(&read_text(path, "subject")?, path)
+pub fn load_subject(path: &Path) -> Result<SubjectProfile, LoadError> {
+    let text = read(path).map_err(|source| LoadError::Subject {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    subject_from_text(&text, path)
 }
 
 /// Reads a model file and checks it against a scene.
-pub fn load_model(path: &Path, scene: &LoadedScene) -> Result<ModelBank, FileError> {
-    model_from_text(&read_text(path, "model")?, path, scene)
+pub fn load_model(path: &Path, scene: &LoadedScene) -> Result<ModelBank, LoadError> {
+    let text = read(path).map_err(|source| LoadError::Model {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    model_from_text(&text, path, scene)
 }
 
-fn subject_from_text(text: &str, path: &Path) -> Result<SubjectProfile, FileError> {
-    SubjectProfile::from_toml_str(text).map_err(|e| FileError::invalid("subject", path, e))
+fn subject_from_text(text: &str, path: &Path) -> Result<SubjectProfile, LoadError> {
+    SubjectProfile::from_toml_str(text).map_err(|e| LoadError::Subject {
+        path: path.to_path_buf(),
+        source: FileProblem::Invalid(e),
+    })
 }
 
-fn model_from_text(text: &str, path: &Path, scene: &LoadedScene) -> Result<ModelBank, FileError> {
-    ModelBank::from_json_str_for_scene(text, &scene.scene)
-        .map_err(|e| FileError::invalid("model", path, ModelMismatch(scene.scene.name.clone(), e)))
+fn model_from_text(text: &str, path: &Path, scene: &LoadedScene) -> Result<ModelBank, LoadError> {
+    ModelBank::from_json_str_for_scene(text, &scene.scene).map_err(|source| LoadError::Model {
+        path: path.to_path_buf(),
+        source: FileProblem::Invalid(ModelMismatch {
+            scene: scene.scene.name.clone(),
+            source: Box::new(source),
+        }),
+    })
 }
-
-/// A model that does not fit a scene.
-#[derive(Debug, thiserror::Error)]
-#[error("it does not fit the scene `{0}`")]
-struct ModelMismatch(String, #[source] crate::intent::IntentError);

@@ -15,8 +15,11 @@ pub mod training;
 pub mod trial;
 
 pub use builder::{InvalidStudy, StudyBuilder};
-pub use files::{read_text, relative_to, FileError};
-pub use load::{load_model, load_subject, LoadedScene, LoadedStudy, SceneLoadError};
+pub use files::{read_text, relative_to, FileError, FileProblem};
+pub use load::{
+    load_model, load_subject, LoadError, LoadedScene, LoadedStudy, ModelMismatch, SceneLoadError,
+    StudyFileError,
+};
 pub use manifest::{Manifest, Rerun, SubjectEntry, MANIFEST_FORMAT};
 pub use plan::{
     fnv1a64, next_object_targets, person_seed, splitmix64, AssistSettings, ChangeOfMind, HoldTimer,

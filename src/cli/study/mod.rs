@@ -73,9 +73,7 @@ fn parse_shard(arg: Option<&str>) -> anyhow::Result<Shard> {
 }
 
 fn parse_mode(text: &str) -> anyhow::Result<Mode> {
-    text.parse()
-        .map_err(|e: String| anyhow::anyhow!(e))
-        .context("--mode")
+    text.parse::<Mode>().context("--mode")
 }
 
 /// Refuses a `--target` the scene does not have, naming those it has.

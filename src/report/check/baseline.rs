@@ -9,6 +9,7 @@ use toml::Spanned;
 use super::metrics::{find_metric, metrics, value_range};
 use crate::report::{ReportError, TrialRecord};
 use crate::study::Mode;
+use crate::toml_error::{line_of, TomlError};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -154,10 +155,6 @@ pub struct Baseline {
     pub checks: Vec<Check>,
 }
 
-fn line_of(text: &str, offset: usize) -> usize {
-    text[..offset.min(text.len())].matches('\n').count() + 1
-}
-
 impl Baseline {
     /// Reads a baseline file; errors name the file and line.
     pub fn load(path: &Path) -> Result<Self, ReportError> {
@@ -170,14 +167,18 @@ impl Baseline {
 
     /// Parses baseline text (`path` is for messages).
     pub fn parse(path: &Path, text: &str) -> Result<Self, ReportError> {
-        let err = |line: usize, message: String| ReportError::Baseline {
-            path: path.to_path_buf(),
-            line,
-            message,
+        let err = |line: usize, message: String| {
+            ReportError::Baseline(TomlError::at_line(line, message).in_file(path))
         };
+        // A baseline's errors name the file and line only (`b.toml:3: ...`).
         let raw: RawBaseline = toml::from_str(text).map_err(|e| {
-            let line = e.span().map_or(0, |s| line_of(text, s.start));
-            err(line, e.message().to_string())
+            ReportError::Baseline(
+                TomlError {
+                    column: None,
+                    ..TomlError::parse(text, &e)
+                }
+                .in_file(path),
+            )
         })?;
         let mut checks = Vec::new();
         for c in raw.check {
@@ -200,11 +201,11 @@ impl Baseline {
             }
             let mode = match &c.mode {
                 None => None,
-                Some(m) => Some(m.parse::<Mode>().map_err(|e| err(line, e))?),
+                Some(m) => Some(m.parse::<Mode>().map_err(|e| err(line, e.to_string()))?),
             };
             if let Some(s) = &c.skill {
                 s.parse::<crate::operator::subject::Skill>()
-                    .map_err(|e| err(line, e))?;
+                    .map_err(|e| err(line, e.to_string()))?;
             }
             if [c.at_least, c.at_most, c.near, c.tolerance]
                 .iter()
@@ -259,7 +260,7 @@ impl Baseline {
             let comparison = match (&c.paired_with, &c.ratio_to) {
                 (None, None) => Comparison::Each,
                 (Some(b), None) => {
-                    let b = b.parse::<Mode>().map_err(|e| err(line, e))?;
+                    let b = b.parse::<Mode>().map_err(|e| err(line, e.to_string()))?;
                     if mode.is_none() || mode == Some(b) {
                         return Err(err(
                             line,

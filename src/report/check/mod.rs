@@ -42,6 +42,7 @@ use super::stats::{mean, median};
 use super::ReportError;
 use super::TrialRecord;
 use crate::study::Mode;
+use crate::toml_error::TomlError;
 
 /// One check's outcome.
 #[derive(Debug, Clone, PartialEq)]
@@ -135,27 +136,23 @@ pub fn check(results: &Results, baseline: &Baseline) -> Result<Vec<Outcome>, Rep
         if let (true, Comparison::Each, Bound::AtMost(v)) = (is_switch, &c.comparison, &c.bound) {
             let limit = timeout - earliest_change;
             if earliest_change.is_finite() && *v >= limit {
-                return Err(ReportError::Baseline {
-                    path: baseline.path.clone(),
-                    line: c.line,
-                    message: format!(
+                return Err(ReportError::Baseline(
+                    TomlError::at_line(c.line, format!(
                         "a ceiling of {v} s on `{}` cannot fail: a switch comes by the {timeout} s timeout less the earliest change of mind ({earliest_change} s), {limit} s",
                         c.metric
-                    ),
-                });
+                    )).in_file(&baseline.path),
+                ));
             }
         }
         let is_time = find_metric(&c.metric).is_some_and(Metric::is_time);
         if let (true, Comparison::Each, Bound::AtMost(v)) = (is_time, &c.comparison, &c.bound) {
             if *v >= timeout {
-                return Err(ReportError::Baseline {
-                    path: baseline.path.clone(),
-                    line: c.line,
-                    message: format!(
+                return Err(ReportError::Baseline(
+                    TomlError::at_line(c.line, format!(
                         "a ceiling of {v} s on `{}` cannot fail: the study's trials end by its {timeout} s timeout",
                         c.metric
-                    ),
-                });
+                    )).in_file(&baseline.path),
+                ));
             }
         }
     }

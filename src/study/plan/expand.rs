@@ -7,6 +7,7 @@ use super::{
     next_object_targets, person_seed, Mode, Person, Study, StudyError, TargetSelection,
     ONE_GRASP_PER_OBJECT,
 };
+use crate::toml_error::TomlError;
 
 impl Study {
     /// The plan: every (scene, subject, target, mode, repetition), scene-major, with ids from 0
@@ -32,15 +33,15 @@ impl Study {
                 TargetSelection::List(l) => {
                     for label in l {
                         if !scene_targets.contains(label) {
-                            return Err(StudyError::Invalid {
-                                line: 0,
-                                field: "targets".into(),
-                                message: format!(
+                            return Err(StudyError::from(TomlError::invalid(
+                                0,
+                                "targets",
+                                format!(
                                     "scene `{}` has no target `{label}` (it has {})",
                                     self.scenes.get(si).map_or("?", |s| s.as_str()),
                                     scene_targets.join(", ")
                                 ),
-                            });
+                            )));
                         }
                     }
                     l.clone()
@@ -62,15 +63,16 @@ impl Study {
                     .as_ref()
                     .and_then(|c| c.modes.clone())
                     .unwrap_or_else(|| self.modes.clone());
-                let firsts =
-                    next_object_targets(labels).map_err(|message| StudyError::Invalid {
-                        line: 0,
-                        field: "change_of_mind.first".into(),
-                        message: format!(
+                let firsts = next_object_targets(labels).map_err(|message| {
+                    StudyError::from(TomlError::invalid(
+                        0,
+                        "change_of_mind.first",
+                        format!(
                             "scene `{}`: {message}",
                             self.scenes.get(si).map_or("?", |s| s.as_str())
                         ),
-                    })?;
+                    ))
+                })?;
                 let trials = Trials {
                     scene: si,
                     labels,

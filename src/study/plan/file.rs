@@ -95,26 +95,10 @@ fn one_repetition() -> u32 {
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum StudyError {
-    /// Not TOML, or not a study's keys and types.
-    #[error("line {line}, column {column}: {message}")]
-    Parse {
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// What the parser said.
-        message: String,
-    },
-    /// A value is out of range.
-    #[error("line {line}, field `{field}`: {message}")]
-    Invalid {
-        /// 1-based line.
-        line: usize,
-        /// The field.
-        field: String,
-        /// What is wrong.
-        message: String,
-    },
+    /// Not TOML, not a study's keys and types, or a value out of range (the line of the
+    /// value, or 0 for one the plan finds wrong against the scenes, and the field).
+    #[error(transparent)]
+    Toml(#[from] crate::toml_error::TomlError),
     /// A shard that does not exist.
     #[error("shard `{0}`: expected i/n with 0 <= i < n, such as 0/4")]
     Shard(String),

@@ -72,14 +72,16 @@ impl fmt::Display for Mode {
 }
 
 impl FromStr for Mode {
-    type Err = String;
+    type Err = crate::toml_error::UnknownName;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         Mode::ALL
             .iter()
             .copied()
             .find(|m| m.name() == s)
-            .ok_or_else(|| {
-                format!("unknown mode `{s}` (modes: unassisted, max-projection, hmm, goal, oracle)")
+            .ok_or_else(|| crate::toml_error::UnknownName {
+                what: "mode",
+                given: s.to_string(),
+                known: "modes: unassisted, max-projection, hmm, goal, oracle",
             })
     }
 }

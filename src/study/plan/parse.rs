@@ -8,6 +8,7 @@ use super::{
     AssistSettings, ChangeOfMind, Mode, OutputSettings, Study, StudyError, TargetSelection,
     TaskCriterion, NEXT_OBJECT, ONE_GRASP_PER_OBJECT,
 };
+use crate::toml_error::{line_of, TomlError};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -46,35 +47,13 @@ fn one() -> Spanned<u32> {
     Spanned::new(0..0, 1)
 }
 
-fn line_of(text: &str, offset: usize) -> usize {
-    text.as_bytes()[..offset.min(text.len())]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
-}
-
 impl Study {
     /// Reads a study file; errors name the line and field.
     pub fn from_toml_str(text: &str) -> Result<Self, StudyError> {
-        let raw: RawStudy = toml::from_str(text).map_err(|e| {
-            let offset = e.span().map_or(0, |s| s.start);
-            let line = line_of(text, offset);
-            let col_start = text[..offset.min(text.len())]
-                .rfind('\n')
-                .map_or(0, |p| p + 1);
-            StudyError::Parse {
-                line,
-                column: offset.saturating_sub(col_start) + 1,
-                message: e.message().trim().to_string(),
-            }
-        })?;
-        let invalid =
-            |s: std::ops::Range<usize>, field: &str, message: String| StudyError::Invalid {
-                line: line_of(text, s.start),
-                field: field.to_string(),
-                message,
-            };
+        let raw: RawStudy = toml::from_str(text).map_err(|e| TomlError::parse(text, &e))?;
+        let invalid = |s: std::ops::Range<usize>, field: &str, message: String| {
+            StudyError::from(TomlError::invalid(line_of(text, s.start), field, message))
+        };
         let name = raw.name.get_ref().trim().to_string();
         if name.is_empty()
             || !name
@@ -97,7 +76,7 @@ impl Study {
         for m in raw.modes.get_ref() {
             let mode = m
                 .parse::<Mode>()
-                .map_err(|e| invalid(raw.modes.span(), "modes", e))?;
+                .map_err(|e| invalid(raw.modes.span(), "modes", e.to_string()))?;
             if modes.contains(&mode) {
                 return Err(invalid(
                     raw.modes.span(),

@@ -18,7 +18,7 @@ use std::io::{self, Write};
 pub use scores::{score_table, ScoreRecord};
 pub use ticks::{tick_read_columns, tick_table, TickAnswer, TickRecord, TICK_READ};
 pub use trials::{trial_table, RecognizerStat, RecognizerStats, TrialRecord, STATS};
-pub use value::{Format, Value};
+pub use value::{BadValue, Format, Value};
 
 use crate::intent::RecognizerKind;
 
@@ -147,14 +147,14 @@ impl<R> Column<R> {
     }
 
     /// Parses `text` into `record`'s field, checking its domain; the error is the message.
-    pub fn parse_into(&self, record: &mut R, text: &str) -> Result<(), String> {
+    pub fn parse_into(&self, record: &mut R, text: &str) -> Result<(), BadValue> {
         let field = (self.get_mut)(record);
         field.parse(text).map_err(|own| match self.expected {
-            Some(what) => format!("`{}` is not {what}", text.trim()),
+            Some(what) => BadValue(format!("`{}` is not {what}", text.trim())),
             None => own,
         })?;
-        match field.as_f64() {
-            Some(v) => self.domain.refuses(v).map_or(Ok(()), Err),
+        match field.as_f64().and_then(|v| self.domain.refuses(v)) {
+            Some(message) => Err(BadValue(message)),
             None => Ok(()),
         }
     }
@@ -298,5 +298,7 @@ fn read_field<'a, R>(
         message,
     };
     let text = row(i).ok_or_else(|| error("the row is shorter than the header".into()))?;
-    column.parse_into(record, text).map_err(error)
+    column
+        .parse_into(record, text)
+        .map_err(|BadValue(message)| error(message))
 }

@@ -16,12 +16,17 @@ pub enum Format {
     Fixed(usize),
 }
 
+/// Why a column's text is not a value of its field: what is wrong, as shown.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct BadValue(pub String);
+
 /// A field of a record that a column writes and reads.
 pub trait Value {
     /// Writes it in `format`.
     fn write(&self, format: Format, out: &mut dyn Write) -> io::Result<()>;
     /// Reads it from `text`; the error says what is wrong.
-    fn parse(&mut self, text: &str) -> Result<(), String>;
+    fn parse(&mut self, text: &str) -> Result<(), BadValue>;
     /// Its value as a number, if it is one (flags as 0 or 1).
     fn as_f64(&self) -> Option<f64>;
     /// Its text, if it is a label.
@@ -37,11 +42,11 @@ impl Value for f64 {
             Format::Fixed(n) => write!(out, "{self:.n$}"),
         }
     }
-    fn parse(&mut self, text: &str) -> Result<(), String> {
+    fn parse(&mut self, text: &str) -> Result<(), BadValue> {
         *self = text
             .trim()
             .parse()
-            .map_err(|_| format!("`{}` is not a number", text.trim()))?;
+            .map_err(|_| BadValue(format!("`{}` is not a number", text.trim())))?;
         Ok(())
     }
     fn as_f64(&self) -> Option<f64> {
@@ -55,11 +60,11 @@ macro_rules! count_value {
             fn write(&self, _: Format, out: &mut dyn Write) -> io::Result<()> {
                 write!(out, "{self}")
             }
-            fn parse(&mut self, text: &str) -> Result<(), String> {
+            fn parse(&mut self, text: &str) -> Result<(), BadValue> {
                 *self = text
                     .trim()
                     .parse()
-                    .map_err(|_| format!("`{}` is not a count", text.trim()))?;
+                    .map_err(|_| BadValue(format!("`{}` is not a count", text.trim())))?;
                 Ok(())
             }
             fn as_f64(&self) -> Option<f64> {
@@ -75,11 +80,11 @@ impl Value for bool {
     fn write(&self, _: Format, out: &mut dyn Write) -> io::Result<()> {
         out.write_all(if *self { b"1" } else { b"0" })
     }
-    fn parse(&mut self, text: &str) -> Result<(), String> {
+    fn parse(&mut self, text: &str) -> Result<(), BadValue> {
         *self = match text.trim() {
             "0" => false,
             "1" => true,
-            other => return Err(format!("`{other}` is not 0 or 1")),
+            other => return Err(BadValue(format!("`{other}` is not 0 or 1"))),
         };
         Ok(())
     }
@@ -92,7 +97,7 @@ impl Value for String {
     fn write(&self, _: Format, out: &mut dyn Write) -> io::Result<()> {
         out.write_all(self.as_bytes())
     }
-    fn parse(&mut self, text: &str) -> Result<(), String> {
+    fn parse(&mut self, text: &str) -> Result<(), BadValue> {
         self.clear();
         self.push_str(text);
         Ok(())
@@ -116,7 +121,7 @@ impl Value for Vec<f64> {
         }
         Ok(())
     }
-    fn parse(&mut self, text: &str) -> Result<(), String> {
+    fn parse(&mut self, text: &str) -> Result<(), BadValue> {
         self.clear();
         if text.trim().is_empty() {
             return Ok(());
@@ -139,8 +144,11 @@ macro_rules! named_value {
             fn write(&self, _: Format, out: &mut dyn Write) -> io::Result<()> {
                 out.write_all(self.name().as_bytes())
             }
-            fn parse(&mut self, text: &str) -> Result<(), String> {
-                *self = text.trim().parse()?;
+            fn parse(&mut self, text: &str) -> Result<(), BadValue> {
+                *self = text
+                    .trim()
+                    .parse()
+                    .map_err(|e: crate::toml_error::UnknownName| BadValue(e.to_string()))?;
                 Ok(())
             }
             fn as_f64(&self) -> Option<f64> {
