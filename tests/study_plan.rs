@@ -272,7 +272,7 @@ fn a_change_of_mind_adds_trials_after_the_others_and_leaves_them_as_they_were() 
         .unwrap();
     let study = with_change("after_s = 2.5\nmodes = [\"unassisted\", \"hmm\"]\n").unwrap();
     let c = study.change_of_mind.as_ref().unwrap();
-    assert_eq!((c.after_s, c.first.as_str()), (2.5, "next-object"));
+    assert_eq!((c.after_s, c.first.name()), (2.5, "next-object"));
     let plan = study
         .plan(&targets(), &scene_names(), &subject_ids())
         .unwrap();

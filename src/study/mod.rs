@@ -22,9 +22,9 @@ pub use load::{
 };
 pub use manifest::{Manifest, Rerun, SubjectEntry, MANIFEST_FORMAT};
 pub use plan::{
-    fnv1a64, next_object_targets, person_seed, splitmix64, AssistSettings, ChangeOfMind, HoldTimer,
-    Mode, OutputSettings, Person, Shard, Study, StudyError, TargetSelection, TaskCriterion,
-    TrialSpec, NEXT_OBJECT,
+    fnv1a64, next_object_targets, person_seed, splitmix64, AssistSettings, ChangeOfMind,
+    FirstTarget, HoldTimer, Mode, NextObjectError, OutputSettings, Person, Shard, Study,
+    StudyError, TargetSelection, TaskCriterion, TrialSpec, NEXT_OBJECT, ONE_GRASP_PER_OBJECT,
 };
 pub use record::{
     CsvObserver, ObjectLayout, SceneLayout, TableLayout, TargetLayout, Tick, TrialObserver,

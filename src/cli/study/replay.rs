@@ -71,7 +71,7 @@ pub fn prepare(args: &ReplayArgs) -> anyhow::Result<OneTrial> {
     let study = StudyBuilder::new("replay", 0)
         .scene("-")
         .subject("-")
-        .targets(TargetSelection::All("all".into()))
+        .targets(TargetSelection::All)
         .mode(Mode::Hmm)
         .build()?;
     let loaded = LoadedStudy::new(study, &args.scene, vec![scene], Vec::new(), vec![model], 0)?;

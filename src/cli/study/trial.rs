@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use intent_teleop::study::{ChangeOfMind, LoadedStudy, TrialSpec, NEXT_OBJECT};
+use intent_teleop::study::{ChangeOfMind, FirstTarget, LoadedStudy, TrialSpec};
 use serde::{Deserialize, Serialize};
 
 use super::super::output::absolute;
@@ -131,7 +131,7 @@ pub fn prepare(args: &TrialArgs) -> anyhow::Result<OneTrial> {
         }
         loaded.study.change_of_mind = Some(ChangeOfMind {
             after_s: args.change_at_s,
-            first: NEXT_OBJECT.into(),
+            first: FirstTarget::NextObject,
             modes: None,
         });
     }

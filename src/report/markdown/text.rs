@@ -62,8 +62,8 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
             .join(", ")
     );
     let targets_run = match &study.targets {
-        TargetSelection::All(all) => format!("`{all}`"),
         TargetSelection::List(l) => list(l),
+        rule => format!("`{}`", rule.rule_name().unwrap_or_default()),
     };
     let _ = writeln!(w, "| targets | {targets_run} |");
     let modes_run: Vec<String> = study.modes.iter().map(|m| m.name().to_string()).collect();

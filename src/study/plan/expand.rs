@@ -3,10 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{
-    next_object_targets, person_seed, Mode, Person, Study, StudyError, TargetSelection,
-    ONE_GRASP_PER_OBJECT,
-};
+use super::{next_object_targets, person_seed, Mode, Person, Study, StudyError, TargetSelection};
 use crate::toml_error::TomlError;
 
 impl Study {
@@ -26,10 +23,8 @@ impl Study {
         let mut selections = Vec::with_capacity(targets.len());
         for (si, scene_targets) in targets.iter().enumerate() {
             let labels: Vec<String> = match &self.targets {
-                TargetSelection::All(rule) if rule == ONE_GRASP_PER_OBJECT => {
-                    one_grasp_per_object(scene_targets)
-                }
-                TargetSelection::All(_) => scene_targets.clone(),
+                TargetSelection::OneGraspPerObject => one_grasp_per_object(scene_targets),
+                TargetSelection::All => scene_targets.clone(),
                 TargetSelection::List(l) => {
                     for label in l {
                         if !scene_targets.contains(label) {
@@ -162,7 +157,7 @@ pub struct TrialSpec {
     pub first_target: Option<String>,
 }
 
-/// [`ONE_GRASP_PER_OBJECT`] over a scene's target labels (`object/grasp`, objects in order, each
+/// [`super::ONE_GRASP_PER_OBJECT`] over a scene's target labels (`object/grasp`, objects in order, each
 /// object's grasps together).
 fn one_grasp_per_object(labels: &[String]) -> Vec<String> {
     let object_of = |l: &String| l.split('/').next().unwrap_or_default().to_string();

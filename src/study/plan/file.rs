@@ -4,21 +4,78 @@
 use serde::{Deserialize, Serialize};
 
 use super::{AssistSettings, ChangeOfMind, Mode, TaskCriterion};
+use crate::toml_error::UnknownName;
 
 /// The target rule that takes one grasp of each object: object `j` (in the scene file's order)
 /// its grasp `j mod K_j`, taking the objects' grasps in turn rather than always the first (on
 /// the default scene `C1/top`, `B1/side`, `P1/right`, `P2/top`, `C2/top`, `B2/side`).
 pub const ONE_GRASP_PER_OBJECT: &str = "one-grasp-per-object";
 
-/// Which targets a study runs.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
+/// Which targets a study runs. In a study file (and a manifest) `"all"`,
+/// `"one-grasp-per-object"` or a list of labels.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "TargetsText", into = "TargetsText")]
 pub enum TargetSelection {
-    /// A rule: `"all"`, every grasp of every object of each scene, or
+    /// `"all"`: every grasp of every object of each scene.
+    All,
     /// `"one-grasp-per-object"` ([`ONE_GRASP_PER_OBJECT`]).
-    All(String),
+    OneGraspPerObject,
     /// Labels such as `C2/top`, which every scene must have.
     List(Vec<String>),
+}
+
+impl TargetSelection {
+    /// The rule's name as a study file gives it (`all`, `one-grasp-per-object`); none for a list.
+    pub fn rule_name(&self) -> Option<&'static str> {
+        match self {
+            TargetSelection::All => Some("all"),
+            TargetSelection::OneGraspPerObject => Some(ONE_GRASP_PER_OBJECT),
+            TargetSelection::List(_) => None,
+        }
+    }
+
+    /// The rule named `name`.
+    pub fn rule(name: &str) -> Result<Self, UnknownName> {
+        match name {
+            "all" => Ok(TargetSelection::All),
+            ONE_GRASP_PER_OBJECT => Ok(TargetSelection::OneGraspPerObject),
+            _ => Err(UnknownName {
+                what: "target rule",
+                given: name.to_string(),
+                known: "give \"all\", \"one-grasp-per-object\" or a list of labels such as [\"C2/top\"]",
+            }),
+        }
+    }
+}
+
+/// The targets as a study file writes them: a rule's name or a list of labels.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub(super) enum TargetsText {
+    /// A rule's name.
+    Rule(String),
+    /// Labels.
+    List(Vec<String>),
+}
+
+impl TryFrom<TargetsText> for TargetSelection {
+    type Error = UnknownName;
+    fn try_from(text: TargetsText) -> Result<Self, UnknownName> {
+        match text {
+            TargetsText::Rule(name) => TargetSelection::rule(&name),
+            TargetsText::List(labels) => Ok(TargetSelection::List(labels)),
+        }
+    }
+}
+
+impl From<TargetSelection> for TargetsText {
+    fn from(t: TargetSelection) -> Self {
+        match t {
+            TargetSelection::All => TargetsText::Rule("all".into()),
+            TargetSelection::OneGraspPerObject => TargetsText::Rule(ONE_GRASP_PER_OBJECT.into()),
+            TargetSelection::List(labels) => TargetsText::List(labels),
+        }
+    }
 }
 
 /// What a study writes beyond `trials.csv`, `ticks.csv` and the manifest (`[output]`).
@@ -84,7 +141,7 @@ pub struct Study {
 }
 
 fn all_targets() -> TargetSelection {
-    TargetSelection::All("all".into())
+    TargetSelection::All
 }
 
 fn one_repetition() -> u32 {

@@ -12,7 +12,7 @@ mod task;
 
 pub use expand::TrialSpec;
 pub use file::{OutputSettings, Study, StudyError, TargetSelection, ONE_GRASP_PER_OBJECT};
-pub use mind::{next_object_targets, ChangeOfMind, NEXT_OBJECT};
+pub use mind::{next_object_targets, ChangeOfMind, FirstTarget, NextObjectError, NEXT_OBJECT};
 pub use mode::{AssistSettings, Mode};
 pub use seeds::{fnv1a64, person_seed, splitmix64, Person, Shard};
 pub use task::{HoldTimer, TaskCriterion};

@@ -4,9 +4,10 @@
 use serde::Deserialize;
 use toml::Spanned;
 
+use super::file::TargetsText;
 use super::{
-    AssistSettings, ChangeOfMind, Mode, OutputSettings, Study, StudyError, TargetSelection,
-    TaskCriterion, NEXT_OBJECT, ONE_GRASP_PER_OBJECT,
+    AssistSettings, ChangeOfMind, FirstTarget, Mode, OutputSettings, Study, StudyError,
+    TargetSelection, TaskCriterion, NEXT_OBJECT, ONE_GRASP_PER_OBJECT,
 };
 use crate::toml_error::{line_of, TomlError};
 
@@ -17,7 +18,7 @@ struct RawStudy {
     seed: u64,
     scenes: Spanned<Vec<String>>,
     subjects: Spanned<Vec<String>>,
-    targets: Spanned<TargetSelection>,
+    targets: Spanned<TargetsText>,
     modes: Spanned<Vec<String>>,
     #[serde(default = "one")]
     repetitions: Spanned<u32>,
@@ -36,7 +37,18 @@ struct RawStudy {
     #[serde(default)]
     assist: AssistSettings,
     #[serde(default)]
-    change_of_mind: Option<Spanned<ChangeOfMind>>,
+    change_of_mind: Option<Spanned<RawChangeOfMind>>,
+}
+
+/// `[change_of_mind]` as the file gives it: the rule's name checked after.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawChangeOfMind {
+    after_s: f64,
+    #[serde(default)]
+    first: Option<String>,
+    #[serde(default)]
+    modes: Option<Vec<Mode>>,
 }
 
 fn default_recognizer() -> Spanned<crate::intent::RecognizerSettings> {
@@ -93,25 +105,25 @@ impl Study {
                 "needs at least one mode".into(),
             ));
         }
-        match raw.targets.get_ref() {
-            TargetSelection::All(s) if s != "all" && s != ONE_GRASP_PER_OBJECT => {
-                return Err(invalid(
+        let targets = match raw.targets.get_ref() {
+            TargetsText::Rule(name) => TargetSelection::rule(name).map_err(|_| {
+                invalid(
                     raw.targets.span(),
                     "targets",
                     format!(
-                        "`{s}`: give \"all\", \"{ONE_GRASP_PER_OBJECT}\" or a list of labels such as [\"C2/top\"]"
+                        "`{name}`: give \"all\", \"{ONE_GRASP_PER_OBJECT}\" or a list of labels such as [\"C2/top\"]"
                     ),
-                ));
-            }
-            TargetSelection::List(l) if l.is_empty() => {
+                )
+            })?,
+            TargetsText::List(l) if l.is_empty() => {
                 return Err(invalid(
                     raw.targets.span(),
                     "targets",
                     "the list is empty".into(),
                 ));
             }
-            _ => {}
-        }
+            TargetsText::List(l) => TargetSelection::List(l.clone()),
+        };
         if *raw.repetitions.get_ref() == 0 {
             return Err(invalid(
                 raw.repetitions.span(),
@@ -149,6 +161,7 @@ impl Study {
         raw.teleop
             .validate()
             .map_err(|e| invalid(0..0, "teleop", e.to_string()))?;
+        let mut change_of_mind = None;
         if let Some(c) = &raw.change_of_mind {
             let span = c.span();
             let c = c.get_ref();
@@ -188,13 +201,21 @@ impl Study {
                     "the list is empty".into(),
                 ));
             }
-            if c.first != NEXT_OBJECT {
-                return Err(invalid(
-                    span,
-                    "change_of_mind.first",
-                    format!("`{}`: the only rule is \"{NEXT_OBJECT}\"", c.first),
-                ));
-            }
+            let first = match c.first.as_deref() {
+                None => FirstTarget::default(),
+                Some(name) => name.parse::<FirstTarget>().map_err(|_| {
+                    invalid(
+                        span,
+                        "change_of_mind.first",
+                        format!("`{name}`: the only rule is \"{NEXT_OBJECT}\""),
+                    )
+                })?,
+            };
+            change_of_mind = Some(ChangeOfMind {
+                after_s: c.after_s,
+                first,
+                modes: c.modes.clone(),
+            });
         }
         raw.recognizer
             .get_ref()
@@ -205,7 +226,7 @@ impl Study {
             seed: raw.seed,
             scenes: raw.scenes.into_inner(),
             subjects: raw.subjects.into_inner(),
-            targets: raw.targets.into_inner(),
+            targets,
             modes,
             repetitions: raw.repetitions.into_inner(),
             model: raw.model,
@@ -215,7 +236,7 @@ impl Study {
             recognizer: raw.recognizer.into_inner(),
             output: raw.output,
             assist: raw.assist,
-            change_of_mind: raw.change_of_mind.map(Spanned::into_inner),
+            change_of_mind,
         })
     }
 }

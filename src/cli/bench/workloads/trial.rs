@@ -36,7 +36,7 @@ pub fn bench_study(seed: u64, repetitions: u32, task: TaskCriterion) -> LoadedSt
     let study = StudyBuilder::new("bench", seed)
         .scene("default")
         .subject("default")
-        .targets(TargetSelection::All("all".into()))
+        .targets(TargetSelection::All)
         .mode(Mode::Unassisted)
         .mode(Mode::MaxProjection)
         .mode(Mode::Hmm)
