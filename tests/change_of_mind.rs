@@ -58,7 +58,7 @@ impl TrialObserver for Seen {
 #[test]
 fn the_person_heads_for_the_first_target_then_reaches_the_trials_own() {
     let study = LoadedStudy::load(&common::path("tests/fixtures/studies/change.toml")).unwrap();
-    let plan = study.plan();
+    let plan = study.plan().unwrap();
     // Two targets in two modes, then the two targets again with a change of mind, oracle only.
     assert_eq!(plan.len(), 6);
     assert!(plan[..4].iter().all(|t| t.first_target.is_none()));
@@ -148,7 +148,7 @@ fn the_person_heads_for_the_first_target_then_reaches_the_trials_own() {
 fn a_change_of_mind_that_cannot_be_run_is_refused() {
     // A first target in a study without [change_of_mind]: no time to change at.
     let study = LoadedStudy::load(&common::path("tests/fixtures/studies/paired.toml")).unwrap();
-    let mut spec = study.plan()[0].clone();
+    let mut spec = study.plan().unwrap()[0].clone();
     spec.first_target = Some("P2/top".into());
     let mut seen = Seen::default();
     let e = study

@@ -68,7 +68,7 @@ fn matches_the_numpy_posterior_on_every_tick() {
         assert!(!poses.is_empty());
         for ((p, i), w) in poses.iter().zip(&incs).zip(&want) {
             let o = fx.observation_of(&pose_of(p), &Twist::new(i[0], i[1], i[2], i[3], i[4], i[5]));
-            let got = &r.observe(&o).scores;
+            let got = &r.observe(&o).unwrap().scores;
             for (g, w) in got.iter().zip(w) {
                 worst = worst.max((g - w).abs());
             }
@@ -96,13 +96,19 @@ fn standing_still_changes_nothing() {
     .unwrap();
     let home = loaded.chain.fk(&loaded.scene.arm.home_q).unwrap();
     let still = Twist::zeros();
-    let first = r.observe(&fx.observation_of(&home, &still)).clone();
+    let first = r
+        .observe(&fx.observation_of(&home, &still))
+        .unwrap()
+        .clone();
     assert!(
         first.target.is_none(),
         "a uniform prior is a tie: no answer"
     );
     for _ in 0..50 {
-        assert_eq!(r.observe(&fx.observation_of(&home, &still)), &first);
+        assert_eq!(
+            r.observe(&fx.observation_of(&home, &still)).unwrap(),
+            &first
+        );
     }
     // After a reach, standing still keeps the posterior as the reach left it, forgetting or not.
     let goal = targets[7].pose_arm.translation;
@@ -112,13 +118,14 @@ fn standing_still_changes_nothing() {
         r.observe(&fx.observation_of(
             &Pose::new(home.rotation, p),
             &Twist::new(v.x, v.y, v.z, 0.0, 0.0, 0.0),
-        ));
+        ))
+        .unwrap();
         p += v;
     }
     let at = Pose::new(home.rotation, p);
-    let after = r.observe(&fx.observation_of(&at, &still)).clone();
+    let after = r.observe(&fx.observation_of(&at, &still)).unwrap().clone();
     for _ in 0..50 {
-        assert_eq!(r.observe(&fx.observation_of(&at, &still)), &after);
+        assert_eq!(r.observe(&fx.observation_of(&at, &still)).unwrap(), &after);
     }
 }
 
@@ -141,7 +148,8 @@ fn straight(beta: f64, goal: usize, ticks: usize) -> (Vec<f64>, Vec<f64>, Option
         r.observe(&fx.observation_of(
             &Pose::new(target.rotation, p),
             &Twist::new(v.x, v.y, v.z, 0.0, 0.0, 0.0),
-        ));
+        ))
+        .unwrap();
         p += v;
     }
     let rec = r.recognition();
@@ -198,10 +206,12 @@ fn two_targets_on_one_line_stay_tied_until_the_path_leaves_it() {
     let mut p = start;
     for _ in 0..50 {
         let v = -dir * 0.002;
-        let rec = r.observe(&fx.observation_of(
-            &Pose::new(rot, p),
-            &Twist::new(v.x, v.y, v.z, 0.0, 0.0, 0.0),
-        ));
+        let rec = r
+            .observe(&fx.observation_of(
+                &Pose::new(rot, p),
+                &Twist::new(v.x, v.y, v.z, 0.0, 0.0, 0.0),
+            ))
+            .unwrap();
         assert_eq!(
             rec.target_position, None,
             "tied on the line, {:?}",
@@ -218,7 +228,8 @@ fn two_targets_on_one_line_stay_tied_until_the_path_leaves_it() {
         r.observe(&fx.observation_of(
             &Pose::new(rot, p),
             &Twist::new(v.x, v.y, v.z, 0.0, 0.0, 0.0),
-        ));
+        ))
+        .unwrap();
         p += v;
     }
     let rec = r.recognition();

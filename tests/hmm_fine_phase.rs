@@ -246,7 +246,7 @@ fn held_out_reaches(
                     at_entry = last;
                 }
                 inside = near;
-                last = r.observe(o).target_position;
+                last = r.observe(o).unwrap().target_position;
             })
             .unwrap();
             if !reached {

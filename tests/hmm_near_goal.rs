@@ -115,7 +115,7 @@ fn approach_then_hold(config: HmmRecognizerConfig, features: FeatureConfig) -> V
         let w = goal.rotation * (axis.into_inner() * -d_theta);
         let tool = Pose::new(turn(theta), p);
         let o = fx.observation_of(&tool, &Twist::new(v.x, v.y, v.z, w.x, w.y, w.z));
-        r.observe(&o);
+        r.observe(&o).unwrap();
         p += v;
     }
     assert_eq!(
@@ -137,7 +137,7 @@ fn approach_then_hold(config: HmmRecognizerConfig, features: FeatureConfig) -> V
         };
         let tool = Pose::new(goal.rotation, p);
         let o = fx.observation_of(&tool, &Twist::new(v.x, v.y, v.z, 0.0, 0.0, 0.0));
-        answers.push(r.observe(&o).target_position);
+        answers.push(r.observe(&o).unwrap().target_position);
         p += v;
     }
     answers

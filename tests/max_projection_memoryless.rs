@@ -22,7 +22,7 @@ fn update<'a>(
     inc: &Twist,
 ) -> &'a Recognition {
     let ex = FeatureExtractor::new(FeatureConfig::default(), &scene.targets()).unwrap();
-    mp.observe(&ex.observation_of(tool, inc))
+    mp.observe(&ex.observation_of(tool, inc)).unwrap()
 }
 
 fn tool() -> Pose {
@@ -94,16 +94,19 @@ fn each_tick_stands_alone() {
         let inc =
             Twist::from_fn(|r, _| (if r < 3 { 1e-3 } else { 1e-2 }) * rng.random_range(-1.0..1.0));
         ex.observe(&tool(), &inc, &mut o);
-        let ra = a.observe(&o).clone();
+        let ra = a.observe(&o).unwrap().clone();
         // A fresh baseline sees the same tick the same way: nothing carried over.
         b.reset();
-        let rb = b.observe(&o);
+        let rb = b.observe(&o).unwrap();
         assert_eq!(&ra, rb);
         // Translation only: the missing rotation contributes 0.
         let c = &o.cosines;
         let mut t_only = c.clone();
         t_only.rotation.iter_mut().for_each(|x| *x = f64::NAN);
-        let r = b.observe(&Observation::from_cosines(t_only)).clone();
+        let r = b
+            .observe(&Observation::from_cosines(t_only))
+            .unwrap()
+            .clone();
         for (s, t) in r.scores.iter().zip(&c.translation) {
             assert_eq!(*s, *t);
         }

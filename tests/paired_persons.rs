@@ -57,7 +57,7 @@ struct Run {
 #[test]
 fn every_mode_meets_the_same_person() {
     let study = LoadedStudy::load(&common::path("tests/fixtures/studies/paired.toml")).unwrap();
-    let plan = study.plan();
+    let plan = study.plan().unwrap();
     assert_eq!(plan.len(), 4);
     assert!(
         plan.iter().all(|t| t.seed == plan[0].seed),

@@ -33,6 +33,7 @@ fn subjects_finish_the_task_with_the_arm_in_the_physics_world() {
         .expect("the sample study loads");
     let records: Vec<TrialRecord> = study
         .plan()
+        .unwrap()
         .iter()
         .map(|spec| study.run_trial(spec, &mut Quiet).expect("the trial runs"))
         .collect();

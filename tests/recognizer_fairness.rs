@@ -57,7 +57,7 @@ fn run_bank(bank: &ModelBank, fairness: Fairness, c: &Cosines, ticks: usize) -> 
 
 fn observe(r: &mut HmmRecognizer, c: &Cosines, ticks: usize) {
     for _ in 0..ticks {
-        r.observe(&Observation::from_cosines(c.clone()));
+        r.observe(&Observation::from_cosines(c.clone())).unwrap();
     }
 }
 
@@ -125,7 +125,7 @@ fn not_confident_before_the_minimum_ticks_nor_on_missing_ticks() {
     let mut r = run(Fairness::PerGraspRatio, &aimed_at_sphere(), 40);
     let before = r.recognition().clone();
     // A tick with both channels missing changes nothing.
-    r.observe(&Observation::missing(6));
+    r.observe(&Observation::missing(6)).unwrap();
     assert_eq!(r.recognition(), &before);
     assert_eq!(r.informative_ticks(), 40);
     r.reset();

@@ -334,7 +334,7 @@ impl TrialObserver for Count {
 #[test]
 fn observers_combine_and_nothing_observes_nothing() {
     let loaded = mini("observers", "");
-    let spec = loaded.plan().into_iter().nth(3).unwrap();
+    let spec = loaded.plan().unwrap().into_iter().nth(3).unwrap();
     let alone = loaded.run_trial(&spec, &mut ()).unwrap();
     let (mut a, mut b) = (Count::default(), Count::default());
     let mut csv = CsvObserver::new(Vec::new(), Vec::new(), None::<Vec<u8>>);

@@ -10,7 +10,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
 use intent_teleop::intent::{
-    FeatureConfig, FeatureExtractor, Observation, Recognition, Recognizer,
+    FeatureConfig, FeatureExtractor, IntentError, Observation, Recognition, Recognizer,
 };
 use intent_teleop::kinematics::Chain;
 use intent_teleop::operator::streams::{read_pose_csv, ReadOptions};
@@ -56,10 +56,10 @@ impl Recognizer for Fixed {
     fn reset(&mut self) {
         self.calls.store(0, Ordering::SeqCst);
     }
-    fn observe(&mut self, observation: &Observation) -> &Recognition {
+    fn observe(&mut self, observation: &Observation) -> Result<&Recognition, IntentError> {
         assert_eq!(observation.len(), self.out.scores.len());
         self.calls.fetch_add(1, Ordering::SeqCst);
-        &self.out
+        Ok(&self.out)
     }
     fn recognition(&self) -> &Recognition {
         &self.out

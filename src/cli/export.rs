@@ -168,7 +168,7 @@ fn one_of_study(
             results.manifest.study_hash
         );
     }
-    let Some(spec) = study.plan().into_iter().find(|s| s.id == args.trial) else {
+    let Some(spec) = study.plan()?.into_iter().find(|s| s.id == args.trial) else {
         bail!(
             "the plan of {} has no trial {}",
             study_path.display(),

@@ -147,6 +147,19 @@ pub enum IntentError {
         #[source]
         error: HmmError,
     },
+    /// A recogniser was given an observation for a different number of targets than its
+    /// scene has.
+    #[error(
+        "the {recognizer} recogniser: an observation of {got} targets, the scene has {expected}"
+    )]
+    ObservationTargets {
+        /// The recogniser's name.
+        recognizer: &'static str,
+        /// The scene's number of targets.
+        expected: usize,
+        /// The observation's.
+        got: usize,
+    },
     /// A training parameter is invalid.
     #[error("{class} model: {error}")]
     TrainParameter {

@@ -480,11 +480,10 @@ impl Recognizer for GoalInference {
         self.out.confident = false;
     }
 
-    fn observe(&mut self, observation: &Observation) -> &Recognition {
-        if observation.len() == self.extractor.n_targets() {
-            self.step(observation);
-        }
-        &self.out
+    fn observe(&mut self, observation: &Observation) -> Result<&Recognition, IntentError> {
+        super::recognizer::check_observation(self.name(), self.extractor.n_targets(), observation)?;
+        self.step(observation);
+        Ok(&self.out)
     }
 
     fn recognition(&self) -> &Recognition {

@@ -298,16 +298,14 @@ impl LoadedStudy {
             .collect()
     }
 
-    /// The study's trials, in id order.
-    pub fn plan(&self) -> Vec<TrialSpec> {
-        // Checked when the study was loaded.
-        self.study
-            .plan(
-                &self.target_labels(),
-                &self.scene_names(),
-                &self.subject_ids(),
-            )
-            .unwrap_or_default()
+    /// The study's trials, in id order (an error only for a study changed since it was
+    /// loaded: [`LoadedStudy::new`] checks the plan).
+    pub fn plan(&self) -> Result<Vec<TrialSpec>, StudyError> {
+        self.study.plan(
+            &self.target_labels(),
+            &self.scene_names(),
+            &self.subject_ids(),
+        )
     }
 
     /// Every scene's name, in order (the simulated persons' seeds use it).

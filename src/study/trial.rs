@@ -491,7 +491,7 @@ pub fn run_trial(
             &mut observation,
         );
         for (answer, r) in answers.iter_mut().zip(recognizers.iter_mut()) {
-            answer.clone_from(r.observe(&observation));
+            answer.clone_from(r.observe(&observation)?);
         }
         let chosen = labels
             .mode

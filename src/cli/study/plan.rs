@@ -29,7 +29,7 @@ pub fn plan(args: PlanArgs) -> anyhow::Result<ExitCode> {
         out,
         "trial_id,scene,subject,target,mode,repetition,seed,first_target"
     )?;
-    for t in loaded.plan().iter().filter(|t| shard.contains(t.id)) {
+    for t in loaded.plan()?.iter().filter(|t| shard.contains(t.id)) {
         writeln!(
             out,
             "{},{},{},{},{},{},{},{}",

@@ -170,7 +170,7 @@ impl<'a> Runner<'a> {
     pub fn new(study: &'a LoadedStudy) -> Result<Self, RunError> {
         Ok(Self {
             study,
-            plan: study.plan(),
+            plan: study.plan().map_err(RunError::Plan)?,
             shard: Shard::ALL,
             threads: 0,
             git_commit: "unknown".into(),

@@ -144,8 +144,15 @@ impl Workload for RecognizerUpdate {
         let tool = black_box(&self.tools[k]);
         let inc = black_box(&self.increments[k]);
         self.features.observe(tool, inc, &mut self.observation);
-        black_box(self.hmm.observe(&self.observation).target);
-        black_box(self.max_projection.observe(&self.observation).target);
-        black_box(self.goal.observe(&self.observation).target);
+        // The observations are the workload's own, for its scene's targets.
+        let fits = "the observation is for the scene's targets";
+        black_box(self.hmm.observe(&self.observation).expect(fits).target);
+        black_box(
+            self.max_projection
+                .observe(&self.observation)
+                .expect(fits)
+                .target,
+        );
+        black_box(self.goal.observe(&self.observation).expect(fits).target);
     }
 }

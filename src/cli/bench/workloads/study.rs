@@ -92,7 +92,7 @@ impl Workload for StudyThroughput {
 /// dropped: this process's resident-set high-water mark afterwards, bytes (`None` where the
 /// system does not report it). Run it before anything else in the process.
 pub fn study_peak_memory_bytes(trials: usize, threads: usize, seed: u64) -> Option<u64> {
-    let per_repetition = default_study(seed).plan().len().max(1);
+    let per_repetition = default_study(seed).plan().map_or(1, |p| p.len().max(1));
     let repetitions = trials.div_ceil(per_repetition) as u32;
     let task = TaskCriterion {
         timeout_s: 1.0,
