@@ -232,17 +232,13 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
         for (name, f, digits) in metrics {
             let xa: Vec<f64> = p.iter().map(|(x, _)| f(x)).collect();
             let xb: Vec<f64> = p.iter().map(|(_, y)| f(y)).collect();
-            let c = Paired::of(&xa, &xb);
             let _ = writeln!(
                 w,
-                "| {} − {} | {name} | {} | {} | {} | {} | {} |",
+                "| {} − {} | {name} | {} | {} |",
                 a.name(),
                 b.name(),
                 p.len(),
-                fmt_num(c.mean_a, digits),
-                fmt_num(c.mean_b, digits),
-                fmt_ci(&c.difference, digits),
-                fmt_p(&c.wilcoxon)
+                paired_cells(&xa, &xb, digits)
             );
         }
     }
@@ -348,16 +344,12 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
                     continue;
                 }
                 let (a, b): (Vec<f64>, Vec<f64>) = pairs.into_iter().unzip();
-                let c = Paired::of(&a, &b);
                 let _ = writeln!(
                     w,
-                    "| {group} | {name} | {} | {} | {} | {} | {} | {} |",
+                    "| {group} | {name} | {} | {} | {} |",
                     other.abbreviation(),
                     a.len(),
-                    fmt_num(c.mean_a, digits),
-                    fmt_num(c.mean_b, digits),
-                    fmt_ci(&c.difference, digits),
-                    fmt_p(&c.wilcoxon)
+                    paired_cells(&a, &b, digits)
                 );
             }
         }
@@ -387,6 +379,19 @@ pub fn render(inputs: &ReportInputs) -> Result<String, ReportError> {
 }
 
 /// Changes per second over a phase lasting `s` seconds (None when the phase is empty).
+/// The paired comparison of `a` with `b` as table cells: both means, the difference's 95%
+/// interval and the Wilcoxon signed-rank test, `digits` after the point.
+fn paired_cells(a: &[f64], b: &[f64], digits: usize) -> String {
+    let c = Paired::of(a, b);
+    format!(
+        "{} | {} | {} | {}",
+        fmt_num(c.mean_a, digits),
+        fmt_num(c.mean_b, digits),
+        fmt_ci(&c.difference, digits),
+        fmt_p(&c.wilcoxon)
+    )
+}
+
 fn per_s(changes: u64, s: f64) -> Option<f64> {
     (s > 0.0).then(|| changes as f64 / s)
 }
