@@ -417,20 +417,12 @@ impl Chain {
             match joint.kind {
                 JointKind::Revolute => {
                     let v = z.cross(&(p_tool - frame.translation));
-                    col[0] = v.x;
-                    col[1] = v.y;
-                    col[2] = v.z;
-                    col[3] = z.x;
-                    col[4] = z.y;
-                    col[5] = z.z;
+                    col.fixed_rows_mut::<3>(0).copy_from(&v);
+                    col.fixed_rows_mut::<3>(3).copy_from(&z);
                 }
                 JointKind::Prismatic => {
-                    col[0] = z.x;
-                    col[1] = z.y;
-                    col[2] = z.z;
-                    col[3] = 0.0;
-                    col[4] = 0.0;
-                    col[5] = 0.0;
+                    col.fixed_rows_mut::<3>(0).copy_from(&z);
+                    col.fixed_rows_mut::<3>(3).fill(0.0);
                 }
             }
         }
@@ -473,12 +465,8 @@ pub fn rotate_jacobian_in_place(r: &Rotation3<f64>, j: &mut Matrix6xX<f64>) {
     for mut col in j.column_iter_mut() {
         let v = r * Vector3::new(col[0], col[1], col[2]);
         let w = r * Vector3::new(col[3], col[4], col[5]);
-        col[0] = v.x;
-        col[1] = v.y;
-        col[2] = v.z;
-        col[3] = w.x;
-        col[4] = w.y;
-        col[5] = w.z;
+        col.fixed_rows_mut::<3>(0).copy_from(&v);
+        col.fixed_rows_mut::<3>(3).copy_from(&w);
     }
 }
 
