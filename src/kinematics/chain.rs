@@ -350,20 +350,8 @@ impl Chain {
 
     /// Checks that `q` has one finite entry per joint.
     pub fn check_q(&self, q: &[f64]) -> Result<(), KinematicsError> {
-        if q.len() != self.dof() {
-            return Err(KinematicsError::JointCount {
-                expected: self.dof(),
-                got: q.len(),
-            });
-        }
-        if let Some((index, &value)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(KinematicsError::NonFinite {
-                what: "joint position",
-                index,
-                value,
-            });
-        }
-        Ok(())
+        check_joint_count(self.dof(), q.len())?;
+        check_finite("joint position", q)
     }
 
     /// Forward kinematics into the workspace's frames; returns the tip (tool) pose.
@@ -442,6 +430,25 @@ impl Chain {
         let (tool, j0) = self.jacobian(q)?;
         Ok((tool, to_tool_frame(&tool, &j0)))
     }
+}
+
+/// A [`KinematicsError::JointCount`] unless `got` is the `expected` number of joints.
+pub(crate) fn check_joint_count(expected: usize, got: usize) -> Result<(), KinematicsError> {
+    if got != expected {
+        return Err(KinematicsError::JointCount { expected, got });
+    }
+    Ok(())
+}
+
+/// A [`KinematicsError::NonFinite`] naming the first of `values` that is not finite.
+pub(crate) fn check_finite<'a>(
+    what: &'static str,
+    values: impl IntoIterator<Item = &'a f64>,
+) -> Result<(), KinematicsError> {
+    if let Some((index, &value)) = values.into_iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(KinematicsError::NonFinite { what, index, value });
+    }
+    Ok(())
 }
 
 fn positive_or_inf(v: f64) -> f64 {

@@ -262,19 +262,8 @@ impl VelocityIk {
         frame: ControlFrame,
         dq: &mut [f64],
     ) -> Result<IkReport, KinematicsError> {
-        if dq.len() != chain.dof() {
-            return Err(KinematicsError::JointCount {
-                expected: chain.dof(),
-                got: dq.len(),
-            });
-        }
-        if let Some((index, &value)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(KinematicsError::NonFinite {
-                what: "commanded increment",
-                index,
-                value,
-            });
-        }
+        super::chain::check_joint_count(chain.dof(), dq.len())?;
+        super::chain::check_finite("commanded increment", v.iter())?;
         let n = chain.dof();
         if frame == ControlFrame::Tool {
             rotate_jacobian_in_place(&tool.rotation.inverse(), &mut self.ws.j0);
