@@ -24,17 +24,14 @@ pub fn read_joint_csv(
 ) -> Result<RecordedStream, StreamError> {
     let bytes = read_all(reader)?;
     let mut lines = text::lines(&bytes);
-    let header = match lines.next() {
-        None => return Err(StreamError::Empty { header_only: false }),
-        Some(line) => line?,
-    };
+    let header = text::header(&mut lines)?;
     let expected: Vec<String> = chain.joint_names().iter().map(|s| s.to_string()).collect();
     let names = text::header_fields(header.text);
     if names.first().map(String::as_str) != Some("t") {
-        return Err(StreamError::UnknownHeader {
-            expected: format!("t,{}", expected.join(",")),
-            found: header.text.trim().into(),
-        });
+        return Err(text::unknown_header(
+            format!("t,{}", expected.join(",")),
+            &header,
+        ));
     }
     if names[1..] != expected[..] {
         return Err(StreamError::JointNames {

@@ -30,15 +30,9 @@ pub fn read_pose_csv(
 ) -> Result<RecordedStream, StreamError> {
     let bytes = read_all(reader)?;
     let mut lines = text::lines(&bytes);
-    let header = match lines.next() {
-        None => return Err(StreamError::Empty { header_only: false }),
-        Some(line) => line?,
-    };
+    let header = text::header(&mut lines)?;
     if text::header_fields(header.text) != FIELDS {
-        return Err(StreamError::UnknownHeader {
-            expected: POSE_CSV_HEADER.into(),
-            found: header.text.trim().into(),
-        });
+        return Err(text::unknown_header(POSE_CSV_HEADER.into(), &header));
     }
     let mut samples = Vec::with_capacity(bytes.len() / 150);
     let mut warnings = Vec::new();

@@ -61,6 +61,23 @@ pub(super) fn number(line: usize, field: &str, text: &str) -> Result<f64, Stream
     Ok(value)
 }
 
+/// The first of `lines`, the header: [`StreamError::Empty`] if there is none.
+pub(super) fn header<'a>(
+    lines: &mut impl Iterator<Item = Result<Line<'a>, StreamError>>,
+) -> Result<Line<'a>, StreamError> {
+    lines
+        .next()
+        .unwrap_or(Err(StreamError::Empty { header_only: false }))
+}
+
+/// The [`StreamError::UnknownHeader`] of a `header` that is not the `expected` one.
+pub(super) fn unknown_header(expected: String, header: &Line) -> StreamError {
+    StreamError::UnknownHeader {
+        expected,
+        found: header.text.trim().into(),
+    }
+}
+
 /// Splits a comma-separated header line into trimmed names.
 pub(super) fn header_fields(text: &str) -> Vec<String> {
     text.split(',').map(|f| f.trim().to_string()).collect()
