@@ -328,6 +328,16 @@ fn number(v: &Value, at: &dyn Fn() -> String) -> anyhow::Result<f64> {
         .with_context(|| format!("{}: expected a number, got {}", at(), kind_of(v)))
 }
 
+/// The model of `emission` with the start probabilities `startprob` and transition matrix
+/// `transmat` of a model file.
+fn hmm_of<E: Emission>(startprob: &Value, transmat: &Value, emission: E) -> anyhow::Result<Hmm<E>> {
+    Ok(Hmm::new(
+        &vector(startprob, "startprob")?,
+        &matrix(transmat, "transmat")?,
+        emission,
+    )?)
+}
+
 fn vector(v: &Value, name: &str) -> anyhow::Result<Vec<f64>> {
     let items = v
         .as_array()
@@ -376,30 +386,18 @@ impl Model {
             "categorical" => {
                 let f = fields(map, kind, &["startprob", "transmat", "emissionprob"])?;
                 let emission = Categorical::new(&matrix(f[2], "emissionprob")?)?;
-                Ok(Model::Categorical(Hmm::new(
-                    &vector(f[0], "startprob")?,
-                    &matrix(f[1], "transmat")?,
-                    emission,
-                )?))
+                Ok(Model::Categorical(hmm_of(f[0], f[1], emission)?))
             }
             "exponential" => {
                 let f = fields(map, kind, &["startprob", "transmat", "rates"])?;
                 let emission = Exponential::new(&matrix(f[2], "rates")?)?;
-                Ok(Model::Exponential(Hmm::new(
-                    &vector(f[0], "startprob")?,
-                    &matrix(f[1], "transmat")?,
-                    emission,
-                )?))
+                Ok(Model::Exponential(hmm_of(f[0], f[1], emission)?))
             }
             "truncated-exponential" => {
                 let f = fields(map, kind, &["upper", "startprob", "transmat", "rates"])?;
                 let upper = number(f[0], &|| "`upper`".to_owned())?;
                 let emission = TruncatedExponential::new(&matrix(f[3], "rates")?, upper)?;
-                Ok(Model::TruncatedExponential(Hmm::new(
-                    &vector(f[1], "startprob")?,
-                    &matrix(f[2], "transmat")?,
-                    emission,
-                )?))
+                Ok(Model::TruncatedExponential(hmm_of(f[1], f[2], emission)?))
             }
             "file" => {
                 let f = fields(map, kind, &["path", "shape"])?;
