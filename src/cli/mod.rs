@@ -29,12 +29,17 @@ pub struct Cli {
     command: Command,
 }
 
+/// `intent-teleop demo --help`'s examples.
+const DEMO_EXAMPLES: &str =
+    "Example:\n  intent-teleop demo\n  intent-teleop demo --out results/demo";
+/// `intent-teleop bench --help`'s examples.
+const BENCH_EXAMPLES: &str =
+    "Example:\n  intent-teleop bench\n  intent-teleop bench --json --seconds 2";
+
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Run the end-to-end demonstration and say where its results are.
-    #[command(
-        after_help = "Example:\n  intent-teleop demo\n  intent-teleop demo --out results/demo"
-    )]
+    #[command(after_help = DEMO_EXAMPLES)]
     Demo(demo::DemoArgs),
     /// Train the HMM bank on a skilled synthetic subject's demonstrations and write the model.
     Train(study::TrainArgs),
@@ -71,9 +76,7 @@ enum Command {
     )]
     Subject(subject::SubjectArgs),
     /// Time the hot paths and compare each with its target.
-    #[command(
-        after_help = "Example:\n  intent-teleop bench\n  intent-teleop bench --json --seconds 2"
-    )]
+    #[command(after_help = BENCH_EXAMPLES)]
     Bench(bench::BenchArgs),
     /// Write report.md for a results folder: design, tables, paired comparisons, findings.
     Report(report::ReportArgs),
