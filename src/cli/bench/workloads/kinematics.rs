@@ -29,21 +29,8 @@ impl IkTick {
         let ik =
             VelocityIk::new(&chain, IkConfig::default()).expect("default IK settings are valid");
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let qs = (0..256)
-            .map(|_| {
-                let mut q = [0.0; 7];
-                for (j, lim) in dh.limits.iter().enumerate() {
-                    let margin = 0.05 * (lim.upper - lim.lower);
-                    q[j] = rng.random_range(lim.lower + margin..lim.upper - margin);
-                }
-                q
-            })
-            .collect();
-        let vs = (0..256)
-            .map(|_| {
-                Twist::from_fn(|r, _| if r < 3 { 1e-3 } else { 5e-3 } * rng.random_range(-1.0..1.0))
-            })
-            .collect();
+        let qs = joint_states(&dh, &mut rng);
+        let vs = increments(&mut rng);
         Self {
             chain,
             ik,
@@ -56,16 +43,12 @@ impl IkTick {
 }
 
 impl Workload for IkTick {
-    fn name(&self) -> &'static str {
-        "ik_tick"
-    }
-    fn target_ns(&self) -> f64 {
-        1000.0
+    fn target(&self) -> Target {
+        Target::new("ik_tick", 1000.0)
     }
     #[inline]
     fn run_once(&mut self) {
-        let k = self.i & 255;
-        self.i = self.i.wrapping_add(1);
+        let k = next_of_256(&mut self.i);
         let report = self.ik.solve(
             &self.chain,
             black_box(&self.qs[k]),
@@ -93,16 +76,7 @@ impl PipelineTick {
         let dh = DhTable::wmra7();
         let chain = dh.to_chain();
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let qs: Vec<[f64; 7]> = (0..256)
-            .map(|_| {
-                let mut q = [0.0; 7];
-                for (j, lim) in dh.limits.iter().enumerate() {
-                    let margin = 0.05 * (lim.upper - lim.lower);
-                    q[j] = rng.random_range(lim.lower + margin..lim.upper - margin);
-                }
-                q
-            })
-            .collect();
+        let qs = joint_states(&dh, &mut rng);
         let mut p = nalgebra::Vector3::zeros();
         let mut r = nalgebra::Rotation3::identity();
         let stylus = (0..256)
@@ -130,16 +104,12 @@ impl PipelineTick {
 }
 
 impl Workload for PipelineTick {
-    fn name(&self) -> &'static str {
-        "pipeline_tick"
-    }
-    fn target_ns(&self) -> f64 {
-        1500.0
+    fn target(&self) -> Target {
+        Target::new("pipeline_tick", 1500.0)
     }
     #[inline]
     fn run_once(&mut self) {
-        let k = self.i & 255;
-        self.i = self.i.wrapping_add(1);
+        let k = next_of_256(&mut self.i);
         let trace = self.pipeline.tick(
             black_box(&self.stylus[k]),
             true,

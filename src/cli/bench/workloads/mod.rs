@@ -5,21 +5,95 @@ use std::time::{Duration, Instant};
 
 /// One benchmarked hot path.
 pub trait Workload {
-    /// The name reported by `intent-teleop bench` (`ik_tick`, ...).
-    fn name(&self) -> &'static str;
-    /// The target median time of one operation, nanoseconds.
-    fn target_ns(&self) -> f64;
+    /// What `intent-teleop bench` reports it as: its name, target and simulated seconds.
+    fn target(&self) -> Target;
     /// Runs one operation.
     fn run_once(&mut self);
+    /// The name reported by `intent-teleop bench` (`ik_tick`, ...).
+    fn name(&self) -> &'static str {
+        self.target().name
+    }
+    /// The target median time of one operation, nanoseconds.
+    fn target_ns(&self) -> f64 {
+        self.target().ns
+    }
     /// Simulated seconds one operation covers, for a real-time factor (None: not a simulation).
     fn simulated_s(&self) -> Option<f64> {
-        None
+        self.target().simulated_s
     }
     /// A figure of how well the operation does its job, measured apart from the timing (None:
     /// none).
     fn quality(&self) -> Option<Quality> {
         None
     }
+}
+
+/// A workload's name, its target median time and the simulated seconds one operation covers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Target {
+    /// The name reported by `intent-teleop bench` (`ik_tick`, ...).
+    pub name: &'static str,
+    /// The target median time of one operation, nanoseconds.
+    pub ns: f64,
+    /// Simulated seconds one operation covers (None: not a simulation).
+    pub simulated_s: Option<f64>,
+}
+
+impl Target {
+    /// `name` with a target of `ns` nanoseconds, not a simulation.
+    pub fn new(name: &'static str, ns: f64) -> Self {
+        Self {
+            name,
+            ns,
+            simulated_s: None,
+        }
+    }
+
+    /// The same, one operation covering `s` simulated seconds.
+    pub fn simulating(self, s: f64) -> Self {
+        Self {
+            simulated_s: Some(s),
+            ..self
+        }
+    }
+}
+
+/// 256 seeded joint states of `dh`'s arm, each joint 5% of its range inside its limits.
+fn joint_states(
+    dh: &intent_teleop::kinematics::DhTable,
+    rng: &mut rand::rngs::ChaCha8Rng,
+) -> Vec<[f64; 7]> {
+    use rand::RngExt;
+    (0..256)
+        .map(|_| {
+            let mut q = [0.0; 7];
+            for (j, lim) in dh.limits.iter().enumerate() {
+                let margin = 0.05 * (lim.upper - lim.lower);
+                q[j] = rng.random_range(lim.lower + margin..lim.upper - margin);
+            }
+            q
+        })
+        .collect()
+}
+
+/// 256 seeded commanded increments: up to 1 mm in translation and 5 mrad in rotation per axis.
+fn increments(rng: &mut rand::rngs::ChaCha8Rng) -> Vec<intent_teleop::kinematics::Twist> {
+    use rand::RngExt;
+    (0..256)
+        .map(|_| {
+            intent_teleop::kinematics::Twist::from_fn(
+                |r, _| if r < 3 { 1e-3 } else { 5e-3 } * rng.random_range(-1.0..1.0),
+            )
+        })
+        .collect()
+}
+
+/// The next of 256 precomputed inputs: `*i` modulo 256, and `*i` moved on by one.
+#[inline]
+fn next_of_256(i: &mut usize) -> usize {
+    let k = *i & 255;
+    *i = i.wrapping_add(1);
+    k
 }
 
 /// How well a timed operation does its job: what a faster version must keep.

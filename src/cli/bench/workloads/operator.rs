@@ -59,11 +59,8 @@ impl OperatorTick {
 }
 
 impl Workload for OperatorTick {
-    fn name(&self) -> &'static str {
-        "operator_tick"
-    }
-    fn target_ns(&self) -> f64 {
-        2000.0
+    fn target(&self) -> Target {
+        Target::new("operator_tick", 2000.0)
     }
     #[inline]
     fn run_once(&mut self) {

@@ -68,12 +68,9 @@ impl Default for PhysicsStep {
 }
 
 impl Workload for PhysicsStep {
-    fn name(&self) -> &'static str {
-        "physics_step"
-    }
-    fn target_ns(&self) -> f64 {
+    fn target(&self) -> Target {
         // Ahead of MuJoCo on the same workload (its C rollout measured 6.6-9.7 us a step here).
-        8_000.0
+        Target::new("physics_step", 8_000.0)
     }
     fn run_once(&mut self) {
         // A slow 4-second cycle, so the arm keeps moving but stays near home.

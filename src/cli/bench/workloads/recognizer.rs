@@ -111,11 +111,7 @@ impl RecognizerUpdate {
                 Pose::new(r, p)
             })
             .collect();
-        let increments = (0..256)
-            .map(|_| {
-                Twist::from_fn(|r, _| if r < 3 { 1e-3 } else { 5e-3 } * rng.random_range(-1.0..1.0))
-            })
-            .collect();
+        let increments = increments(&mut rng);
         Self {
             observation: intent_teleop::intent::Observation::missing(targets.len()),
             features,
@@ -130,17 +126,13 @@ impl RecognizerUpdate {
 }
 
 impl Workload for RecognizerUpdate {
-    fn name(&self) -> &'static str {
-        "recognizer_update"
-    }
-    fn target_ns(&self) -> f64 {
-        3000.0
+    fn target(&self) -> Target {
+        Target::new("recognizer_update", 3000.0)
     }
     #[inline]
     fn run_once(&mut self) {
         use intent_teleop::intent::Recognizer;
-        let k = self.i & 255;
-        self.i = self.i.wrapping_add(1);
+        let k = next_of_256(&mut self.i);
         let tool = black_box(&self.tools[k]);
         let inc = black_box(&self.increments[k]);
         self.features.observe(tool, inc, &mut self.observation);

@@ -38,25 +38,16 @@ impl StudyThroughput {
 }
 
 impl Workload for StudyThroughput {
-    fn name(&self) -> &'static str {
-        if self.threads == 1 {
-            "study_100_trials_1_thread"
-        } else {
-            "study_100_trials_2_threads"
-        }
-    }
-    fn target_ns(&self) -> f64 {
+    fn target(&self) -> Target {
         // 60 times real time over the simulated seconds the trials cover (those that succeed
         // end before their 5 s), and on two threads 1.8 times that throughput.
         let one = self.simulated_s / 60.0 * 1e9;
         if self.threads == 1 {
-            one
+            Target::new("study_100_trials_1_thread", one)
         } else {
-            one / 1.8
+            Target::new("study_100_trials_2_threads", one / 1.8)
         }
-    }
-    fn simulated_s(&self) -> Option<f64> {
-        Some(self.simulated_s)
+        .simulating(self.simulated_s)
     }
     fn run_once(&mut self) {
         use rayon::prelude::*;
@@ -78,6 +69,7 @@ impl Workload for StudyThroughput {
                         mode,
                         5.0,
                         10.0,
+                        &mut super::trial::discarding(),
                     )
                 })
                 .sum::<f64>()

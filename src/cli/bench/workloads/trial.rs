@@ -1,6 +1,7 @@
 //! Whole trials: one 30-simulated-second trial, and its export to MCAP.
 
 use std::hint::black_box;
+use std::io::Sink;
 
 use intent_teleop::intent::ModelBank;
 use intent_teleop::operator::SubjectProfile;
@@ -75,34 +76,26 @@ impl Trial30s {
 
     fn run(&mut self) -> f64 {
         self.seed = self.seed.wrapping_add(1);
+        self.whole_30s(self.seed, &mut discarding())
+    }
+
+    /// The trial both workloads time: `C1/top` unassisted, with a tolerance no trial meets, so
+    /// always the whole 30 s.
+    fn whole_30s(&self, seed: u64, sink: &mut dyn intent_teleop::study::TrialObserver) -> f64 {
         self.trial(
-            self.seed,
+            seed,
             "C1/top",
             intent_teleop::study::Mode::Unassisted,
             30.0,
             1e-9,
+            sink,
         )
     }
 
-    /// One trial of the default subject: `timeout_s` long, or until within `tolerance` (mm and
-    /// degrees) of `target` for 0.5 s. Returns the simulated seconds it covered.
+    /// One trial of the default subject into `sink`: `timeout_s` long, or until within
+    /// `tolerance` (mm and degrees) of `target` for 0.5 s. Returns the simulated seconds it
+    /// covered.
     pub(super) fn trial(
-        &self,
-        seed: u64,
-        target: &str,
-        mode: intent_teleop::study::Mode,
-        timeout_s: f64,
-        tolerance: f64,
-    ) -> f64 {
-        let mut sink = intent_teleop::study::CsvObserver::new(
-            std::io::sink(),
-            std::io::sink(),
-            None::<std::io::Sink>,
-        );
-        self.trial_into(seed, target, mode, timeout_s, tolerance, &mut sink)
-    }
-
-    fn trial_into(
         &self,
         seed: u64,
         target: &str,
@@ -141,20 +134,19 @@ impl Trial30s {
     }
 }
 
+/// A sink that writes a trial's rows nowhere.
+pub(super) fn discarding() -> intent_teleop::study::CsvObserver<Sink, Sink, Sink> {
+    intent_teleop::study::CsvObserver::new(std::io::sink(), std::io::sink(), None::<Sink>)
+}
+
 impl Workload for Trial30s {
-    fn name(&self) -> &'static str {
-        "trial_30s"
-    }
-    fn target_ns(&self) -> f64 {
-        // 100 times real time.
-        0.3e9
+    fn target(&self) -> Target {
+        // 100 times real time; unassisted with a tolerance no trial meets: always the whole
+        // 30 s.
+        Target::new("trial_30s", 0.3e9).simulating(30.0)
     }
     fn run_once(&mut self) {
         black_box(self.run());
-    }
-    fn simulated_s(&self) -> Option<f64> {
-        // Unassisted with a tolerance no trial meets: always the whole 30 s.
-        Some(30.0)
     }
 }
 
@@ -181,14 +173,7 @@ impl ExportMcap30s {
     pub fn export(&mut self) -> usize {
         self.seed = self.seed.wrapping_add(1);
         let mut recorder = intent_teleop::viz::FrameRecorder::default();
-        self.trials.trial_into(
-            self.seed,
-            "C1/top",
-            intent_teleop::study::Mode::Unassisted,
-            30.0,
-            1e-9,
-            &mut recorder,
-        );
+        self.trials.whole_30s(self.seed, &mut recorder);
         let scene = &self.trials.study.scenes[0];
         let truth = scene
             .targets
@@ -211,16 +196,10 @@ impl ExportMcap30s {
 }
 
 impl Workload for ExportMcap30s {
-    fn name(&self) -> &'static str {
-        "export_mcap_30s"
-    }
-    fn target_ns(&self) -> f64 {
-        2e9
+    fn target(&self) -> Target {
+        Target::new("export_mcap_30s", 2e9).simulating(30.0)
     }
     fn run_once(&mut self) {
         black_box(self.export());
-    }
-    fn simulated_s(&self) -> Option<f64> {
-        Some(30.0)
     }
 }
