@@ -1,6 +1,6 @@
 //! The categorical emission model: a symbol per observation.
 
-use super::params::{check_probabilities, check_shape, flat_index, flatten, rows_of};
+use super::params::{check_probabilities, check_shape, flat_get, flatten, rows_of};
 use super::{Emission, HmmError, Location, ObservationError};
 
 /// A categorical emission model: state `s` emits symbol `k` with probability `B[s][k]`.
@@ -37,10 +37,7 @@ impl Categorical {
 
     /// `P(symbol | state)`; 0 for an unknown state or symbol.
     pub fn probability(&self, state: usize, symbol: usize) -> f64 {
-        flat_index(state, self.n_symbols, symbol)
-            .and_then(|i| self.prob.get(i))
-            .copied()
-            .unwrap_or(0.0)
+        flat_get(&self.prob, state, self.n_symbols, symbol).unwrap_or(0.0)
     }
 
     /// The emission matrix, one row per state.
@@ -57,10 +54,7 @@ impl Emission for Categorical {
     }
 
     fn log_likelihood(&self, state: usize, obs: &usize) -> f64 {
-        flat_index(state, self.n_symbols, *obs)
-            .and_then(|i| self.log_prob.get(i))
-            .copied()
-            .unwrap_or(f64::NEG_INFINITY)
+        flat_get(&self.log_prob, state, self.n_symbols, *obs).unwrap_or(f64::NEG_INFINITY)
     }
 
     fn check_observation(&self, obs: &usize) -> Result<(), ObservationError> {

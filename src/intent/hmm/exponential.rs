@@ -1,7 +1,7 @@
 //! Independent exponential densities per dimension.
 
 use super::emission::{check_per_dimension, per_dimension_log_likelihood};
-use super::params::{check_rates, flat_index, flatten, rows_of};
+use super::params::{check_rates, flat_get, flatten, rate_log_density, rows_of};
 use super::{Emission, HmmError, ObservationError, PerDimension};
 
 /// Independent exponential densities per dimension: `p(x_d | s) = rate[s][d] exp(-rate[s][d] x_d)`
@@ -35,10 +35,7 @@ impl Exponential {
 
     /// The rate of `state` in dimension `dim` (NaN if either is unknown).
     pub fn rate(&self, state: usize, dim: usize) -> f64 {
-        flat_index(state, self.n_dims, dim)
-            .and_then(|i| self.rates.get(i))
-            .copied()
-            .unwrap_or(f64::NAN)
+        flat_get(&self.rates, state, self.n_dims, dim).unwrap_or(f64::NAN)
     }
 
     /// The rates, one row per state.
@@ -61,13 +58,7 @@ impl PerDimension for Exponential {
         if x.is_nan() || x < 0.0 {
             return f64::NEG_INFINITY;
         }
-        let Some(i) = flat_index(state, self.n_dims, dim) else {
-            return f64::NEG_INFINITY;
-        };
-        match (self.rates.get(i), self.log_rates.get(i)) {
-            (Some(&r), Some(&lr)) => lr - r * x,
-            _ => f64::NEG_INFINITY,
-        }
+        rate_log_density(&self.rates, &self.log_rates, state, self.n_dims, dim, x)
     }
 }
 

@@ -77,6 +77,33 @@ pub(super) fn flat_index(row: usize, cols: usize, col: usize) -> Option<usize> {
     row.checked_mul(cols)?.checked_add(col)
 }
 
+/// The value at row `row`, column `col` of the row-major `values` with `cols` columns, or `None`.
+pub(super) fn flat_get(values: &[f64], row: usize, cols: usize, col: usize) -> Option<f64> {
+    flat_index(row, cols, col)
+        .and_then(|i| values.get(i))
+        .copied()
+}
+
+/// `ln_norm - rate x` for the rate and log-normaliser of `state` in dimension `dim`, both
+/// row-major with `n_dims` columns (`-inf` if either is unknown): the log-density of an
+/// exponential (`ln_norm = ln rate`) or truncated exponential at an `x` in its support.
+pub(super) fn rate_log_density(
+    rates: &[f64],
+    ln_norms: &[f64],
+    state: usize,
+    n_dims: usize,
+    dim: usize,
+    x: f64,
+) -> f64 {
+    match (
+        flat_get(rates, state, n_dims, dim),
+        flat_get(ln_norms, state, n_dims, dim),
+    ) {
+        (Some(r), Some(ln)) => ln - r * x,
+        _ => f64::NEG_INFINITY,
+    }
+}
+
 pub(super) fn rows_of(values: &[f64], cols: usize) -> Vec<Vec<f64>> {
     values.chunks(cols.max(1)).map(<[f64]>::to_vec).collect()
 }

@@ -2,7 +2,7 @@
 //! normalising constant.
 
 use super::emission::{check_per_dimension, per_dimension_log_likelihood};
-use super::params::{check_rates, flat_index, flatten, rows_of};
+use super::params::{check_rates, flat_get, flatten, rate_log_density, rows_of};
 use super::{Emission, HmmError, Location, ObservationError, PerDimension};
 
 /// `ln(1 - e^{-b})` for `b > 0`, accurate for small and large `b` (Maechler's log1mexp).
@@ -85,10 +85,7 @@ impl TruncatedExponential {
 
     /// The rate of `state` in dimension `dim` (NaN if either is unknown).
     pub fn rate(&self, state: usize, dim: usize) -> f64 {
-        flat_index(state, self.n_dims, dim)
-            .and_then(|i| self.rates.get(i))
-            .copied()
-            .unwrap_or(f64::NAN)
+        flat_get(&self.rates, state, self.n_dims, dim).unwrap_or(f64::NAN)
     }
 
     /// The rates, one row per state.
@@ -134,13 +131,7 @@ impl PerDimension for TruncatedExponential {
         if !(x >= 0.0 && x <= self.upper) {
             return f64::NEG_INFINITY;
         }
-        let Some(i) = flat_index(state, self.n_dims, dim) else {
-            return f64::NEG_INFINITY;
-        };
-        match (self.rates.get(i), self.log_norm.get(i)) {
-            (Some(&r), Some(&ln)) => ln - r * x,
-            _ => f64::NEG_INFINITY,
-        }
+        rate_log_density(&self.rates, &self.log_norm, state, self.n_dims, dim, x)
     }
 }
 
