@@ -135,7 +135,20 @@ impl DimensionCounts {
     }
 }
 
-impl Reestimate for Exponential {
+/// A per-dimension model whose every (state, dimension) has one rate, fitted from its weighted
+/// mean: Baum-Welch re-estimates it by [`DimensionCounts`].
+trait RateFromMean: Emission<Obs = [f64]> + super::PerDimension + Sized {
+    /// The rates, one row per state.
+    fn rate_rows(&self) -> Vec<Vec<f64>>;
+
+    /// The rate whose mean is `mean`, or the mean and why there is none.
+    fn rate_for_mean(&self, mean: f64) -> Result<f64, (f64, &'static str)>;
+
+    /// The same model with `rates`.
+    fn with_rates(&self, rates: &[Vec<f64>]) -> Result<Self, HmmError>;
+}
+
+impl<R: RateFromMean> Reestimate for R {
     type Counts = DimensionCounts;
 
     fn zero_counts(&self) -> DimensionCounts {
@@ -144,36 +157,46 @@ impl Reestimate for Exponential {
 
     fn accumulate(&self, counts: &mut DimensionCounts, obs: &[f64], gamma: &[f64]) {
         counts.add(obs, gamma);
+    }
+
+    /// Each rate from its weighted mean `sum_t gamma_t(s) x_{t,d} / sum_t gamma_t(s)` over the
+    /// ticks where `d` is present ([`RateFromMean::rate_for_mean`]).
+    fn reestimate(&self, counts: &DimensionCounts) -> Result<Self, HmmError> {
+        let rates = counts.rates(&self.rate_rows(), |w, sum| {
+            let mean = sum / w;
+            self.rate_for_mean(mean)
+        })?;
+        self.with_rates(&rates)
+    }
+}
+
+impl RateFromMean for Exponential {
+    fn rate_rows(&self) -> Vec<Vec<f64>> {
+        self.rates()
     }
 
     /// The weighted exponential rate MLE, `rate[s][d] = sum_t gamma_t(s) / sum_t gamma_t(s)
     /// x_{t,d}` over the ticks where `d` is present (the root of `sum_t gamma_t(s) (1 / rate -
     /// x_{t,d}) = 0`).
-    fn reestimate(&self, counts: &DimensionCounts) -> Result<Self, HmmError> {
-        let rates = counts.rates(&self.rates(), |w, sum| {
-            let mean = sum / w;
-            if mean > 0.0 && mean.is_finite() {
-                Ok(1.0 / mean)
-            } else {
-                Err((
-                    mean,
-                    "every value with weight is 0, so the rate would be infinite",
-                ))
-            }
-        })?;
-        Exponential::new(&rates)
+    fn rate_for_mean(&self, mean: f64) -> Result<f64, (f64, &'static str)> {
+        if mean > 0.0 && mean.is_finite() {
+            Ok(1.0 / mean)
+        } else {
+            Err((
+                mean,
+                "every value with weight is 0, so the rate would be infinite",
+            ))
+        }
+    }
+
+    fn with_rates(&self, rates: &[Vec<f64>]) -> Result<Self, HmmError> {
+        Exponential::new(rates)
     }
 }
 
-impl Reestimate for TruncatedExponential {
-    type Counts = DimensionCounts;
-
-    fn zero_counts(&self) -> DimensionCounts {
-        DimensionCounts::new(self.n_states(), super::PerDimension::n_dims(self))
-    }
-
-    fn accumulate(&self, counts: &mut DimensionCounts, obs: &[f64], gamma: &[f64]) {
-        counts.add(obs, gamma);
+impl RateFromMean for TruncatedExponential {
+    fn rate_rows(&self) -> Vec<Vec<f64>> {
+        self.rates()
     }
 
     /// The weighted truncated-exponential rate MLE on `[0, upper]`: the weighted
@@ -182,16 +205,15 @@ impl Reestimate for TruncatedExponential {
     /// `1/rate - upper / (e^{rate upper} - 1)` equals the weighted mean
     /// `sum_t gamma_t(s) x_{t,d} / sum_t gamma_t(s)` ([`truncated_exponential_rate_for_mean`],
     /// the same root finding as training from labels, where every weight is 0 or 1).
-    fn reestimate(&self, counts: &DimensionCounts) -> Result<Self, HmmError> {
-        let upper = self.upper();
-        let rates = counts.rates(&self.rates(), |w, sum| {
-            let mean = sum / w;
-            truncated_exponential_rate_for_mean(mean, upper).map_err(|e| match e {
-                TrainError::DegenerateMean { mean, reason } => (mean, reason),
-                _ => (mean, "no finite rate has this mean"),
-            })
-        })?;
-        TruncatedExponential::new(&rates, upper)
+    fn rate_for_mean(&self, mean: f64) -> Result<f64, (f64, &'static str)> {
+        truncated_exponential_rate_for_mean(mean, self.upper()).map_err(|e| match e {
+            TrainError::DegenerateMean { mean, reason } => (mean, reason),
+            _ => (mean, "no finite rate has this mean"),
+        })
+    }
+
+    fn with_rates(&self, rates: &[Vec<f64>]) -> Result<Self, HmmError> {
+        TruncatedExponential::new(rates, self.upper())
     }
 }
 
