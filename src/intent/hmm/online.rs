@@ -45,24 +45,77 @@ pub enum Memory {
     },
 }
 
+/// An online algorithm around its step, one observation at a time: the number of states it was
+/// set up for, the observation's log-emissions, the lazy chain of a weighted update not given
+/// one, and the number of observations so far. [`OnlineForward`] and [`OnlineViterbi`].
+#[derive(Debug, Clone)]
+pub struct Online<S> {
+    k: usize,
+    log_em: Vec<f64>,
+    /// The lazy chain of a weighted update not given one ([`lazy_log_trans`]).
+    chain: LazyChain,
+    ticks: usize,
+    step: S,
+}
+
+/// The step of an online algorithm: one observation's log-emissions taken in by a transition
+/// matrix (the lazy chain's).
+pub trait Step {
+    /// What an update returns.
+    type Out;
+    /// What the algorithm is called in a wrong-model error.
+    const WHAT: &'static str;
+    /// Takes in one observation.
+    fn advance<E>(&mut self, hmm: &Hmm<E>, obs: Observed<'_>) -> Self::Out;
+}
+
+/// One observation as a [`Step`] takes it in.
+pub struct Observed<'a> {
+    /// Its log-emissions, zeroed by the step if it is impossible in every state.
+    log_em: &'a mut [f64],
+    /// The lazy chain the step moves by.
+    chain: &'a LazyChain,
+    /// Its index, from 0.
+    t: usize,
+}
+
+/// One step of an online recursion from `prev` into `out`, which are then swapped so that
+/// `prev` holds the new state: `step(log_em, prev, out)`, or, for an observation impossible in
+/// every state (a step of `-inf`), the step again with the log-emissions zeroed (the
+/// observation treated as missing). Returns what the last step returned and whether the
+/// observation was impossible.
+fn step_or_skip(
+    log_em: &mut [f64],
+    prev: &mut Vec<f64>,
+    out: &mut Vec<f64>,
+    mut step: impl FnMut(&[f64], &[f64], &mut [f64]) -> f64,
+) -> (f64, bool) {
+    let mut value = step(log_em, prev, out);
+    let impossible = value == f64::NEG_INFINITY;
+    if impossible {
+        log_em.iter_mut().for_each(|x| *x = 0.0);
+        value = step(log_em, prev, out);
+    }
+    std::mem::swap(prev, out);
+    (value, impossible)
+}
+
 /// The forward filter, updated one observation at a time in `O(K^2)` with no allocation.
 ///
 /// It holds no reference to the model: pass the same [`Hmm`] to every update (the number of
 /// states is checked). An observation that is impossible in every state makes the running
 /// probability zero (`-inf`, recorded by [`OnlineForward::impossible_since`]) and is
 /// otherwise treated as missing, so the filter keeps running.
+pub type OnlineForward = Online<ForwardStep>;
+
+/// The forward filter's own state ([`OnlineForward`]).
 #[derive(Debug, Clone)]
-pub struct OnlineForward {
-    k: usize,
+pub struct ForwardStep {
     memory: Memory,
     filtered: Vec<f64>,
     scratch: Vec<f64>,
-    log_em: Vec<f64>,
-    /// The lazy chain of a weighted update not given one ([`lazy_log_trans`]).
-    chain: LazyChain,
     /// `exp(prev - max prev)` of a forward step.
     probabilities: Vec<f64>,
-    ticks: usize,
     total: f64,
     discounted: f64,
     last: f64,
@@ -203,6 +256,104 @@ fn temper(log_em: &mut [f64], weight: f64) {
     }
 }
 
+impl<S: Step> Online<S> {
+    fn with_step(n_states: usize, step: S) -> Self {
+        Self {
+            k: n_states,
+            log_em: vec![0.0; n_states],
+            chain: LazyChain::new(n_states),
+            ticks: 0,
+            step,
+        }
+    }
+
+    /// Adds one observation; returns what the step makes of it ([`OnlineForward`]: its
+    /// predictive log-likelihood `ln P(x_t | x_1..t-1)`, `-inf` if it is impossible;
+    /// [`OnlineViterbi`]: the current best end state). On an error nothing changes.
+    pub fn update<E: Emission>(&mut self, hmm: &Hmm<E>, obs: &E::Obs) -> Result<S::Out, HmmError> {
+        check_states(hmm, self.k, S::WHAT)?;
+        fill_log_emissions(&hmm.emission, self.ticks, obs, &mut self.log_em)?;
+        Ok(self.advance(hmm))
+    }
+
+    /// Adds one observation given as its per-state log-likelihoods `ln p(x_t | s)`.
+    pub fn update_log_emissions<E: Emission>(
+        &mut self,
+        hmm: &Hmm<E>,
+        log_emissions: &[f64],
+    ) -> Result<S::Out, HmmError> {
+        check_states(hmm, self.k, S::WHAT)?;
+        take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
+        Ok(self.advance(hmm))
+    }
+
+    /// [`Online::update_log_emissions`] for an observation that counts `weight` (in `[0, 1]`)
+    /// of a full tick: its log-emissions are multiplied by `weight` (a tempered likelihood,
+    /// `p(x | s)^weight`), the chain takes a lazy step (with probability `weight` a transition
+    /// by `A`, otherwise it stays: [`lazy_log_trans`]), and the filter's
+    /// [`Memory::Forgetting`] discounts the score by `factor^weight` instead of `factor`. An
+    /// observation that says little then neither adds much nor erases what came before. A
+    /// weight of 1 is `update_log_emissions`; a weight outside `[0, 1]` (or NaN) is an error and
+    /// changes nothing.
+    pub fn update_weighted_log_emissions<E: Emission>(
+        &mut self,
+        hmm: &Hmm<E>,
+        log_emissions: &[f64],
+        weight: f64,
+    ) -> Result<S::Out, HmmError> {
+        check_weight(weight)?;
+        check_states(hmm, self.k, S::WHAT)?;
+        take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
+        temper(&mut self.log_em, weight);
+        Ok(self.advance_weighted(hmm, weight))
+    }
+
+    /// [`Online::update_weighted_log_emissions`] by a lazy chain already computed for `hmm`
+    /// and the observation's weight ([`LazyChain::set`]), to the same bits.
+    pub fn update_lazy<E: Emission>(
+        &mut self,
+        hmm: &Hmm<E>,
+        log_emissions: &[f64],
+        chain: &LazyChain,
+    ) -> Result<S::Out, HmmError> {
+        check_states(hmm, self.k, S::WHAT)?;
+        check_states(hmm, chain.k, "lazy chain")?;
+        take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
+        temper(&mut self.log_em, chain.weight);
+        Ok(self.advance_by(hmm, chain))
+    }
+
+    /// The number of observations so far.
+    pub fn ticks(&self) -> usize {
+        self.ticks
+    }
+
+    fn advance<E>(&mut self, hmm: &Hmm<E>) -> S::Out {
+        self.advance_weighted(hmm, 1.0)
+    }
+
+    fn advance_weighted<E>(&mut self, hmm: &Hmm<E>, weight: f64) -> S::Out {
+        // Out of `self` while the step borrows it (no allocation: an empty chain takes its
+        // place).
+        let mut chain = std::mem::replace(&mut self.chain, LazyChain::new(0));
+        chain.fill(hmm, weight);
+        let out = self.advance_by(hmm, &chain);
+        self.chain = chain;
+        out
+    }
+
+    fn advance_by<E>(&mut self, hmm: &Hmm<E>, chain: &LazyChain) -> S::Out {
+        let obs = Observed {
+            log_em: &mut self.log_em,
+            chain,
+            t: self.ticks,
+        };
+        let out = self.step.advance(hmm, obs);
+        self.ticks += 1;
+        out
+    }
+}
+
 impl OnlineForward {
     /// A filter for models with `n_states` states and the given memory.
     pub fn new(n_states: usize, memory: Memory) -> Result<Self, HmmError> {
@@ -235,15 +386,11 @@ impl OnlineForward {
                 vec![0.0; ticks]
             }
         };
-        Ok(Self {
-            k: n_states,
+        let step = ForwardStep {
             memory,
             filtered: vec![0.0; n_states],
             scratch: vec![0.0; n_states],
-            log_em: vec![0.0; n_states],
-            chain: LazyChain::new(n_states),
             probabilities: vec![0.0; n_states],
-            ticks: 0,
             total: 0.0,
             discounted: 0.0,
             last: 0.0,
@@ -253,7 +400,8 @@ impl OnlineForward {
             ring_pos: 0,
             ring_sum: 0.0,
             ring_neg_inf: 0,
-        })
+        };
+        Ok(Self::with_step(n_states, step))
     }
 
     /// A filter sized for `hmm`.
@@ -264,118 +412,98 @@ impl OnlineForward {
     /// Forgets every observation: the next update is the first.
     pub fn reset(&mut self) {
         self.ticks = 0;
-        self.total = 0.0;
-        self.discounted = 0.0;
-        self.last = 0.0;
-        self.impossible_since = None;
-        self.ring.iter_mut().for_each(|x| *x = 0.0);
-        self.ring_len = 0;
-        self.ring_pos = 0;
-        self.ring_sum = 0.0;
-        self.ring_neg_inf = 0;
+        let s = &mut self.step;
+        s.total = 0.0;
+        s.discounted = 0.0;
+        s.last = 0.0;
+        s.impossible_since = None;
+        s.ring.iter_mut().for_each(|x| *x = 0.0);
+        s.ring_len = 0;
+        s.ring_pos = 0;
+        s.ring_sum = 0.0;
+        s.ring_neg_inf = 0;
     }
 
-    /// Adds one observation; returns its predictive log-likelihood `ln P(x_t | x_1..t-1)`
-    /// (`-inf` if it is impossible). On an error nothing changes.
-    pub fn update<E: Emission>(&mut self, hmm: &Hmm<E>, obs: &E::Obs) -> Result<f64, HmmError> {
-        check_states(hmm, self.k, "online filter")?;
-        fill_log_emissions(&hmm.emission, self.ticks, obs, &mut self.log_em)?;
-        Ok(self.advance(hmm))
-    }
-
-    /// Adds one observation given as its per-state log-likelihoods `ln p(x_t | s)`.
-    pub fn update_log_emissions<E: Emission>(
-        &mut self,
-        hmm: &Hmm<E>,
-        log_emissions: &[f64],
-    ) -> Result<f64, HmmError> {
-        check_states(hmm, self.k, "online filter")?;
-        take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
-        Ok(self.advance(hmm))
-    }
-
-    /// [`OnlineForward::update_log_emissions`] for an observation that counts `weight` (in
-    /// `[0, 1]`) of a full tick: its log-emissions are multiplied by `weight` (a tempered
-    /// likelihood, `p(x | s)^weight`), the chain takes a lazy step (with probability `weight`
-    /// a transition by `A`, otherwise it stays: [`lazy_log_trans`]), and [`Memory::Forgetting`]
-    /// discounts the score by `factor^weight` instead of `factor`. An observation that says
-    /// little then neither adds much nor erases what came before. A weight of 1 is
-    /// `update_log_emissions`; a weight outside `[0, 1]` (or NaN) is an error and changes
-    /// nothing.
-    pub fn update_weighted_log_emissions<E: Emission>(
-        &mut self,
-        hmm: &Hmm<E>,
-        log_emissions: &[f64],
-        weight: f64,
-    ) -> Result<f64, HmmError> {
-        check_weight(weight)?;
-        check_states(hmm, self.k, "online filter")?;
-        take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
-        temper(&mut self.log_em, weight);
-        Ok(self.advance_weighted(hmm, weight))
-    }
-
-    /// [`OnlineForward::update_weighted_log_emissions`] by a lazy chain already computed for
-    /// `hmm` and the observation's weight ([`LazyChain::set`]), to the same bits.
-    pub fn update_lazy<E: Emission>(
-        &mut self,
-        hmm: &Hmm<E>,
-        log_emissions: &[f64],
-        chain: &LazyChain,
-    ) -> Result<f64, HmmError> {
-        check_states(hmm, self.k, "online filter")?;
-        check_states(hmm, chain.k, "lazy chain")?;
-        take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
-        temper(&mut self.log_em, chain.weight);
-        Ok(self.advance_by(hmm, chain.linear_trans(hmm), chain.trans(hmm), chain.weight))
-    }
-
-    fn advance<E>(&mut self, hmm: &Hmm<E>) -> f64 {
-        self.advance_weighted(hmm, 1.0)
-    }
-
-    fn advance_weighted<E>(&mut self, hmm: &Hmm<E>, weight: f64) -> f64 {
-        // Out of `self` while the step borrows it (no allocation: an empty chain takes its
-        // place).
-        let mut chain = std::mem::replace(&mut self.chain, LazyChain::new(0));
-        chain.fill(hmm, weight);
-        let c = self.advance_by(hmm, chain.linear_trans(hmm), chain.trans(hmm), weight);
-        self.chain = chain;
-        c
-    }
-
-    /// One filter step by the transition matrix `trans` (`log_trans` its logarithm).
-    fn advance_by<E>(
-        &mut self,
-        hmm: &Hmm<E>,
-        trans: &[f64],
-        log_trans: &[f64],
-        weight: f64,
-    ) -> f64 {
-        let probabilities = &mut self.probabilities;
-        let mut step = |em: &[f64], prev: &[f64], out: &mut [f64], first: bool| {
-            if first {
-                forward_first(&hmm.log_start, em, out)
-            } else {
-                forward_next_linear(trans, log_trans, prev, em, probabilities, out)
+    /// The score chosen by the [`Memory`]: `ln P(x_1..t)`, its forgetting-weighted version, or
+    /// the windowed log-likelihood. 0 before the first observation.
+    pub fn log_likelihood(&self) -> f64 {
+        match self.step.memory {
+            Memory::Full => self.step.total,
+            Memory::Forgetting { .. } => self.step.discounted,
+            Memory::Window { .. } => {
+                if self.step.ring_neg_inf > 0 {
+                    f64::NEG_INFINITY
+                } else {
+                    self.step.ring_sum
+                }
             }
-        };
-        let first = self.ticks == 0;
-        let mut c = step(&self.log_em, &self.filtered, &mut self.scratch, first);
-        if c == f64::NEG_INFINITY {
-            // Impossible in every state: keep the prediction alone as the filtered state.
-            self.log_em.iter_mut().for_each(|x| *x = 0.0);
-            step(&self.log_em, &self.filtered, &mut self.scratch, first);
-            c = f64::NEG_INFINITY;
-            self.impossible_since.get_or_insert(self.ticks);
         }
-        std::mem::swap(&mut self.filtered, &mut self.scratch);
-        self.ticks += 1;
+    }
+
+    /// `ln P(x_1..t)` whatever the memory: equal to the batch forward log-likelihood.
+    pub fn total_log_likelihood(&self) -> f64 {
+        self.step.total
+    }
+
+    /// The last observation's predictive log-likelihood `ln P(x_t | x_1..t-1)`.
+    pub fn last_log_predictive(&self) -> f64 {
+        self.step.last
+    }
+
+    /// `ln P(z_t = s | x_1..t)` for every state, or `None` before the first observation.
+    pub fn filtered_log(&self) -> Option<&[f64]> {
+        (self.ticks > 0).then_some(self.step.filtered.as_slice())
+    }
+
+    /// `P(z_t = state | x_1..t)`; `None` before the first observation or for an unknown state.
+    pub fn filtered_probability(&self, state: usize) -> Option<f64> {
+        self.filtered_log()?.get(state).map(|x| x.exp())
+    }
+
+    /// The index of the first observation that was impossible in every state, if any.
+    pub fn impossible_since(&self) -> Option<usize> {
+        self.step.impossible_since
+    }
+
+    /// The memory the filter was set up with.
+    pub fn memory(&self) -> Memory {
+        self.step.memory
+    }
+}
+
+impl Step for ForwardStep {
+    type Out = f64;
+    const WHAT: &'static str = "online filter";
+
+    /// One filter step by the chain's transition matrix.
+    fn advance<E>(&mut self, hmm: &Hmm<E>, obs: Observed<'_>) -> f64 {
+        let chain = obs.chain;
+        let (trans, log_trans) = (chain.linear_trans(hmm), chain.trans(hmm));
+        let probabilities = &mut self.probabilities;
+        let first = obs.t == 0;
+        let (mut c, impossible) = step_or_skip(
+            obs.log_em,
+            &mut self.filtered,
+            &mut self.scratch,
+            |em, prev, out| {
+                if first {
+                    forward_first(&hmm.log_start, em, out)
+                } else {
+                    forward_next_linear(trans, log_trans, prev, em, probabilities, out)
+                }
+            },
+        );
+        if impossible {
+            // Impossible in every state: the prediction alone is kept as the filtered state.
+            c = f64::NEG_INFINITY;
+            self.impossible_since.get_or_insert(obs.t);
+        }
         self.last = c;
         self.total += c;
         match self.memory {
             Memory::Full => {}
             Memory::Forgetting { factor } => {
+                let weight = chain.weight;
                 let f = if weight == 1.0 {
                     factor
                 } else {
@@ -387,7 +515,9 @@ impl OnlineForward {
         }
         c
     }
+}
 
+impl ForwardStep {
     fn push_window(&mut self, c: f64) {
         let w = self.ring.len();
         if self.ring_len == w {
@@ -415,57 +545,6 @@ impl OnlineForward {
                 .sum();
         }
     }
-
-    /// The score chosen by the [`Memory`]: `ln P(x_1..t)`, its forgetting-weighted version, or
-    /// the windowed log-likelihood. 0 before the first observation.
-    pub fn log_likelihood(&self) -> f64 {
-        match self.memory {
-            Memory::Full => self.total,
-            Memory::Forgetting { .. } => self.discounted,
-            Memory::Window { .. } => {
-                if self.ring_neg_inf > 0 {
-                    f64::NEG_INFINITY
-                } else {
-                    self.ring_sum
-                }
-            }
-        }
-    }
-
-    /// `ln P(x_1..t)` whatever the memory: equal to the batch forward log-likelihood.
-    pub fn total_log_likelihood(&self) -> f64 {
-        self.total
-    }
-
-    /// The last observation's predictive log-likelihood `ln P(x_t | x_1..t-1)`.
-    pub fn last_log_predictive(&self) -> f64 {
-        self.last
-    }
-
-    /// `ln P(z_t = s | x_1..t)` for every state, or `None` before the first observation.
-    pub fn filtered_log(&self) -> Option<&[f64]> {
-        (self.ticks > 0).then_some(self.filtered.as_slice())
-    }
-
-    /// `P(z_t = state | x_1..t)`; `None` before the first observation or for an unknown state.
-    pub fn filtered_probability(&self, state: usize) -> Option<f64> {
-        self.filtered_log()?.get(state).map(|x| x.exp())
-    }
-
-    /// The number of observations so far.
-    pub fn ticks(&self) -> usize {
-        self.ticks
-    }
-
-    /// The index of the first observation that was impossible in every state, if any.
-    pub fn impossible_since(&self) -> Option<usize> {
-        self.impossible_since
-    }
-
-    /// The memory the filter was set up with.
-    pub fn memory(&self) -> Memory {
-        self.memory
-    }
 }
 
 /// Online Viterbi: after each observation, the end state of the most probable path so far,
@@ -478,16 +557,14 @@ impl OnlineForward {
 /// as evidence arrives; the batch path is the one to read afterwards). An observation that is
 /// impossible in every state makes the path probability zero (`-inf`) and is otherwise
 /// treated as missing.
+pub type OnlineViterbi = Online<ViterbiStep>;
+
+/// The online Viterbi decoder's own state ([`OnlineViterbi`]).
 #[derive(Debug, Clone)]
-pub struct OnlineViterbi {
-    k: usize,
+pub struct ViterbiStep {
     delta: Vec<f64>,
     scratch: Vec<f64>,
-    log_em: Vec<f64>,
-    /// The lazy chain of a weighted update not given one ([`lazy_log_trans`]).
-    chain: LazyChain,
     offset: f64,
-    ticks: usize,
     best: usize,
     impossible: bool,
 }
@@ -501,17 +578,14 @@ impl OnlineViterbi {
                 what: "state",
             });
         }
-        Ok(Self {
-            k: n_states,
+        let step = ViterbiStep {
             delta: vec![0.0; n_states],
             scratch: vec![0.0; n_states],
-            log_em: vec![0.0; n_states],
-            chain: LazyChain::new(n_states),
             offset: 0.0,
-            ticks: 0,
             best: 0,
             impossible: false,
-        })
+        };
+        Ok(Self::with_step(n_states, step))
     }
 
     /// A decoder sized for `hmm`.
@@ -521,98 +595,15 @@ impl OnlineViterbi {
 
     /// Forgets every observation.
     pub fn reset(&mut self) {
-        self.offset = 0.0;
         self.ticks = 0;
-        self.best = 0;
-        self.impossible = false;
-    }
-
-    /// Adds one observation; returns the current best end state. On an error nothing changes.
-    pub fn update<E: Emission>(&mut self, hmm: &Hmm<E>, obs: &E::Obs) -> Result<usize, HmmError> {
-        check_states(hmm, self.k, "online Viterbi decoder")?;
-        fill_log_emissions(&hmm.emission, self.ticks, obs, &mut self.log_em)?;
-        Ok(self.advance(hmm))
-    }
-
-    /// Adds one observation given as its per-state log-likelihoods `ln p(x_t | s)`.
-    pub fn update_log_emissions<E: Emission>(
-        &mut self,
-        hmm: &Hmm<E>,
-        log_emissions: &[f64],
-    ) -> Result<usize, HmmError> {
-        check_states(hmm, self.k, "online Viterbi decoder")?;
-        take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
-        Ok(self.advance(hmm))
-    }
-
-    /// [`OnlineViterbi::update_log_emissions`] for an observation that counts `weight` of a
-    /// full tick, as [`OnlineForward::update_weighted_log_emissions`]: tempered log-emissions
-    /// and the lazy chain's transitions.
-    pub fn update_weighted_log_emissions<E: Emission>(
-        &mut self,
-        hmm: &Hmm<E>,
-        log_emissions: &[f64],
-        weight: f64,
-    ) -> Result<usize, HmmError> {
-        check_weight(weight)?;
-        check_states(hmm, self.k, "online Viterbi decoder")?;
-        take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
-        temper(&mut self.log_em, weight);
-        Ok(self.advance_weighted(hmm, weight))
-    }
-
-    /// [`OnlineViterbi::update_weighted_log_emissions`] by a lazy chain already computed for
-    /// `hmm` and the observation's weight ([`LazyChain::set`]), to the same bits.
-    pub fn update_lazy<E: Emission>(
-        &mut self,
-        hmm: &Hmm<E>,
-        log_emissions: &[f64],
-        chain: &LazyChain,
-    ) -> Result<usize, HmmError> {
-        check_states(hmm, self.k, "online Viterbi decoder")?;
-        check_states(hmm, chain.k, "lazy chain")?;
-        take_log_emissions(self.ticks, log_emissions, &mut self.log_em)?;
-        temper(&mut self.log_em, chain.weight);
-        Ok(self.advance_by(hmm, chain.trans(hmm)))
-    }
-
-    fn advance<E>(&mut self, hmm: &Hmm<E>) -> usize {
-        self.advance_weighted(hmm, 1.0)
-    }
-
-    fn advance_weighted<E>(&mut self, hmm: &Hmm<E>, weight: f64) -> usize {
-        let mut chain = std::mem::replace(&mut self.chain, LazyChain::new(0));
-        chain.fill(hmm, weight);
-        let best = self.advance_by(hmm, chain.trans(hmm));
-        self.chain = chain;
-        best
-    }
-
-    fn advance_by<E>(&mut self, hmm: &Hmm<E>, trans: &[f64]) -> usize {
-        let step = |em: &[f64], prev: &[f64], out: &mut [f64], first: bool| {
-            if first {
-                viterbi_first(&hmm.log_start, em, out)
-            } else {
-                viterbi_next(trans, prev, em, out, None)
-            }
-        };
-        let first = self.ticks == 0;
-        let mut shift = step(&self.log_em, &self.delta, &mut self.scratch, first);
-        if shift == f64::NEG_INFINITY {
-            self.log_em.iter_mut().for_each(|x| *x = 0.0);
-            shift = step(&self.log_em, &self.delta, &mut self.scratch, first);
-            self.impossible = true;
-        }
-        std::mem::swap(&mut self.delta, &mut self.scratch);
-        self.offset = if first { shift } else { self.offset + shift };
-        self.ticks += 1;
-        self.best = first_argmax(&self.delta);
-        self.best
+        self.step.offset = 0.0;
+        self.step.best = 0;
+        self.step.impossible = false;
     }
 
     /// The end state of the most probable path so far; `None` before the first observation.
     pub fn best_state(&self) -> Option<usize> {
-        (self.ticks > 0).then_some(self.best)
+        (self.ticks > 0).then_some(self.step.best)
     }
 
     /// `max_z ln P(x_1..t, z_1..t)`, the joint log-probability of the best path so far (`-inf`
@@ -620,16 +611,39 @@ impl OnlineViterbi {
     pub fn log_prob(&self) -> Option<f64> {
         if self.ticks == 0 {
             None
-        } else if self.impossible {
+        } else if self.step.impossible {
             Some(f64::NEG_INFINITY)
         } else {
-            Some(self.offset + self.delta[self.best])
+            Some(self.step.offset + self.step.delta[self.step.best])
         }
     }
+}
 
-    /// The number of observations so far.
-    pub fn ticks(&self) -> usize {
-        self.ticks
+impl Step for ViterbiStep {
+    type Out = usize;
+    const WHAT: &'static str = "online Viterbi decoder";
+
+    fn advance<E>(&mut self, hmm: &Hmm<E>, obs: Observed<'_>) -> usize {
+        let trans = obs.chain.trans(hmm);
+        let first = obs.t == 0;
+        let (shift, impossible) = step_or_skip(
+            obs.log_em,
+            &mut self.delta,
+            &mut self.scratch,
+            |em, prev, out| {
+                if first {
+                    viterbi_first(&hmm.log_start, em, out)
+                } else {
+                    viterbi_next(trans, prev, em, out, None)
+                }
+            },
+        );
+        if impossible {
+            self.impossible = true;
+        }
+        self.offset = if first { shift } else { self.offset + shift };
+        self.best = first_argmax(&self.delta);
+        self.best
     }
 }
 
