@@ -165,29 +165,8 @@ impl StudyBuilder {
             return invalid("repetitions", "must be at least 1".into());
         }
         let t = s.task;
-        for (field, v) in [
-            ("task.position_tolerance_mm", t.position_tolerance_mm),
-            (
-                "task.orientation_tolerance_deg",
-                t.orientation_tolerance_deg,
-            ),
-            ("task.timeout_s", t.timeout_s),
-        ] {
-            if !(v > 0.0 && v.is_finite()) {
-                return invalid(
-                    field,
-                    format!("must be a finite number above zero, got {v}"),
-                );
-            }
-        }
-        if !(t.hold_s >= 0.0 && t.hold_s < t.timeout_s) {
-            return invalid(
-                "task.hold_s",
-                format!(
-                    "must be zero or more and below the timeout, got {}",
-                    t.hold_s
-                ),
-            );
+        if let Some((field, message)) = t.invalid_field() {
+            return invalid(field, message);
         }
         if let Some(c) = &s.change_of_mind {
             if !(c.after_s > 0.0 && c.after_s < t.timeout_s) {

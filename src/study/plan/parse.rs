@@ -132,31 +132,8 @@ impl Study {
             ));
         }
         let t = raw.task;
-        for (field, v) in [
-            ("task.position_tolerance_mm", t.position_tolerance_mm),
-            (
-                "task.orientation_tolerance_deg",
-                t.orientation_tolerance_deg,
-            ),
-            ("task.timeout_s", t.timeout_s),
-        ] {
-            if !(v > 0.0 && v.is_finite()) {
-                return Err(invalid(
-                    0..0,
-                    field,
-                    format!("must be a finite number above zero, got {v}"),
-                ));
-            }
-        }
-        if !(t.hold_s >= 0.0 && t.hold_s < t.timeout_s) {
-            return Err(invalid(
-                0..0,
-                "task.hold_s",
-                format!(
-                    "must be zero or more and below the timeout, got {}",
-                    t.hold_s
-                ),
-            ));
+        if let Some((field, message)) = t.invalid_field() {
+            return Err(invalid(0..0, field, message));
         }
         raw.teleop
             .validate()

@@ -34,6 +34,37 @@ impl TaskCriterion {
         position_error_m <= self.position_tolerance_mm * 1e-3
             && orientation_error_rad <= self.orientation_tolerance_deg.to_radians()
     }
+
+    /// The first setting that is not valid, as a study file names it (`task.timeout_s`), and
+    /// what is wrong: tolerances and timeout finite and above zero, the hold zero or more and
+    /// below the timeout.
+    pub fn invalid_field(&self) -> Option<(&'static str, String)> {
+        for (field, v) in [
+            ("task.position_tolerance_mm", self.position_tolerance_mm),
+            (
+                "task.orientation_tolerance_deg",
+                self.orientation_tolerance_deg,
+            ),
+            ("task.timeout_s", self.timeout_s),
+        ] {
+            if !(v > 0.0 && v.is_finite()) {
+                return Some((
+                    field,
+                    format!("must be a finite number above zero, got {v}"),
+                ));
+            }
+        }
+        if !(self.hold_s >= 0.0 && self.hold_s < self.timeout_s) {
+            return Some((
+                "task.hold_s",
+                format!(
+                    "must be zero or more and below the timeout, got {}",
+                    self.hold_s
+                ),
+            ));
+        }
+        None
+    }
 }
 
 /// The task's hold (SPEC section 11): done once the tool has been within the tolerances for

@@ -7,6 +7,21 @@
 //! file's columns, with [`Presence::Later`] so that older results still load. A new recogniser
 //! ([`RecognizerKind`]) gets its trial and tick columns appended by the tables themselves.
 
+/// `Column::new` for a plain field of a record:
+/// `field_column!(Record, "name", field, format, domain, "meaning")`.
+macro_rules! field_column {
+    ($record:ty, $name:literal, $field:ident, $format:expr, $domain:expr, $meaning:literal) => {
+        Column::new(
+            $name,
+            $format,
+            $domain,
+            $meaning,
+            |r: &$record| &r.$field,
+            |r: &mut $record| &mut r.$field,
+        )
+    };
+}
+
 mod scores;
 mod ticks;
 mod trials;

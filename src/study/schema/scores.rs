@@ -23,16 +23,7 @@ pub struct ScoreRecord {
 }
 
 macro_rules! col {
-    ($name:literal, $field:ident, $format:expr, $domain:expr, $meaning:literal) => {
-        Column::new(
-            $name,
-            $format,
-            $domain,
-            $meaning,
-            |r: &ScoreRecord| &r.$field,
-            |r: &mut ScoreRecord| &mut r.$field,
-        )
-    };
+    ($($column:tt)*) => { field_column!(ScoreRecord, $($column)*) };
 }
 
 static SCORE_TABLE: LazyLock<Table<ScoreRecord>> = LazyLock::new(|| {

@@ -349,16 +349,7 @@ fn recognizer_columns(kinds: &[RecognizerKind], stats: &[usize]) -> Vec<Column<T
 /// `Column::new` for a field of [`TrialRecord`]: `col!("name", field, format, domain,
 /// "meaning")`.
 macro_rules! col {
-    ($name:literal, $field:ident, $format:expr, $domain:expr, $meaning:literal) => {
-        Column::new(
-            $name,
-            $format,
-            $domain,
-            $meaning,
-            |r: &TrialRecord| &r.$field,
-            |r: &mut TrialRecord| &mut r.$field,
-        )
-    };
+    ($($column:tt)*) => { field_column!(TrialRecord, $($column)*) };
 }
 
 fn build_trial_table() -> Table<TrialRecord> {
