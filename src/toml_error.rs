@@ -95,6 +95,27 @@ pub struct UnknownName {
     pub known: &'static str,
 }
 
+impl UnknownName {
+    /// The one of `all` whose `name` is `given`, else the error naming `what` it is for and
+    /// the names it may have (`known`).
+    pub fn find<T: Copy>(
+        all: &[T],
+        name: impl Fn(T) -> &'static str,
+        given: &str,
+        what: &'static str,
+        known: &'static str,
+    ) -> Result<T, Self> {
+        all.iter()
+            .copied()
+            .find(|x| name(*x) == given)
+            .ok_or_else(|| Self {
+                what,
+                given: given.to_string(),
+                known,
+            })
+    }
+}
+
 /// 1-based line and column of a byte offset in `text`.
 pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let before = &text.as_bytes()[..offset.min(text.len())];

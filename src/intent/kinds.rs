@@ -129,14 +129,13 @@ impl RecognizerKind {
 impl std::str::FromStr for RecognizerKind {
     type Err = crate::toml_error::UnknownName;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        RecognizerKind::ALL
-            .into_iter()
-            .find(|k| k.name() == s)
-            .ok_or_else(|| crate::toml_error::UnknownName {
-                what: "recogniser",
-                given: s.to_string(),
-                known: "hmm, max-projection, goal",
-            })
+        crate::toml_error::UnknownName::find(
+            &RecognizerKind::ALL,
+            RecognizerKind::name,
+            s,
+            "recogniser",
+            "hmm, max-projection, goal",
+        )
     }
 }
 

@@ -74,15 +74,13 @@ impl fmt::Display for Mode {
 impl FromStr for Mode {
     type Err = crate::toml_error::UnknownName;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Mode::ALL
-            .iter()
-            .copied()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| crate::toml_error::UnknownName {
-                what: "mode",
-                given: s.to_string(),
-                known: "modes: unassisted, max-projection, hmm, goal, oracle",
-            })
+        crate::toml_error::UnknownName::find(
+            &Mode::ALL,
+            |m: Mode| m.name(),
+            s,
+            "mode",
+            "modes: unassisted, max-projection, hmm, goal, oracle",
+        )
     }
 }
 

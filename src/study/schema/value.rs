@@ -43,15 +43,19 @@ impl Value for f64 {
         }
     }
     fn parse(&mut self, text: &str) -> Result<(), BadValue> {
-        *self = text
-            .trim()
-            .parse()
-            .map_err(|_| BadValue(format!("`{}` is not a number", text.trim())))?;
+        *self = parse_as(text, "a number")?;
         Ok(())
     }
     fn as_f64(&self) -> Option<f64> {
         Some(*self)
     }
+}
+
+/// `text` (trimmed) as a `T`, or what it is not (`a number`).
+fn parse_as<T: std::str::FromStr>(text: &str, what: &str) -> Result<T, BadValue> {
+    let text = text.trim();
+    text.parse()
+        .map_err(|_| BadValue(format!("`{text}` is not {what}")))
 }
 
 macro_rules! count_value {
@@ -61,10 +65,7 @@ macro_rules! count_value {
                 write!(out, "{self}")
             }
             fn parse(&mut self, text: &str) -> Result<(), BadValue> {
-                *self = text
-                    .trim()
-                    .parse()
-                    .map_err(|_| BadValue(format!("`{}` is not a count", text.trim())))?;
+                *self = parse_as(text, "a count")?;
                 Ok(())
             }
             fn as_f64(&self) -> Option<f64> {
