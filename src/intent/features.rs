@@ -265,18 +265,19 @@ impl Observation {
     }
 }
 
-/// The reference vectors of every target and the per-tick cosines and features.
+/// How a scene's targets group into objects (grasps numbered from 0 within each), with the
+/// feature settings: all a recogniser needs of the targets besides the tick's [`Observation`].
+/// It holds no target's pose, so nothing in it goes stale when an object is knocked.
 #[derive(Debug, Clone, PartialEq)]
-pub struct FeatureExtractor {
+pub struct TargetLayout {
     config: FeatureConfig,
-    min_rotation_rad: f64,
-    targets: Vec<Pose>,
     objects: Vec<Range<usize>>,
+    n_targets: usize,
 }
 
-impl FeatureExtractor {
-    /// An extractor for the targets of a scene ([`crate::scene::Scene::targets`]): grouped by
-    /// object, grasps numbered from 0 within each.
+impl TargetLayout {
+    /// The layout of a scene's targets ([`crate::scene::Scene::targets`]): grouped by object,
+    /// grasps numbered from 0 within each.
     pub fn new(config: FeatureConfig, targets: &[Target]) -> Result<Self, IntentError> {
         config.validate()?;
         if targets.is_empty() {
@@ -306,9 +307,8 @@ impl FeatureExtractor {
         }
         Ok(Self {
             config,
-            min_rotation_rad: config.min_rotation_deg.to_radians(),
-            targets: targets.iter().map(|t| t.pose_arm).collect(),
             objects,
+            n_targets: targets.len(),
         })
     }
 
@@ -324,88 +324,12 @@ impl FeatureExtractor {
 
     /// The number of targets (all grasps of all objects).
     pub fn n_targets(&self) -> usize {
-        self.targets.len()
+        self.n_targets
     }
 
     /// The targets of object `object` as indices into the target list (empty if unknown).
     pub fn object_targets(&self, object: usize) -> Range<usize> {
         self.objects.get(object).cloned().unwrap_or(0..0)
-    }
-
-    /// What the recognisers observe this tick, written into `out` (resized to the number of
-    /// targets): `increment` is the slave increment `[v; w]` and `tool` the tool pose, both in
-    /// the arm's base frame. Every target's reference vectors, distance and angle are filled
-    /// whatever the increment; its cosines only for the channels above their noise thresholds.
-    pub fn observe(&self, tool: &Pose, increment: &Twist, out: &mut Observation) {
-        self.observe_poses(tool, increment, self.targets.iter(), out);
-    }
-
-    /// [`FeatureExtractor::observe`] towards `targets` where they stand now (a knocked object's
-    /// grasps moved with it; the same targets, in the same order, as the extractor was made
-    /// for), rather than where the scene placed them.
-    pub fn observe_at(
-        &self,
-        tool: &Pose,
-        increment: &Twist,
-        targets: &[Target],
-        out: &mut Observation,
-    ) {
-        self.observe_poses(tool, increment, targets.iter().map(|t| &t.pose_arm), out);
-    }
-
-    fn observe_poses<'p>(
-        &self,
-        tool: &Pose,
-        increment: &Twist,
-        targets: impl ExactSizeIterator<Item = &'p Pose>,
-        out: &mut Observation,
-    ) {
-        let n = targets.len();
-        out.resize(n);
-        out.tool = *tool;
-        out.increment = *increment;
-        let v = increment.fixed_rows::<3>(0).into_owned();
-        let w = increment.fixed_rows::<3>(3).into_owned();
-        let (vn, wn) = (v.norm(), w.norm());
-        let finite = tool.is_finite() && vn.is_finite() && wn.is_finite();
-        // `>=` and `> 0` so that a zero threshold still leaves a zero increment missing.
-        let has_v = finite && vn >= self.config.min_translation_m && vn > 0.0;
-        let has_w = finite && wn >= self.min_rotation_rad && wn > 0.0;
-        for (i, pose) in targets.enumerate() {
-            let d = pose.translation - tool.translation;
-            let dist = d.norm();
-            out.distance_m[i] = dist;
-            out.translation_reference[i] = (dist > AT_GOAL).then(|| Unit::new_unchecked(d / dist));
-            // Eqs. 11-13's vector is the direction whenever it is clearly non-zero; near zero
-            // (aligned, or turned 180 degrees) `desired_directions` decides.
-            let r = rotation_increment(tool, pose);
-            let rn = r.norm();
-            out.angle_rad[i] = angle_from_increment_rad(tool, pose, rn);
-            let k = if rn > 1e-6 {
-                Some(Unit::new_unchecked(r / rn))
-            } else {
-                desired_directions(tool, pose).rotation
-            };
-            out.rotation_reference[i] = k;
-            let (mut tc, mut rc) = (f64::NAN, f64::NAN);
-            if has_v && dist > AT_GOAL {
-                tc = (v.dot(&d) / (vn * dist)).clamp(-1.0, 1.0);
-            }
-            if has_w {
-                if let Some(k) = k {
-                    rc = (w.dot(&k) / wn).clamp(-1.0, 1.0);
-                }
-            }
-            out.cosines.translation[i] = tc;
-            out.cosines.rotation[i] = rc;
-        }
-    }
-
-    /// [`FeatureExtractor::observe`] into a new [`Observation`].
-    pub fn observation_of(&self, tool: &Pose, increment: &Twist) -> Observation {
-        let mut out = Observation::missing(self.n_targets());
-        self.observe(tool, increment, &mut out);
-        out
     }
 
     /// Object `object`'s features from a tick's cosines, written into `out` (resized to
@@ -480,5 +404,115 @@ impl FeatureExtractor {
             }
         }
         present
+    }
+}
+
+/// A [`TargetLayout`] with the targets' preshapes where the scene placed them (arm base frame):
+/// what turns a tick's tool pose and increment into the [`Observation`] every recogniser reads.
+/// It reads as its layout too ([`std::ops::Deref`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeatureExtractor {
+    layout: TargetLayout,
+    min_rotation_rad: f64,
+    targets: Vec<Pose>,
+}
+
+impl FeatureExtractor {
+    /// An extractor for the targets of a scene ([`crate::scene::Scene::targets`]): grouped by
+    /// object, grasps numbered from 0 within each.
+    pub fn new(config: FeatureConfig, targets: &[Target]) -> Result<Self, IntentError> {
+        Ok(Self {
+            layout: TargetLayout::new(config, targets)?,
+            min_rotation_rad: config.min_rotation_deg.to_radians(),
+            targets: targets.iter().map(|t| t.pose_arm).collect(),
+        })
+    }
+
+    /// How its targets group into objects.
+    pub fn layout(&self) -> &TargetLayout {
+        &self.layout
+    }
+
+    /// What the recognisers observe this tick, written into `out` (resized to the number of
+    /// targets): `increment` is the slave increment `[v; w]` and `tool` the tool pose, both in
+    /// the arm's base frame. Every target's reference vectors, distance and angle are filled
+    /// whatever the increment; its cosines only for the channels above their noise thresholds.
+    pub fn observe(&self, tool: &Pose, increment: &Twist, out: &mut Observation) {
+        self.observe_poses(tool, increment, self.targets.iter(), out);
+    }
+
+    /// [`FeatureExtractor::observe`] towards `targets` where they stand now (a knocked object's
+    /// grasps moved with it; the same targets, in the same order, as the extractor was made
+    /// for), rather than where the scene placed them.
+    pub fn observe_at(
+        &self,
+        tool: &Pose,
+        increment: &Twist,
+        targets: &[Target],
+        out: &mut Observation,
+    ) {
+        self.observe_poses(tool, increment, targets.iter().map(|t| &t.pose_arm), out);
+    }
+
+    fn observe_poses<'p>(
+        &self,
+        tool: &Pose,
+        increment: &Twist,
+        targets: impl ExactSizeIterator<Item = &'p Pose>,
+        out: &mut Observation,
+    ) {
+        let n = targets.len();
+        out.resize(n);
+        out.tool = *tool;
+        out.increment = *increment;
+        let v = increment.fixed_rows::<3>(0).into_owned();
+        let w = increment.fixed_rows::<3>(3).into_owned();
+        let (vn, wn) = (v.norm(), w.norm());
+        let finite = tool.is_finite() && vn.is_finite() && wn.is_finite();
+        // `>=` and `> 0` so that a zero threshold still leaves a zero increment missing.
+        let has_v = finite && vn >= self.layout.config.min_translation_m && vn > 0.0;
+        let has_w = finite && wn >= self.min_rotation_rad && wn > 0.0;
+        for (i, pose) in targets.enumerate() {
+            let d = pose.translation - tool.translation;
+            let dist = d.norm();
+            out.distance_m[i] = dist;
+            out.translation_reference[i] = (dist > AT_GOAL).then(|| Unit::new_unchecked(d / dist));
+            // Eqs. 11-13's vector is the direction whenever it is clearly non-zero; near zero
+            // (aligned, or turned 180 degrees) `desired_directions` decides.
+            let r = rotation_increment(tool, pose);
+            let rn = r.norm();
+            out.angle_rad[i] = angle_from_increment_rad(tool, pose, rn);
+            let k = if rn > 1e-6 {
+                Some(Unit::new_unchecked(r / rn))
+            } else {
+                desired_directions(tool, pose).rotation
+            };
+            out.rotation_reference[i] = k;
+            let (mut tc, mut rc) = (f64::NAN, f64::NAN);
+            if has_v && dist > AT_GOAL {
+                tc = (v.dot(&d) / (vn * dist)).clamp(-1.0, 1.0);
+            }
+            if has_w {
+                if let Some(k) = k {
+                    rc = (w.dot(&k) / wn).clamp(-1.0, 1.0);
+                }
+            }
+            out.cosines.translation[i] = tc;
+            out.cosines.rotation[i] = rc;
+        }
+    }
+
+    /// [`FeatureExtractor::observe`] into a new [`Observation`].
+    pub fn observation_of(&self, tool: &Pose, increment: &Twist) -> Observation {
+        let mut out = Observation::missing(self.targets.len());
+        self.observe(tool, increment, &mut out);
+        out
+    }
+}
+
+impl std::ops::Deref for FeatureExtractor {
+    type Target = TargetLayout;
+    fn deref(&self) -> &TargetLayout {
+        &self.layout
     }
 }

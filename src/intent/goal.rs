@@ -23,7 +23,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{FeatureConfig, FeatureExtractor, IntentError, Observation, Recognition, Recognizer};
+use super::{FeatureConfig, IntentError, Observation, Recognition, Recognizer, TargetLayout};
 use crate::scene::Scene;
 
 /// The largest `beta` the settings accept, per m: beyond it one micrometre of progress decides.
@@ -103,7 +103,7 @@ impl GoalInferenceConfig {
 /// The goal-inference recogniser over every target of a scene.
 #[derive(Debug, Clone)]
 pub struct GoalInference {
-    extractor: FeatureExtractor,
+    layout: TargetLayout,
     config: GoalInferenceConfig,
     log_prior: Vec<f64>,
     cost: Vec<f64>,
@@ -133,8 +133,8 @@ impl GoalInference {
     ) -> Result<Self, IntentError> {
         config.validate()?;
         let targets = scene.targets();
-        let extractor = FeatureExtractor::new(features, &targets)?;
-        let n = extractor.n_targets();
+        let layout = TargetLayout::new(features, &targets)?;
+        let n = layout.n_targets();
         if weights.len() != n || weights.iter().any(|w| !(w.is_finite() && *w > 0.0)) {
             return Err(IntentError::InvalidConfig {
                 field: "goal.prior",
@@ -145,7 +145,7 @@ impl GoalInference {
         let total: f64 = weights.iter().sum();
         let log_prior = weights.iter().map(|w| (w / total).ln()).collect();
         let mut r = Self {
-            extractor,
+            layout,
             config,
             log_prior,
             cost: vec![0.0; n],
@@ -200,7 +200,7 @@ impl GoalInference {
         let tied = best.0 - second <= TIE;
         let position = (!tied && best.1 != usize::MAX).then_some(best.1);
         self.out.target_position = position;
-        self.out.target = position.and_then(|p| self.extractor.target_index(p));
+        self.out.target = position.and_then(|p| self.layout.target_index(p));
         let p = position
             .and_then(|i| self.out.scores.get(i))
             .copied()
@@ -481,7 +481,7 @@ impl Recognizer for GoalInference {
     }
 
     fn observe(&mut self, observation: &Observation) -> Result<&Recognition, IntentError> {
-        super::recognizer::check_observation(self.name(), self.extractor.n_targets(), observation)?;
+        super::recognizer::check_observation(self.name(), self.layout.n_targets(), observation)?;
         self.step(observation);
         Ok(&self.out)
     }

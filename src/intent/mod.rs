@@ -27,7 +27,9 @@ pub mod recognizer;
 pub mod train;
 
 pub use error::IntentError;
-pub use features::{Cosines, FeatureConfig, FeatureExtractor, FeatureMap, Observation};
+pub use features::{
+    Cosines, FeatureConfig, FeatureExtractor, FeatureMap, Observation, TargetLayout,
+};
 pub use goal::{
     fit_goal_inference, GoalInference, GoalInferenceConfig, GoalInferenceFit, GoalTrace,
     MAX_BETA_PER_M, MAX_FIT_RHO_M_PER_RAD,

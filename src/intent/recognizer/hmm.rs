@@ -5,8 +5,8 @@ use super::{
     check_observation, Fairness, HmmRecognizerConfig, Recognition, Recognizer, TargetIndex,
 };
 use crate::intent::{
-    fill_log_emissions, BandedObservation, BandedTruncatedExponential, FeatureExtractor,
-    IntentError, LazyChain, ModelBank, Observation, OnlineForward, OnlineViterbi,
+    fill_log_emissions, BandedObservation, BandedTruncatedExponential, IntentError, LazyChain,
+    ModelBank, Observation, OnlineForward, OnlineViterbi, TargetLayout,
 };
 use crate::scene::Scene;
 
@@ -27,7 +27,7 @@ struct ObjectTrack {
 /// The HMM recogniser: one HMM per shape class, one online filter and decoder per object.
 #[derive(Debug, Clone)]
 pub struct HmmRecognizer {
-    extractor: FeatureExtractor,
+    layout: TargetLayout,
     config: HmmRecognizerConfig,
     models: Vec<crate::intent::Hmm<BandedTruncatedExponential>>,
     /// Each model's shape class, for its errors.
@@ -51,7 +51,7 @@ impl HmmRecognizer {
         config.validate()?;
         bank.check_scene(scene)?;
         let targets = scene.targets();
-        let extractor = FeatureExtractor::new(*bank.features(), &targets)?;
+        let layout = TargetLayout::new(*bank.features(), &targets)?;
         let classes = bank.classes();
         let shapes: Vec<_> = classes.iter().filter_map(|c| bank.shape(*c)).collect();
         let models: Vec<_> = shapes.iter().map(|m| m.hmm().clone()).collect();
@@ -91,10 +91,10 @@ impl HmmRecognizer {
                 relative: 1.0,
             });
         }
-        let n = extractor.n_targets();
+        let n = layout.n_targets();
         let mut r = Self {
             null_log_density: bank.features().map.null_log_density(),
-            extractor,
+            layout,
             config,
             chains: models
                 .iter()
@@ -128,7 +128,7 @@ impl HmmRecognizer {
     fn uniform_prior(&mut self) {
         let n_obj = self.objects.len().max(1) as f64;
         for (o, track) in self.objects.iter().enumerate() {
-            let range = self.extractor.object_targets(o);
+            let range = self.layout.object_targets(o);
             let p = 1.0 / (n_obj * track.n_grasps.max(1) as f64);
             for s in self.out.scores.get_mut(range).unwrap_or(&mut []) {
                 *s = p;
@@ -175,17 +175,13 @@ impl HmmRecognizer {
         let mut any = false;
         for (o, track) in self.objects.iter_mut().enumerate() {
             let present = self
-                .extractor
+                .layout
                 .hmm_object_features(observation, o, &mut track.obs.values);
             if present == 0 {
                 continue;
             }
-            self.extractor.object_phases(
-                observation,
-                o,
-                track.fine_radius_mm,
-                &mut track.obs.bands,
-            );
+            self.layout
+                .object_phases(observation, o, track.fine_radius_mm, &mut track.obs.bands);
             let Some(hmm) = self.models.get(track.model) else {
                 continue;
             };
@@ -245,7 +241,7 @@ impl HmmRecognizer {
         let mut best: Option<(usize, f64)> = None;
         for (o, track) in self.objects.iter().enumerate() {
             let p_obj = track.relative / total;
-            let range = self.extractor.object_targets(o);
+            let range = self.layout.object_targets(o);
             let filtered = track.forward.filtered_log();
             for (g, s) in self
                 .out
@@ -269,7 +265,7 @@ impl HmmRecognizer {
             let grasp = self.objects[o].viterbi.best_state().unwrap_or(0);
             TargetIndex { object: o, grasp }
         });
-        let position = target.map(|t| self.extractor.object_targets(t.object).start + t.grasp);
+        let position = target.map(|t| self.layout.object_targets(t.object).start + t.grasp);
         let mass = position
             .and_then(|p| self.out.scores.get(p))
             .copied()
@@ -301,7 +297,7 @@ impl Recognizer for HmmRecognizer {
     }
 
     fn observe(&mut self, observation: &Observation) -> Result<&Recognition, IntentError> {
-        check_observation(self.name(), self.extractor.n_targets(), observation)?;
+        check_observation(self.name(), self.layout.n_targets(), observation)?;
         self.step(observation)?;
         Ok(&self.out)
     }

@@ -2,24 +2,24 @@
 //! rotation cosine; no memory.
 
 use super::{check_observation, Recognition, Recognizer};
-use crate::intent::{Cosines, FeatureConfig, FeatureExtractor, IntentError, Observation};
+use crate::intent::{Cosines, FeatureConfig, IntentError, Observation, TargetLayout};
 use crate::scene::Scene;
 
 /// The maximum-projection baseline: per tick, the argmax over targets of translation cosine +
 /// rotation cosine; no memory.
 #[derive(Debug, Clone)]
 pub struct MaxProjection {
-    extractor: FeatureExtractor,
+    layout: TargetLayout,
     out: Recognition,
 }
 
 impl MaxProjection {
     /// The baseline for `scene`'s targets with the given noise thresholds (the map is unused).
     pub fn new(features: FeatureConfig, scene: &Scene) -> Result<Self, IntentError> {
-        let extractor = FeatureExtractor::new(features, &scene.targets())?;
-        let n = extractor.n_targets();
+        let layout = TargetLayout::new(features, &scene.targets())?;
+        let n = layout.n_targets();
         Ok(Self {
-            extractor,
+            layout,
             out: Recognition::none(n, 0.0),
         })
     }
@@ -44,7 +44,7 @@ impl MaxProjection {
         }
         let position = if any { best.map(|(i, _)| i) } else { None };
         self.out.target_position = position;
-        self.out.target = position.and_then(|p| self.extractor.target_index(p));
+        self.out.target = position.and_then(|p| self.layout.target_index(p));
         self.out.confident = self.out.target.is_some();
     }
 }
@@ -62,7 +62,7 @@ impl Recognizer for MaxProjection {
     }
 
     fn observe(&mut self, observation: &Observation) -> Result<&Recognition, IntentError> {
-        check_observation(self.name(), self.extractor.n_targets(), observation)?;
+        check_observation(self.name(), self.layout.n_targets(), observation)?;
         self.step(&observation.cosines);
         Ok(&self.out)
     }
